@@ -1,0 +1,57 @@
+cmake_minimum_required(VERSION 3.22)
+project(ppfc VERSION 0.1.0 LANGUAGES CXX)
+
+# ppfc: predictive path following control on surfaces.
+# One library per top-level folder; dependency direction:
+#   nlp <- solvers, nlp <- problems, kinematics <- problems, and the closed loop and
+#   the programs (apps/) on top. See docs/architecture.md.
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(PPFC_WERROR "Treat compiler warnings as errors" ON)
+option(PPFC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(PPFC_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(PPFC_BUILD_BENCH "Build the Google Benchmark harness" ON)
+option(PPFC_BUILD_APPS "Build the ppfc command-line program" ON)
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(GNUInstallDirs)
+include(PpfcWarnings)
+include(PpfcDependencies)
+
+# Areas in dependency order.
+foreach(area nlp kinematics solvers problems control)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
+    add_subdirectory(${area})
+  endif()
+endforeach()
+if(PPFC_BUILD_APPS)
+  add_subdirectory(apps)
+endif()
+if(PPFC_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(PPFC_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+
+# --- installation and the exported CMake package (find_package(ppfc)) -------------
+include(CMakePackageConfigHelpers)
+install(EXPORT ppfcTargets NAMESPACE ppfc:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ppfc)
+configure_package_config_file(cmake/ppfcConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/ppfcConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ppfc)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/ppfcConfigVersion.cmake
+  COMPATIBILITY SameMajorVersion)
+install(FILES
+  ${CMAKE_CURRENT_BINARY_DIR}/ppfcConfig.cmake
+  ${CMAKE_CURRENT_BINARY_DIR}/ppfcConfigVersion.cmake
+  cmake/PpfcDependencies.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ppfc)

@@ -1,0 +1,43 @@
+// ppfc: command-line front end. See `ppfc --help` and docs/cli.md.
+#include <algorithm>
+#include <exception>
+#include <iostream>
+#include <memory>
+
+#include "command.hpp"
+
+int main(int argc, char** argv) {
+  using ppfc::app::command_registry;
+  CLI::App app{"ppfc - predictive path following control on surfaces"};
+  app.require_subcommand(1);
+  app.set_help_all_flag("--help-all", "Print help for every subcommand");
+
+  auto& commands = command_registry();
+  std::sort(commands.begin(), commands.end(),
+            [](const auto& a, const auto& b) { return a.name < b.name; });
+  std::function<int()> chosen;
+  std::string chosen_name;
+  for (auto& command : commands) {
+    CLI::App* sub = app.add_subcommand(command.name, command.description);
+    auto run = std::make_shared<std::function<int()>>(command.setup(*sub));
+    sub->callback([run, &chosen, &chosen_name, name = command.name] {
+      chosen = *run;
+      chosen_name = name;
+    });
+  }
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  try {
+    return chosen();
+  } catch (const ppfc::app::UsageError& e) {
+    std::cerr << "ppfc " << chosen_name << ": error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "ppfc " << chosen_name << ": error: " << e.what() << "\n";
+    return 1;
+  }
+}

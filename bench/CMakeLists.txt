@@ -1,0 +1,16 @@
+find_package(benchmark REQUIRED)
+
+# ppfc_add_bench(<name> SOURCES ... LIBS ...)
+function(ppfc_add_bench name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} benchmark::benchmark ppfc_warnings)
+  target_compile_definitions(${name} PRIVATE PPFC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endfunction()
+
+file(GLOB _areas LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
+foreach(dir ${_areas})
+  if(IS_DIRECTORY ${dir} AND EXISTS ${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()

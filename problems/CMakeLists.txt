@@ -1,0 +1,8 @@
+file(GLOB_RECURSE PPFC_PROBLEMS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+set(_deps Eigen3::Eigen)
+foreach(lib nlp kinematics)
+  if(TARGET ppfc_${lib})
+    list(APPEND _deps ppfc::${lib})
+  endif()
+endforeach()
+ppfc_add_library(problems SOURCES ${PPFC_PROBLEMS_SOURCES} PUBLIC_DEPS ${_deps})

@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# Configures and builds ppfc. Usage: scripts/build.sh [release|asan] [extra cmake args]
+#   release (default): build/       Release, -O3, warnings as errors
+#   asan:              build-asan/  ASan+UBSan, -O1 -g, warnings as errors, no benchmarks
+set -euo pipefail
+cd "$(dirname "$0")/.."
+kind=${1:-release}
+shift || true
+jobs=${PPFC_JOBS:-$(nproc)}
+case "$kind" in
+  release)
+    dir=build
+    args=(-DCMAKE_BUILD_TYPE=Release) ;;
+  asan)
+    dir=build-asan
+    args=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g"
+          -DPPFC_SANITIZE=ON -DPPFC_BUILD_BENCH=OFF) ;;
+  *)
+    echo "usage: $0 [release|asan] [cmake args...]" >&2; exit 2 ;;
+esac
+generator=()
+command -v ninja >/dev/null 2>&1 && generator=(-G Ninja)
+if [ ! -f "$dir/CMakeCache.txt" ]; then
+  cmake -S . -B "$dir" "${generator[@]}" -DPPFC_WERROR=ON "${args[@]}" "$@"
+else
+  cmake -S . -B "$dir" "${args[@]}" "$@" >/dev/null
+fi
+cmake --build "$dir" -j "$jobs"

@@ -1,0 +1,40 @@
+#!/usr/bin/env bash
+# Installs every build/run dependency of ppfc from Debian 12 packages. Idempotent:
+# packages already present are skipped, so a second run is a no-op (no apt-get update).
+set -euo pipefail
+
+packages=(
+  build-essential cmake pkg-config ninja-build
+  clang clang-format libclang-rt-dev   # sanitizer and fuzzer runtimes, formatting
+  libeigen3-dev                        # dense linear algebra, AutoDiff
+  coinor-libipopt-dev                  # Ipopt (MUMPS), the reference NLP solver
+  libsuitesparse-dev                   # CHOLMOD for the sparse SQP path
+  liburdfdom-dev                       # URDF parsing
+  libbenchmark-dev libgtest-dev libgmock-dev
+  nlohmann-json3-dev                   # JSON in/out (problem files, summaries)
+  libcli11-dev                         # command-line parsing with subcommands
+  gnuplot-nox                          # plots (SVG) for reports and the simulation
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "[install-deps] all ${#packages[@]} packages present"
+  exit 0
+fi
+
+if [ "$(id -u)" -ne 0 ]; then
+  echo "[install-deps] missing packages: ${missing[*]}" >&2
+  echo "[install-deps] run as root (or install them with apt-get) and retry" >&2
+  exit 1
+fi
+
+echo "[install-deps] installing: ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+apt-get -o DPkg::Lock::Timeout=300 update -qq
+apt-get -o DPkg::Lock::Timeout=300 install -y -qq --no-install-recommends "${missing[@]}"

@@ -1,0 +1,42 @@
+#pragma once
+// The Ipopt backend: a thin adapter from nlp::Problem to Ipopt's TNLP. Ipopt's headers
+// stay out of this interface (pimpl), so users of ppfc::solvers need none of them.
+//
+// Built for receding-horizon use: the IpoptApplication is created and initialised once;
+// re-solving the same problem object uses ReOptimizeTNLP. Only the lower triangle of the
+// Hessian is passed. Defaults that Ipopt would change silently with the Hessian choice
+// (mu_strategy under limited memory) are set explicitly, so comparisons are fair.
+#include <memory>
+
+#include "ppfc/solvers/solver.hpp"
+
+namespace ppfc::solvers {
+
+struct IpoptExtraOptions {
+  std::string mu_strategy = "monotone";  // set explicitly for both Hessian choices
+  int limited_memory_max_history = 6;
+  // Used when starting from StartPoint::kPrimalDual (warm_start_init_point = yes).
+  double warm_start_push = 1e-6;  // warm_start_{bound,slack_bound,mult_bound}_push/_frac
+  double warm_start_mu_init = 1e-6;
+  double acceptable_tol = 1e-6;
+};
+
+class IpoptSolver final : public Solver {
+ public:
+  explicit IpoptSolver(const SolverOptions& options = {}, const IpoptExtraOptions& extra = {});
+  ~IpoptSolver() override;
+  std::string_view name() const override { return "ipopt"; }
+  const SolverOptions& options() const override { return options_; }
+  void solve(nlp::Problem& problem, SolveResult& result, StartPoint start) override;
+  using Solver::solve;
+
+ private:
+  struct Impl;
+  SolverOptions options_;
+  IpoptExtraOptions extra_;
+  std::unique_ptr<Impl> impl_;
+};
+
+std::unique_ptr<Solver> make_ipopt_solver(const SolverOptions& options = {});
+
+}  // namespace ppfc::solvers

@@ -1,0 +1,112 @@
+#include "ppfc/solvers/solver.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+
+#include "ppfc/solvers/ipopt_solver.hpp"
+
+namespace ppfc::solvers {
+
+const char* to_string(SolveStatus status) {
+  switch (status) {
+    case SolveStatus::kConverged:
+      return "converged";
+    case SolveStatus::kAcceptable:
+      return "acceptable";
+    case SolveStatus::kMaxIterations:
+      return "max_iterations";
+    case SolveStatus::kTimeBudget:
+      return "time_budget";
+    case SolveStatus::kInfeasible:
+      return "infeasible";
+    case SolveStatus::kNumericalFailure:
+      return "numerical_failure";
+    case SolveStatus::kEvaluationError:
+      return "evaluation_error";
+    case SolveStatus::kInvalidProblem:
+      return "invalid_problem";
+    case SolveStatus::kInvalidOption:
+      return "invalid_option";
+  }
+  return "unknown";
+}
+
+bool succeeded(SolveStatus status) {
+  return status == SolveStatus::kConverged || status == SolveStatus::kAcceptable;
+}
+
+bool usable(SolveStatus status) {
+  return succeeded(status) || status == SolveStatus::kMaxIterations ||
+         status == SolveStatus::kTimeBudget;
+}
+
+const char* to_string(HessianChoice choice) {
+  switch (choice) {
+    case HessianChoice::kAuto:
+      return "auto";
+    case HessianChoice::kExact:
+      return "exact";
+    case HessianChoice::kGaussNewton:
+      return "gauss-newton";
+    case HessianChoice::kQuasiNewton:
+      return "quasi-newton";
+  }
+  return "?";
+}
+
+nlp::HessianMode resolve_hessian(HessianChoice choice, const nlp::ProblemStructure& s) {
+  switch (choice) {
+    case HessianChoice::kAuto:
+      if (s.has_exact_hessian) return nlp::HessianMode::kExact;
+      if (s.has_gauss_newton_hessian) return nlp::HessianMode::kGaussNewton;
+      return nlp::HessianMode::kNone;
+    case HessianChoice::kExact:
+      if (!s.has_exact_hessian) throw nlp::ProblemError("the problem offers no exact Hessian");
+      return nlp::HessianMode::kExact;
+    case HessianChoice::kGaussNewton:
+      if (!s.has_gauss_newton_hessian) {
+        throw nlp::ProblemError("the problem offers no Gauss-Newton Hessian");
+      }
+      return nlp::HessianMode::kGaussNewton;
+    case HessianChoice::kQuasiNewton:
+      return nlp::HessianMode::kNone;
+  }
+  return nlp::HessianMode::kNone;
+}
+
+std::vector<std::string> solver_names() {
+  return {"ipopt"};
+}
+
+std::unique_ptr<Solver> make_solver(std::string_view name, const SolverOptions& options) {
+  if (name == "ipopt") return make_ipopt_solver(options);
+  std::string known;
+  for (const auto& n : solver_names()) known += (known.empty() ? "" : ", ") + n;
+  throw std::invalid_argument("unknown solver '" + std::string(name) + "' (known: " + known + ")");
+}
+
+void evaluate_result(nlp::Problem& problem, SolveResult& result) {
+  const auto& s = problem.structure();
+  const Index n = s.num_variables, m = s.num_constraints;
+  result.objective = problem.objective(result.x);
+  result.g.resize(m);
+  if (m > 0) problem.constraints(result.x, result.g);
+  result.constraint_violation = nlp::constraint_violation(s, result.x, result.g);
+  // Stationarity: grad f + J^T lambda - z_l + z_u.
+  Vector r(n);
+  problem.gradient(result.x, r);
+  if (m > 0) {
+    Vector jac(s.jacobian.nnz());
+    problem.jacobian_values(result.x, jac);
+    for (Index k = 0; k < s.jacobian.nnz(); ++k) {
+      const auto uk = static_cast<std::size_t>(k);
+      r[s.jacobian.col[uk]] += result.lambda[s.jacobian.row[uk]] * jac[k];
+    }
+  }
+  if (result.z_lower.size() == n && result.z_upper.size() == n) {
+    r += result.z_upper - result.z_lower;
+  }
+  result.kkt_residual = n > 0 ? r.lpNorm<Eigen::Infinity>() : 0.0;
+}
+
+}  // namespace ppfc::solvers

@@ -1,0 +1,11 @@
+# Installs the freshly built ppfc into a scratch prefix and builds examples/ against it
+# as an outside project would (find_package(ppfc)), then runs every example.
+add_test(NAME install.examples_build_against_installed_package
+  COMMAND ${CMAKE_COMMAND}
+    -DBUILD_DIR=${PROJECT_BINARY_DIR}
+    -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/work
+    -DGENERATOR=${CMAKE_GENERATOR}
+    -DCXX_FLAGS=${CMAKE_CXX_FLAGS}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/install_and_build_examples.cmake)
+set_tests_properties(install.examples_build_against_installed_package PROPERTIES TIMEOUT 900)
