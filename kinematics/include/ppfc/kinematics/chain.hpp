@@ -1,0 +1,99 @@
+#pragma once
+// ppfc::kinematics::Chain: the immutable model of a serial kinematic chain between a
+// base link and a tip link of a URDF, plus a tool (TCP) transform after the tip.
+// Evaluation lives in evaluate.hpp and works on a preallocated ChainData.
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace ppfc::kinematics {
+
+enum class JointType { kRevolute, kContinuous, kPrismatic };
+
+const char* to_string(JointType type);
+
+// One moving joint of the chain, as described by the URDF.
+struct Joint {
+  std::string name;
+  JointType type = JointType::kRevolute;
+  // Pose of the joint frame in the frame of the previous moving joint's child link (or of
+  // the base link for the first joint), with the fixed joints in between folded in.
+  Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();
+  // Unit joint axis in the joint frame.
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();
+  double lower = 0.0;  // position limits (rad or m); +-infinity for continuous joints
+  double upper = 0.0;
+  double velocity = 0.0;  // velocity limit (rad/s or m/s); infinity if the URDF gives none
+};
+
+// URDF rpy: fixed-axis roll-pitch-yaw, R = Rz(yaw) Ry(pitch) Rx(roll).
+Eigen::Matrix3d rotation_from_rpy(double roll, double pitch, double yaw);
+Eigen::Isometry3d transform_from_xyz_rpy(double x, double y, double z, double roll, double pitch,
+                                         double yaw);
+
+class Chain {
+ public:
+  // Parse a URDF document (string or file) and extract the chain base_link -> tip_link.
+  // Throws KinematicsError naming the culprit on any bad input.
+  static Chain from_urdf_string(const std::string& urdf_xml, const std::string& base_link,
+                                const std::string& tip_link);
+  static Chain from_urdf_file(const std::filesystem::path& urdf_file, const std::string& base_link,
+                              const std::string& tip_link);
+
+  int num_joints() const { return static_cast<int>(joints_.size()); }
+  const std::vector<Joint>& joints() const { return joints_; }
+  std::vector<std::string> joint_names() const;
+  const std::string& robot_name() const { return robot_name_; }
+  const std::string& base_link() const { return base_link_; }
+  const std::string& tip_link() const { return tip_link_; }
+
+  // Fixed transform from the last moving joint's child link to the tip link (the fixed
+  // joints after the last moving joint, folded).
+  const Eigen::Isometry3d& tip_offset() const { return tip_offset_; }
+
+  // Tool (TCP) frame in the tip link frame; identity by default. The tool axis n is the
+  // tool frame's z axis.
+  const Eigen::Isometry3d& tool() const { return tool_; }
+  void set_tool(const Eigen::Isometry3d& tip_to_tool);
+  void set_tool(double x, double y, double z, double roll, double pitch, double yaw);
+
+  // Limits, in chain order. Accelerations are not URDF data: +infinity until set.
+  const Eigen::VectorXd& position_lower() const { return q_min_; }
+  const Eigen::VectorXd& position_upper() const { return q_max_; }
+  const Eigen::VectorXd& velocity_limits() const { return qd_max_; }
+  const Eigen::VectorXd& acceleration_limits() const { return qdd_max_; }
+  // Positive (possibly infinite) values, one per joint.
+  void set_acceleration_limits(const Eigen::VectorXd& qdd_max);
+
+  // Internal, canonical form used by the evaluation (see evaluate.cpp): every joint is
+  // re-expressed so that it moves about / along its local z axis.
+  struct Canonical {
+    Eigen::Matrix3d rotation;     // fixed rotation before the joint motion
+    Eigen::Vector3d translation;  // fixed translation before the joint motion
+    bool identity_rotation = false;
+    bool prismatic = false;
+  };
+  const std::vector<Canonical>& canonical() const { return canonical_; }
+  const Eigen::Matrix3d& end_rotation() const { return end_rotation_; }
+  const Eigen::Vector3d& end_translation() const { return end_translation_; }
+
+ private:
+  Chain() = default;
+  void rebuild_canonical();
+
+  std::string robot_name_;
+  std::string base_link_;
+  std::string tip_link_;
+  std::vector<Joint> joints_;
+  Eigen::Isometry3d tip_offset_ = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d tool_ = Eigen::Isometry3d::Identity();
+  Eigen::VectorXd q_min_, q_max_, qd_max_, qdd_max_;
+
+  std::vector<Canonical> canonical_;
+  Eigen::Matrix3d end_rotation_ = Eigen::Matrix3d::Identity();  // canonical last frame -> tool
+  Eigen::Vector3d end_translation_ = Eigen::Vector3d::Zero();
+};
+
+}  // namespace ppfc::kinematics
