@@ -1,6 +1,6 @@
 file(GLOB_RECURSE PPFC_PROBLEMS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 set(_deps Eigen3::Eigen)
-foreach(lib nlp kinematics)
+foreach(lib nlp kinematics solvers)
   if(TARGET ppfc_${lib})
     list(APPEND _deps ppfc::${lib})
   endif()

@@ -1,7 +1,9 @@
 #include "ppfc/nlp/composite_problem.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
+#include <limits>
 #include <set>
 #include <sstream>
 
@@ -10,6 +12,21 @@ namespace ppfc::nlp {
 namespace {
 std::string describe(const Component& c, const char* kind) {
   return std::string(kind) + " '" + c.name() + "'";
+}
+
+// Bounds of a variable set, checked with the set named (validate_structure would only
+// give a global index).
+void check_variable_bounds(const std::string& set, const ConstVectorRef& lower,
+                           const ConstVectorRef& upper) {
+  for (Index i = 0; i < lower.size(); ++i) {
+    const double lo = lower[i], up = upper[i];
+    if (std::isnan(lo) || std::isnan(up) || lo > up || lo == kInfinity || up == -kInfinity) {
+      std::ostringstream os;
+      os << "variable set '" << set << "': bound " << i << " is invalid [" << lo << ", " << up
+         << "]";
+      throw ProblemError(os.str());
+    }
+  }
 }
 }  // namespace
 
@@ -67,6 +84,13 @@ void CompositeProblem::finalize() {
   s.x_initial.resize(n);
   for (std::size_t k = 0; k < variable_sets_.size(); ++k) {
     const auto& v = variable_sets_[k];
+    check_variable_bounds(v.name(), v.lower(), v.upper());
+    for (Index i = 0; i < v.size(); ++i) {
+      if (!std::isfinite(v.initial()[i])) {
+        throw ProblemError("variable set '" + v.name() + "': initial value " + std::to_string(i) +
+                           " is not finite");
+      }
+    }
     s.x_lower.segment(variable_offsets_[k], v.size()) = v.lower();
     s.x_upper.segment(variable_offsets_[k], v.size()) = v.upper();
     s.x_initial.segment(variable_offsets_[k], v.size()) = v.initial();
@@ -278,7 +302,10 @@ void CompositeProblem::set_variable_bounds(const std::string& set, const ConstVe
   auto it = variable_index_.find(set);
   if (it == variable_index_.end()) throw ProblemError("unknown variable set '" + set + "'");
   auto& v = variable_sets_[static_cast<std::size_t>(it->second)];
-  v.set_bounds(lower, upper);
+  if (lower.size() == v.size() && upper.size() == v.size()) {
+    check_variable_bounds(set, lower, upper);
+  }
+  v.set_bounds(lower, upper);  // checks the sizes
   if (finalized_) {
     const Index off = variable_offsets_[static_cast<std::size_t>(it->second)];
     structure_.x_lower.segment(off, v.size()) = lower;
@@ -293,6 +320,10 @@ void CompositeProblem::set_initial_point(const ConstVectorRef& x) {
                        std::to_string(structure_.num_variables));
   }
   structure_.x_initial = x;
+}
+
+void CompositeProblem::invalidate_point() {
+  last_x_.setConstant(std::numeric_limits<double>::quiet_NaN());
 }
 
 void CompositeProblem::verify_structure() const {
@@ -426,7 +457,11 @@ void CompositeProblem::cost_values(const ConstVectorRef& x, VectorRef values) {
     auto& b = cost_bindings_[k];
     auto* term = static_cast<CostTerm*>(b.component);
     gather(b, x);
-    values[static_cast<Index>(k)] = term->active() ? term->value(b.x_local) : 0.0;
+    const double v = term->active() ? term->value(b.x_local) : 0.0;
+    if (!std::isfinite(v)) {
+      throw EvaluationError("cost term '" + term->name() + "' returned " + std::to_string(v));
+    }
+    values[static_cast<Index>(k)] = v;
   }
 }
 

@@ -35,15 +35,15 @@ namespace {
 void record(BlockCheck& b, double analytic, double fd, const std::string& row,
             const std::string& col) {
   double abs = std::abs(analytic - fd);
-  double rel = abs / std::max(1.0, std::abs(fd));
-  if (std::isnan(abs)) abs = rel = kInfinity;  // a NaN derivative is the worst error
-  if (b.entries == 0 || rel > b.max_rel_error) {
-    b.max_rel_error = rel;
+  if (std::isnan(abs)) abs = kInfinity;  // a NaN derivative is the worst error
+  if (b.entries == 0 || abs > b.max_abs_error) {
+    b.max_abs_error = abs;
     b.where = "(" + row + ", " + col + ")";
     b.analytic = analytic;
     b.finite_difference = fd;
   }
-  b.max_abs_error = std::max(b.max_abs_error, abs);
+  b.scale = std::max(b.scale, std::abs(fd));
+  b.max_rel_error = b.max_abs_error / std::max(1.0, b.scale);
   ++b.entries;
 }
 
@@ -59,21 +59,37 @@ DerivativeReport check_derivatives(Problem& problem, const ConstVectorRef& x0,
   }
   DerivativeReport report;
   Vector x = x0;
-  auto step = [&](Index j) { return opt.step * std::max(1.0, std::abs(x0[j])); };
+  // Central difference of F along x_j, with Richardson extrapolation
+  // D = (4 D(h/2) - D(h)) / 3 when asked.
+  Vector fp, fm, d1;
+  auto central = [&](Index j, Vector& out, auto&& F) {
+    const double h = opt.step * std::max(1.0, std::abs(x0[j]));
+    auto diff = [&](double step, Vector& d) {
+      fp.resize(out.size());
+      fm.resize(out.size());
+      x[j] = x0[j] + step;
+      F(x, fp);
+      x[j] = x0[j] - step;
+      F(x, fm);
+      x[j] = x0[j];
+      d = (fp - fm) / (2 * step);
+    };
+    diff(h, out);
+    if (opt.richardson) {
+      diff(0.5 * h, d1);
+      out = (4.0 * d1 - out) / 3.0;
+    }
+  };
 
   if (opt.check_gradient) {
     BlockCheck b;
     b.block = "gradient";
     Vector grad(n);
     problem.gradient(x0, grad);
+    Vector dv(1);
     for (Index j = 0; j < n; ++j) {
-      const double h = step(j);
-      x[j] = x0[j] + h;
-      const double fp = problem.objective(x);
-      x[j] = x0[j] - h;
-      const double fm = problem.objective(x);
-      x[j] = x0[j];
-      record(b, grad[j], (fp - fm) / (2 * h), "f", problem.variable_name(j));
+      central(j, dv, [&](const Vector& at, Vector& out) { out[0] = problem.objective(at); });
+      record(b, grad[j], dv[0], "f", problem.variable_name(j));
     }
     b.passed = b.max_rel_error <= opt.tolerance;
     report.blocks.push_back(b);
@@ -86,15 +102,10 @@ DerivativeReport check_derivatives(Problem& problem, const ConstVectorRef& x0,
     scatter_to_dense(s.jacobian, {values.data(), static_cast<std::size_t>(values.size())},
                      analytic);
     Matrix fd(m, n);
-    Vector gp(m), gm(m);
+    Vector col(m);
     for (Index j = 0; j < n; ++j) {
-      const double h = step(j);
-      x[j] = x0[j] + h;
-      problem.constraints(x, gp);
-      x[j] = x0[j] - h;
-      problem.constraints(x, gm);
-      x[j] = x0[j];
-      fd.col(j) = (gp - gm) / (2 * h);
+      central(j, col, [&](const Vector& at, Vector& out) { problem.constraints(at, out); });
+      fd.col(j) = col;
     }
     // One block per constraint set; entries outside the pattern must be zero.
     std::map<std::string, BlockCheck> blocks;
@@ -143,15 +154,10 @@ DerivativeReport check_derivatives(Problem& problem, const ConstVectorRef& x0,
       }
     };
     Matrix fd(n, n);
-    Vector lp(n), lm(n);
+    Vector col(n);
     for (Index j = 0; j < n; ++j) {
-      const double h = step(j);
-      x[j] = x0[j] + h;
-      lagrangian_gradient(x, lp);
-      x[j] = x0[j] - h;
-      lagrangian_gradient(x, lm);
-      x[j] = x0[j];
-      fd.col(j) = (lp - lm) / (2 * h);
+      central(j, col, [&](const Vector& at, Vector& out) { lagrangian_gradient(at, out); });
+      fd.col(j) = col;
     }
     BlockCheck b;
     b.block = std::string("hessian:") + to_string(opt.hessian_mode);

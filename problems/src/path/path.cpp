@@ -220,16 +220,23 @@ double Path::lateral_error(std::size_t k, const Eigen::Vector3d& p) const {
   return seg.w.dot(p - seg.p);
 }
 
-LocalGeometry Path::local_geometry(std::size_t k, const Eigen::Vector3d& p) const {
+LocalGeometry Path::local_geometry(std::size_t k, const Eigen::Vector3d& p,
+                                   AxisInterpolation interpolation) const {
   const Segment& seg = segment(k);
   LocalGeometry g;
   g.k = k;
   const Eigen::Vector3d dp = p - seg.p;
   g.lambda = seg.e.dot(dp);
   g.gamma = g.lambda / seg.length;
-  g.gamma_clamped = !(g.gamma >= 0.0 && g.gamma <= 1.0);
   g.e = seg.e;
-  g.n_d = axis_at_gamma(seg, g.gamma);
+  if (interpolation == AxisInterpolation::kExtrapolated && std::isfinite(g.gamma)) {
+    // Eq. 7 continued beyond [0, 1]: smooth in p, so a frozen-segment solve sees no kink.
+    g.gamma_clamped = false;
+    g.n_d = rotate(seg.r, g.gamma * seg.theta, seg.n);
+  } else {
+    g.gamma_clamped = !(g.gamma >= 0.0 && g.gamma <= 1.0);
+    g.n_d = axis_at_gamma(seg, g.gamma);
+  }
   if (g.gamma_clamped || seg.theta == 0.0) {
     g.dn_d_dp.setZero();
   } else {

@@ -42,6 +42,10 @@ class CompositeProblem final : public Problem {
   void set_variable_bounds(const std::string& set, const ConstVectorRef& lower,
                            const ConstVectorRef& upper);
   void set_initial_point(const ConstVectorRef& x);
+  // Forgets the last evaluation point: the next evaluation runs the point listeners and
+  // every component again even at the same x (call it when data the components read,
+  // but that is not part of x, has changed).
+  void invalidate_point();
   // Re-queries every component's patterns and throws if any changed: a changed
   // pattern is refused, never silently mis-assembled. (Allocates; not for hot paths.)
   void verify_structure() const;

@@ -74,6 +74,12 @@ struct TrackedPoint {
   bool past_end = false;      ///< k is the last segment and lambda >= dp_k
 };
 
+/// How n_d (eq. 7) behaves outside the segment (gamma < 0 or > 1).
+enum class AxisInterpolation {
+  kClamped,       ///< gamma clamped to [0, 1]: n_d constant outside, dn_d/dp = 0 there
+  kExtrapolated,  ///< the rotation continued: smooth everywhere
+};
+
 /// Everything the OCP needs at p with the segment index k frozen.
 struct LocalGeometry {
   std::size_t k = 0;
@@ -151,8 +157,12 @@ class Path {
   [[nodiscard]] const Eigen::Vector3d& lateral_error_gradient(std::size_t k) const {
     return segment(k).w;
   }
-  /// All of the above in one pass.
-  [[nodiscard]] LocalGeometry local_geometry(std::size_t k, const Eigen::Vector3d& p) const;
+  /// All of the above in one pass. With AxisInterpolation::kExtrapolated, eq. 7 is
+  /// continued beyond gamma in [0, 1] (n_d = R(r_k, gamma theta_k) n_d,k for any gamma),
+  /// which keeps n_d smooth in p for a solve with k frozen (see docs/ocp.md).
+  [[nodiscard]] LocalGeometry local_geometry(
+      std::size_t k, const Eigen::Vector3d& p,
+      AxisInterpolation interpolation = AxisInterpolation::kClamped) const;
 
  private:
   Path() = default;

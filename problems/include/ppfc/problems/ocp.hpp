@@ -1,0 +1,148 @@
+#pragma once
+// The decoupled PPFC optimal control problem (method.md sections 2-5) expressed through
+// the NLP layer, in two interchangeable formulations:
+//
+//  - condensed (the letter's): variables mu = [u_1; ...; u_hp] (step-major); the
+//    prediction (eq. 2) is substituted, so the joint limits become linear inequality
+//    rows with a constant lower-triangular Jacobian, and the Gauss-Newton Hessian is
+//    dense (n hp x n hp);
+//  - sparse (multiple shooting): variables u (as mu) and the states
+//    s = [q_1; q'_1; ...; q_hp; q'_hp]; the model (eq. 1) becomes linear equality rows,
+//    the joint limits simple bounds; Hessian and Jacobian are banded.
+//
+// Both minimise the same J(mu) (eq. 3) with the same cost terms, so they share the
+// optimum. A PpfcOcp is built once (structure frozen); each control period sets the
+// state (set_state) and runs Algorithm 2 (solve) warm-started from a shifted solution.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "ppfc/kinematics/chain.hpp"
+#include "ppfc/nlp/composite_problem.hpp"
+#include "ppfc/problems/ocp_options.hpp"
+#include "ppfc/problems/path.hpp"
+#include "ppfc/problems/stage.hpp"
+#include "ppfc/solvers/solver.hpp"
+
+namespace ppfc::problems {
+
+// The prediction model of eq. 2 (constant, lower block-triangular sensitivities).
+class CondensedPrediction {
+ public:
+  CondensedPrediction(int n, int hp, double dt);
+  int n() const { return n_; }
+  int hp() const { return hp_; }
+  double dt() const { return dt_; }
+  // dq_i/du_j = dt^2 (i - j + 1/2) I and dq'_i/du_j = dt I for 1 <= j <= i, else 0.
+  double dq_du(int i, int j) const { return j <= i ? dt_ * dt_ * (i - j + 0.5) : 0.0; }
+  double dqd_du(int i, int j) const { return j <= i ? dt_ : 0.0; }
+  // Predicted q_i and q'_i (columns i-1 of Q and Qd, n x hp) for inputs mu.
+  void predict(const Eigen::VectorXd& q0, const Eigen::VectorXd& qd0,
+               const Eigen::Ref<const Eigen::VectorXd>& mu, Eigen::MatrixXd& Q,
+               Eigen::MatrixXd& Qd) const;
+
+ private:
+  int n_, hp_;
+  double dt_;
+};
+
+// The state an OCP instance is solved for.
+struct OcpState {
+  Eigen::VectorXd q, qd;  // measured joint positions and velocities
+  Eigen::VectorXd u0;     // input applied in the previous period
+  std::size_t k0 = 0;     // the controller's current segment
+};
+
+// What one Algorithm-2 solve returns.
+struct OcpSolution {
+  solvers::SolveStatus status = solvers::SolveStatus::kInvalidProblem;
+  std::string message;
+  Eigen::VectorXd mu;                 // the inputs u_1..u_hp (step-major)
+  std::vector<std::size_t> segments;  // k_1..k_hp the final solve was made with
+  double objective = 0.0;
+  int outer_iterations = 0;
+  int inner_iterations = 0;  // summed over the outer iterations
+  int retries = 0;           // inner solves repeated without multipliers
+  double solve_time = 0.0;   // seconds, all outer iterations
+  double constraint_violation = 0.0;
+};
+
+class PpfcOcp {
+ public:
+  // `terms` default to paper_cost_terms(options.weights).
+  PpfcOcp(kinematics::Chain chain, Path path, OcpOptions options,
+          std::vector<WeightedResidual> terms = {});
+  ~PpfcOcp();
+  PpfcOcp(const PpfcOcp&) = delete;
+  PpfcOcp& operator=(const PpfcOcp&) = delete;
+
+  const kinematics::Chain& chain() const { return chain_; }
+  const Path& path() const { return path_; }
+  const OcpOptions& options() const { return options_; }
+  int num_joints() const { return n_; }
+  int horizon() const { return options_.hp; }
+  int num_inputs() const { return n_ * options_.hp; }  // size of mu
+  const CondensedPrediction& prediction() const { return prediction_; }
+
+  // The NLP the solvers see (variables: "mu", or "u" and "s").
+  nlp::CompositeProblem& problem() { return *problem_; }
+  // Names and weights of the cost terms, in problem().costs() order.
+  std::vector<std::string> term_names() const;
+  void set_weight(const std::string& term, double weight);
+
+  // Sets x_0 = (q, q'), u_0 and k_0: refreshes the constraint bounds. Throws
+  // std::invalid_argument for wrong sizes or non-finite values.
+  void set_state(const OcpState& state);
+  const OcpState& state() const { return state_; }
+
+  // Algorithm 1 along the prediction of mu, started from k_0.
+  void track(const Eigen::VectorXd& mu, std::vector<std::size_t>& segments) const;
+  // Freezes the segment indices used by the cost (k_i of step i = segments[i-1]).
+  void freeze_segments(const std::vector<std::size_t>& segments);
+  const std::vector<std::size_t>& frozen_segments() const;
+
+  // Solver variables <-> mu (the identity for the condensed formulation; the sparse
+  // one simulates the states).
+  void variables_from_mu(const Eigen::VectorXd& mu, Eigen::VectorXd& x) const;
+  void mu_from_variables(const Eigen::VectorXd& x, Eigen::VectorXd& mu) const;
+
+  // Algorithm 2: freeze K along the prediction of mu_guess, solve, re-track, repeat.
+  // mu_guess is projected onto the acceleration bounds first.
+  OcpSolution solve(solvers::Solver& solver, const Eigen::VectorXd& mu_guess);
+
+  // The last warm start kept between solves (multipliers of the final inner solve).
+  solvers::SolveResult& last_inner_result() { return inner_; }
+
+  // Evaluation at mu with the current frozen segments (for `ppfc ocp eval`, tests).
+  struct Evaluation {
+    std::vector<std::string> term_names;
+    Eigen::VectorXd term_values;
+    double total = 0.0;
+    Eigen::VectorXd gradient;         // d J / d mu
+    Eigen::Matrix3Xd tool_positions;  // p(q_i), i = 1..hp
+    Eigen::Matrix3Xd tool_axes;       // n(q_i)
+    Eigen::MatrixXd q, qd;            // predicted, n x hp
+  };
+  Evaluation evaluate(const Eigen::VectorXd& mu);
+
+  // Gradient of J with respect to mu through the current formulation (chain rule from
+  // the solver variables when sparse).
+  void gradient_mu(const Eigen::VectorXd& mu, Eigen::VectorXd& grad);
+
+  struct Impl;
+
+ private:
+  kinematics::Chain chain_;
+  Path path_;
+  OcpOptions options_;
+  int n_;
+  CondensedPrediction prediction_;
+  OcpState state_;
+  std::unique_ptr<Impl> impl_;
+  std::unique_ptr<nlp::CompositeProblem> problem_;
+  solvers::SolveResult inner_;
+  Eigen::VectorXd x_work_, mu_work_, mu_prev_;
+  std::vector<std::size_t> k_work_;
+};
+
+}  // namespace ppfc::problems

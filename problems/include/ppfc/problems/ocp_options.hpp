@@ -1,0 +1,52 @@
+#pragma once
+// Options of the PPFC optimal control problem (method.md sections 2-5) with their
+// defaults. Table I of the letter is unreadable in the OCR, so the defaults are ppfc's
+// own, tuned on the embedded bio-printing scenario; docs/ocp.md justifies each.
+#include <string>
+
+#include "ppfc/problems/path.hpp"
+
+namespace ppfc::problems {
+
+enum class Formulation {
+  kCondensed,  // the letter's: inputs mu = [u_1; ..; u_hp] only (eq. 2)
+  kSparse,     // multiple shooting: states and inputs, the model as linear equalities
+};
+const char* to_string(Formulation f);
+Formulation formulation_from_string(const std::string& name);  // "condensed" | "sparse"
+
+struct OcpWeights {
+  double lateral_error = 2.0e7;     // k_d   [1/m^2]       eq. 12
+  double axis_alignment = 2.0e5;    // k_a   [-]           eq. 12
+  double tangential_speed = 2.0e3;  // k_v   [s^2/m^2]     eq. 13
+  double input = 1.0e-3;            // k_u   [s^4/rad^2]   eq. 4
+  double input_rate = 1.0e-3;       // k_du  [s^4/rad^2]   eq. 4
+  double joint_velocity = 1.0e-1;   // k_q   [s^2/rad^2]   eq. 4
+};
+
+struct OcpOptions {
+  int hp = 8;          // prediction horizon (steps)
+  double dt = 0.01;    // control period [s]
+  double v_d = 0.005;  // desired tangential speed [m/s]
+  OcpWeights weights;
+  Formulation formulation = Formulation::kCondensed;
+  // Simple bounds |u_i| <= q''_max from the chain's acceleration limits (method.md
+  // section 4, a ppfc choice).
+  bool acceleration_bounds = true;
+  // Algorithm 2: stop when |mu_new - mu|_inf < outer_tolerance, when the segment indices
+  // no longer change, or after max_outer_iterations.
+  double outer_tolerance = 1e-6;
+  int max_outer_iterations = 5;
+  // n_d outside the frozen segment: extrapolated (default; smooth cost, which the
+  // gradient-based inner solve needs) or clamped as eq. 7 is written (a kink at the
+  // segment ends that stalls line searches). docs/ocp.md discusses the choice.
+  AxisInterpolation axis_interpolation = AxisInterpolation::kExtrapolated;
+  // Margin kept inside the joint position and velocity limits (fraction of the range /
+  // of the limit), so that the integration between controller periods cannot cross them.
+  double limit_margin = 0.0;
+
+  // Throws std::invalid_argument naming the first bad value.
+  void validate() const;
+};
+
+}  // namespace ppfc::problems
