@@ -26,7 +26,7 @@ include(PpfcWarnings)
 include(PpfcDependencies)
 
 # Areas in dependency order.
-foreach(area nlp kinematics solvers problems control)
+foreach(area nlp kinematics solvers problems control sim)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
     add_subdirectory(${area})
   endif()

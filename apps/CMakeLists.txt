@@ -7,7 +7,7 @@ file(GLOB PPFC_COMMAND_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/ppf
 add_executable(ppfc_cli ppfc/main.cpp ${PPFC_COMMAND_SOURCES})
 set_target_properties(ppfc_cli PROPERTIES OUTPUT_NAME ppfc)
 target_link_libraries(ppfc_cli PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json ppfc_warnings)
-foreach(lib nlp kinematics solvers problems control)
+foreach(lib nlp kinematics solvers problems control sim)
   if(TARGET ppfc_${lib})
     target_link_libraries(ppfc_cli PRIVATE ppfc::${lib})
   endif()
