@@ -25,9 +25,10 @@ include(GNUInstallDirs)
 include(PpfcWarnings)
 include(PpfcDependencies)
 
-# Areas in dependency order.
+# Areas in dependency order. PPFC_SKIP_AREAS (a developer's switch) leaves some out.
+set(PPFC_SKIP_AREAS "" CACHE STRING "Areas not to build (e.g. one under construction)")
 foreach(area nlp kinematics solvers problems control sim)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt AND NOT area IN_LIST PPFC_SKIP_AREAS)
     add_subdirectory(${area})
   endif()
 endforeach()

@@ -553,6 +553,20 @@ void PpfcOcp::freeze_segments(const std::vector<std::size_t>& segments) {
   }
 }
 
+void PpfcOcp::set_desired_speed(double v_d) {
+  if (!std::isfinite(v_d) || v_d < 0.0) {
+    throw std::invalid_argument("desired speed must be finite and >= 0");
+  }
+  if (v_d != impl_->context.v_d) {
+    impl_->context.v_d = v_d;
+    problem_->invalidate_point();
+  }
+}
+
+double PpfcOcp::desired_speed() const {
+  return impl_->context.v_d;
+}
+
 const std::vector<std::size_t>& PpfcOcp::frozen_segments() const {
   return impl_->segments;
 }

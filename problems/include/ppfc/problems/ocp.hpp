@@ -95,6 +95,11 @@ class PpfcOcp {
   void set_state(const OcpState& state);
   const OcpState& state() const { return state_; }
 
+  // The desired tangential speed v_d used by the cost (a controller lowers it to stop at
+  // the end of the path); options().v_d is the nominal value.
+  void set_desired_speed(double v_d);
+  double desired_speed() const;
+
   // Algorithm 1 along the prediction of mu, started from k_0.
   void track(const Eigen::VectorXd& mu, std::vector<std::size_t>& segments) const;
   // Freezes the segment indices used by the cost (k_i of step i = segments[i-1]).

@@ -1,0 +1,172 @@
+#pragma once
+// The closed-loop controllers (method.md section 6, Fig. 4). Each control period a
+// controller receives the measured joint state and the process sensor reading and
+// returns a joint-velocity command for the robot's velocity interface.
+//
+// PpfcController, per period:
+//   (a) OCP solve (Algorithm 2) warm-started from the shifted previous solution -> u_1
+//   (b) q'_ppfc = q' + dt u_1
+//   (c) q'_c = (I - j_n^T j_n / (j_n j_n^T)) q'_ppfc with j_n = n^T J_p: no tool velocity
+//       along n from the PPFC
+//   (d) q'_dec = J^+ [p'_dec n; 0] from the external controller (damped pseudo-inverse)
+//   command q'_cmd = q'_c + q'_dec, then limited so that no joint position or velocity
+//   limit can be exceeded over the next period.
+// On a failed or unusable solve it degrades in steps: reuse the shifted previous
+// solution (up to hp - 1 periods), then decelerate to rest; it says so in the status.
+// At the end of the path it ramps the speed down, stops, and reports finished().
+#include <Eigen/Core>
+
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "ppfc/control/external.hpp"
+#include "ppfc/kinematics/chain.hpp"
+#include "ppfc/kinematics/evaluate.hpp"
+#include "ppfc/problems/ocp.hpp"
+#include "ppfc/problems/path.hpp"
+#include "ppfc/solvers/solver.hpp"
+
+namespace ppfc::control {
+
+// What the controller measures each period.
+struct Measurement {
+  double time = 0.0;
+  Eigen::VectorXd q, qd;
+  ExternalInput process;  // the process sensor (time and dt are filled by the controller)
+};
+
+// How a period's command was obtained.
+enum class ControlMode {
+  kNormal,      // fresh OCP solution
+  kReuse,       // solve failed: the shifted previous solution
+  kDecelerate,  // no usable solution left: braking to rest
+  kFinishing,   // end of the path reached: braking to rest
+  kStopped,     // at rest at the end of the path
+};
+const char* to_string(ControlMode mode);
+
+struct ControlStatus {
+  ControlMode mode = ControlMode::kNormal;
+  solvers::SolveStatus solve_status = solvers::SolveStatus::kConverged;
+  std::string message;      // why the mode is not kNormal
+  double solve_time = 0.0;  // seconds (OCP solve only)
+  int iterations = 0;       // inner solver iterations, summed over Algorithm 2
+  int outer_iterations = 0;
+  problems::TrackedPoint tracked;  // Algorithm 1 at the measured tool position
+  double normal_velocity = 0.0;    // external controller output [m/s]
+  int limited_joints = 0;          // joints whose command was limited for safety
+  bool solve_failed = false;
+};
+
+struct ControllerOptions {
+  // Damping of the pseudo-inverse used for the external controller's joint velocities.
+  double external_damping = 1e-3;
+  // Braking acceleration used when decelerating, as a fraction of each joint's
+  // acceleration limit.
+  double brake_fraction = 0.5;
+  // Speed ramp at the end of the path: v = min(v_d, remaining arc length / stop_time).
+  double stop_time = 0.5;
+  // The controller reports finished() when the path end is reached and |q'| < this.
+  double rest_speed = 1e-4;
+};
+
+class Controller {
+ public:
+  virtual ~Controller() = default;
+  virtual std::string name() const = 0;
+  // One control period: returns q'_cmd (size n).
+  virtual const Eigen::VectorXd& update(const Measurement& m) = 0;
+  virtual const ControlStatus& status() const = 0;
+  virtual bool finished() const = 0;
+};
+
+// Test and fault-injection hook: called with the OCP solution before it is used; may
+// overwrite the status (to simulate a solver failure or a budget overrun) or the inputs.
+using SolutionHook = std::function<void(problems::OcpSolution&)>;
+
+class PpfcController final : public Controller {
+ public:
+  PpfcController(std::shared_ptr<problems::PpfcOcp> ocp, std::unique_ptr<solvers::Solver> solver,
+                 std::unique_ptr<ExternalController> external, ControllerOptions options = {});
+
+  std::string name() const override { return "ppfc"; }
+  const Eigen::VectorXd& update(const Measurement& m) override;
+  const ControlStatus& status() const override { return status_; }
+  bool finished() const override { return status_.mode == ControlMode::kStopped; }
+
+  void set_solution_hook(SolutionHook hook) { hook_ = std::move(hook); }
+  problems::PpfcOcp& ocp() { return *ocp_; }
+  const problems::OcpSolution& last_solution() const { return solution_; }
+  ExternalController& external() { return *external_; }
+
+ private:
+  void decelerate(const Measurement& m, Eigen::VectorXd& u) const;
+  void limit_command(const Measurement& m);
+
+  std::shared_ptr<problems::PpfcOcp> ocp_;
+  std::unique_ptr<solvers::Solver> solver_;
+  std::unique_ptr<ExternalController> external_;
+  ControllerOptions options_;
+  SolutionHook hook_;
+  const kinematics::Chain& chain_;
+  kinematics::ChainData kin_;
+  problems::SegmentTracker tracker_;
+  DampedLeastSquares dls_;
+  int n_, hp_;
+  double dt_;
+
+  problems::OcpSolution solution_;
+  Eigen::VectorXd mu_prev_;  // last usable solution, shifted as periods pass
+  int reuse_ = 0;            // periods served from mu_prev_
+  bool have_solution_ = false;
+  Eigen::VectorXd u_prev_, u1_, mu_guess_, qd_ppfc_, qd_c_, qd_dec_, cmd_, twist_;
+  Eigen::RowVectorXd jn_;
+  ControlStatus status_;
+  bool end_reached_ = false;
+};
+
+// The classical alternative the letter argues against: a time-parameterised reference
+// along the same path at v_d, tracked by resolved-rate (damped least-squares
+// differential IK) control of the same DoFs (tangential position, tool axis), with the
+// same external controller on the translation along n.
+struct TrackingOptions {
+  double position_gain = 20.0;     // [1/s]
+  double orientation_gain = 20.0;  // [1/s]
+  double damping = 1e-3;
+  double dt = 0.01;
+  double v_d = 0.005;
+};
+
+class TrackingController final : public Controller {
+ public:
+  TrackingController(kinematics::Chain chain, problems::Path path,
+                     std::unique_ptr<ExternalController> external, TrackingOptions options);
+  std::string name() const override { return "tracking"; }
+  const Eigen::VectorXd& update(const Measurement& m) override;
+  const ControlStatus& status() const override { return status_; }
+  bool finished() const override { return status_.mode == ControlMode::kStopped; }
+
+ private:
+  kinematics::Chain chain_;
+  problems::Path path_;
+  std::unique_ptr<ExternalController> external_;
+  TrackingOptions options_;
+  kinematics::ChainData kin_;
+  problems::SegmentTracker tracker_;
+  DampedLeastSquares dls_;
+  double start_time_ = -1.0;
+  std::size_t ref_segment_ = 0;
+  Eigen::VectorXd cmd_;
+  Eigen::MatrixXd task_;
+  Eigen::VectorXd twist_;
+  ControlStatus status_;
+};
+
+// Limits a joint-velocity command so that, integrated over dt from q, no position limit
+// is crossed and no velocity limit exceeded. Returns the number of joints limited.
+int limit_to_joint_limits(const kinematics::Chain& chain, const Eigen::VectorXd& q, double dt,
+                          Eigen::Ref<Eigen::VectorXd> qd_cmd);
+
+}  // namespace ppfc::control

@@ -1,0 +1,73 @@
+#pragma once
+// The external controller of the decoupled DoF (method.md section 6, block d): it owns
+// the translation along the tool axis n and nothing else. A process brings its own
+// (layer height for printing, contact-tip distance for welding, contact force for
+// polishing); the PPFC never needs to know which.
+#include <Eigen/Dense>
+
+#include <limits>
+#include <memory>
+#include <string>
+
+namespace ppfc::control {
+
+// What an external controller may read each period.
+struct ExternalInput {
+  double time = 0.0;
+  double dt = 0.0;  // control period
+  bool reading_valid = false;
+  bool reading_stale = false;
+  double reading = 0.0;  // the process sensor: layer height [m], force [N], ...
+};
+
+class ExternalController {
+ public:
+  virtual ~ExternalController() = default;
+  virtual std::string name() const = 0;
+  // Desired tool translational velocity along n [m/s] (positive: along n, i.e. toward
+  // the surface). Must return a finite value; 0 means "hold".
+  virtual double normal_velocity(const ExternalInput& in) = 0;
+  virtual void reset() {}
+};
+
+// Eq. 22: p'_dec = k_h (h_m - h_d) n, saturated at max_speed. An invalid reading holds
+// (0); a stale one is used as is (the sensor's last value).
+class LayerHeightController final : public ExternalController {
+ public:
+  LayerHeightController(double gain, double desired_height,
+                        double max_speed = std::numeric_limits<double>::infinity());
+  std::string name() const override { return "layer_height"; }
+  double normal_velocity(const ExternalInput& in) override;
+  double gain() const { return gain_; }
+  double desired_height() const { return desired_height_; }
+
+ private:
+  double gain_, desired_height_, max_speed_;
+};
+
+// No external control: the decoupled DoF is left alone (used to show what it corrects).
+class NoExternalController final : public ExternalController {
+ public:
+  std::string name() const override { return "none"; }
+  double normal_velocity(const ExternalInput&) override { return 0.0; }
+};
+
+// Joint velocities realising a tool twist [v; w] by damped least squares,
+//   q' = J^T (J J^T + damping^2 I)^-1 [v; w],
+// with preallocated workspace (allocation-free after construction).
+class DampedLeastSquares {
+ public:
+  DampedLeastSquares(int rows, int n, double damping);
+  // J: rows x n (linear rows first when rows == 6).
+  void solve(const Eigen::Ref<const Eigen::MatrixXd>& J,
+             const Eigen::Ref<const Eigen::VectorXd>& twist, Eigen::Ref<Eigen::VectorXd> qd);
+  double damping() const { return damping_; }
+
+ private:
+  double damping_;
+  Eigen::MatrixXd JJt_;
+  Eigen::LDLT<Eigen::MatrixXd> ldlt_;
+  Eigen::VectorXd y_;
+};
+
+}  // namespace ppfc::control

@@ -1,0 +1,261 @@
+#include "ppfc/control/controller.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace ppfc::control {
+
+using Eigen::VectorXd;
+
+const char* to_string(ControlMode mode) {
+  switch (mode) {
+    case ControlMode::kNormal:
+      return "normal";
+    case ControlMode::kReuse:
+      return "reuse";
+    case ControlMode::kDecelerate:
+      return "decelerate";
+    case ControlMode::kFinishing:
+      return "finishing";
+    case ControlMode::kStopped:
+      return "stopped";
+  }
+  return "?";
+}
+
+int limit_to_joint_limits(const kinematics::Chain& chain, const VectorXd& q, double dt,
+                          Eigen::Ref<VectorXd> qd) {
+  int limited = 0;
+  for (Eigen::Index a = 0; a < qd.size(); ++a) {
+    const double vmax = chain.velocity_limits()[a];
+    double lo = -vmax, up = vmax;
+    // Integrated over one period the position must stay inside its limits (a joint that
+    // is already outside may only move back in).
+    if (std::isfinite(chain.position_upper()[a])) {
+      up = std::min(up, std::max(0.0, (chain.position_upper()[a] - q[a]) / dt));
+    }
+    if (std::isfinite(chain.position_lower()[a])) {
+      lo = std::max(lo, std::min(0.0, (chain.position_lower()[a] - q[a]) / dt));
+    }
+    double v = qd[a];
+    if (!std::isfinite(v)) v = 0.0;
+    const double c = std::clamp(v, lo, up);
+    if (c != qd[a]) ++limited;
+    qd[a] = c;
+  }
+  return limited;
+}
+
+// --- PpfcController ------------------------------------------------------------------------
+
+PpfcController::PpfcController(std::shared_ptr<problems::PpfcOcp> ocp,
+                               std::unique_ptr<solvers::Solver> solver,
+                               std::unique_ptr<ExternalController> external,
+                               ControllerOptions options)
+    : ocp_(std::move(ocp)),
+      solver_(std::move(solver)),
+      external_(std::move(external)),
+      options_(options),
+      chain_(ocp_->chain()),
+      kin_(ocp_->chain()),
+      tracker_(ocp_->path()),
+      dls_(6, ocp_->num_joints(), options.external_damping),
+      n_(ocp_->num_joints()),
+      hp_(ocp_->horizon()),
+      dt_(ocp_->options().dt) {
+  if (!solver_) throw std::invalid_argument("PPFC controller: no solver");
+  if (!external_) external_ = std::make_unique<NoExternalController>();
+  mu_prev_.setZero(n_ * hp_);
+  mu_guess_.setZero(n_ * hp_);
+  u_prev_.setZero(n_);
+  u1_.setZero(n_);
+  qd_ppfc_.setZero(n_);
+  qd_c_.setZero(n_);
+  qd_dec_.setZero(n_);
+  cmd_.setZero(n_);
+  twist_.setZero(6);
+  jn_.setZero(n_);
+}
+
+void PpfcController::decelerate(const Measurement& m, VectorXd& u) const {
+  for (int a = 0; a < n_; ++a) {
+    const double amax = options_.brake_fraction * chain_.acceleration_limits()[a];
+    u[a] = std::clamp(-m.qd[a] / dt_, -amax, amax);
+  }
+}
+
+const VectorXd& PpfcController::update(const Measurement& m) {
+  status_ = ControlStatus{};
+  if (m.q.size() != n_ || m.qd.size() != n_) {
+    throw std::invalid_argument("PPFC controller: measurement has " + std::to_string(m.q.size()) +
+                                "/" + std::to_string(m.qd.size()) + " joints, expected " +
+                                std::to_string(n_));
+  }
+  if (!m.q.allFinite() || !m.qd.allFinite()) {
+    // Nothing sensible can be computed from a broken measurement: hold still.
+    cmd_.setZero();
+    status_.mode = ControlMode::kDecelerate;
+    status_.message = "non-finite joint measurement: holding";
+    status_.solve_failed = true;
+    return cmd_;
+  }
+  kinematics::compute_jacobian(chain_, kin_, m.q);
+  status_.tracked = tracker_.update(kin_.position);
+  const auto& path = ocp_->path();
+  const double remaining = path.length() - status_.tracked.arc_length;
+  if (status_.tracked.past_end || remaining <= 0.0) end_reached_ = true;
+
+  if (end_reached_) {
+    decelerate(m, u1_);
+    const bool at_rest = m.qd.lpNorm<Eigen::Infinity>() < options_.rest_speed;
+    status_.mode = at_rest ? ControlMode::kStopped : ControlMode::kFinishing;
+  } else {
+    // Slow down over the last stop_time seconds of path so that it ends at rest.
+    ocp_->set_desired_speed(
+        std::min(ocp_->options().v_d, std::max(0.0, remaining) / options_.stop_time));
+    problems::OcpState state{m.q, m.qd, u_prev_, tracker_.index()};
+    ocp_->set_state(state);
+    // (a) warm start: the previous solution, shifted by one period.
+    if (have_solution_) {
+      mu_guess_.head((hp_ - 1) * n_) = mu_prev_.tail((hp_ - 1) * n_);
+      mu_guess_.tail(n_) = mu_prev_.tail(n_);
+    } else {
+      mu_guess_.setZero();
+    }
+    solution_ = ocp_->solve(*solver_, mu_guess_);
+    if (hook_) hook_(solution_);
+    status_.solve_status = solution_.status;
+    status_.solve_time = solution_.solve_time;
+    status_.iterations = solution_.inner_iterations;
+    status_.outer_iterations = solution_.outer_iterations;
+    if (solvers::usable(solution_.status) && solution_.mu.size() == n_ * hp_ &&
+        solution_.mu.allFinite()) {
+      mu_prev_ = solution_.mu;
+      have_solution_ = true;
+      reuse_ = 0;
+      u1_ = mu_prev_.head(n_);
+      status_.mode = ControlMode::kNormal;
+    } else {
+      status_.solve_failed = true;
+      if (have_solution_ && reuse_ < hp_ - 1) {
+        // Degrade 1: the previous plan, one more period along.
+        ++reuse_;
+        mu_prev_.head((hp_ - 1) * n_) = mu_prev_.tail((hp_ - 1) * n_).eval();
+        u1_ = mu_prev_.head(n_);
+        status_.mode = ControlMode::kReuse;
+        status_.message = std::string("solve failed (") + solvers::to_string(solution_.status) +
+                          "): reusing the shifted previous solution";
+      } else {
+        // Degrade 2: brake to rest.
+        have_solution_ = false;
+        decelerate(m, u1_);
+        status_.mode = ControlMode::kDecelerate;
+        status_.message = std::string("solve failed (") + solvers::to_string(solution_.status) +
+                          "), no previous solution left: decelerating";
+      }
+    }
+  }
+
+  // (b) integrate the input over one period.
+  qd_ppfc_ = m.qd + dt_ * u1_;
+  // (c) remove the tool velocity along n: n^T J_p q'_c = 0.
+  jn_.noalias() = kin_.axis.transpose() * kin_.jacobian.topRows<3>();
+  const double jj = jn_.squaredNorm();
+  qd_c_ = qd_ppfc_;
+  if (jj > 1e-12) qd_c_ -= jn_.transpose() * (jn_.dot(qd_ppfc_) / jj);
+  // (d) the external controller on the decoupled DoF: translation along n only.
+  ExternalInput in = m.process;
+  in.time = m.time;
+  in.dt = dt_;
+  double vn = external_->normal_velocity(in);
+  if (!std::isfinite(vn)) vn = 0.0;
+  status_.normal_velocity = vn;
+  twist_.head<3>() = vn * kin_.axis;
+  twist_.tail<3>().setZero();
+  dls_.solve(kin_.jacobian, twist_, qd_dec_);
+  if (status_.mode == ControlMode::kStopped) qd_c_.setZero();
+  cmd_ = qd_c_ + qd_dec_;
+  status_.limited_joints = limit_to_joint_limits(chain_, m.q, dt_, cmd_);
+  // The input actually applied this period, for the input-rate term of the next solve.
+  u_prev_ = (cmd_ - m.qd) / dt_;
+  if (!u_prev_.allFinite()) u_prev_.setZero();
+  return cmd_;
+}
+
+// --- TrackingController -------------------------------------------------------------------
+
+TrackingController::TrackingController(kinematics::Chain chain, problems::Path path,
+                                       std::unique_ptr<ExternalController> external,
+                                       TrackingOptions options)
+    : chain_(std::move(chain)),
+      path_(std::move(path)),
+      external_(std::move(external)),
+      options_(options),
+      kin_(chain_),
+      tracker_(path_),
+      dls_(5, chain_.num_joints(), options.damping) {
+  if (!external_) external_ = std::make_unique<NoExternalController>();
+  cmd_.setZero(chain_.num_joints());
+  task_.setZero(5, chain_.num_joints());
+  twist_.setZero(5);
+}
+
+const VectorXd& TrackingController::update(const Measurement& m) {
+  status_ = ControlStatus{};
+  if (m.q.size() != chain_.num_joints() || !m.q.allFinite() || !m.qd.allFinite()) {
+    cmd_.setZero();
+    status_.mode = ControlMode::kDecelerate;
+    status_.message = "invalid joint measurement: holding";
+    return cmd_;
+  }
+  if (start_time_ < 0.0) start_time_ = m.time;
+  kinematics::compute_jacobian(chain_, kin_, m.q);
+  status_.tracked = tracker_.update(kin_.position);
+
+  // The time law: arc length v_d t along the path.
+  const double s = std::min(path_.length(), options_.v_d * (m.time - start_time_));
+  while (ref_segment_ < path_.last_segment() &&
+         path_.segment(ref_segment_).arc_start + path_.segment(ref_segment_).length < s) {
+    ++ref_segment_;
+  }
+  const auto& seg = path_.segment(ref_segment_);
+  const double lambda = s - seg.arc_start;
+  const Eigen::Vector3d p_ref = path_.desired_point(ref_segment_, lambda);
+  const Eigen::Vector3d n_ref = path_.desired_axis(ref_segment_, lambda);
+  const Eigen::Vector3d& n = kin_.axis;
+  const bool moving = s < path_.length();
+
+  // Tangential position (the normal component belongs to the external controller).
+  const Eigen::Matrix3d Pt = Eigen::Matrix3d::Identity() - n * n.transpose();
+  Eigen::Vector3d v = Pt * ((moving ? options_.v_d : 0.0) * seg.e +
+                            options_.position_gain * (p_ref - kin_.position));
+  ExternalInput in = m.process;
+  in.time = m.time;
+  in.dt = options_.dt;
+  double vn = external_->normal_velocity(in);
+  if (!std::isfinite(vn)) vn = 0.0;
+  status_.normal_velocity = vn;
+  v += vn * n;
+  // Axis alignment: the two rotations that tilt n; the rotation about n stays free.
+  const Eigen::Vector3d w = options_.orientation_gain * n.cross(n_ref);
+  const Eigen::Vector3d b1 = problems::perpendicular_unit(n);
+  const Eigen::Vector3d b2 = n.cross(b1);
+  task_.topRows<3>() = kin_.jacobian.topRows<3>();
+  task_.row(3) = b1.transpose() * kin_.jacobian.bottomRows<3>();
+  task_.row(4) = b2.transpose() * kin_.jacobian.bottomRows<3>();
+  twist_.head<3>() = v;
+  twist_[3] = b1.dot(w);
+  twist_[4] = b2.dot(w);
+  dls_.solve(task_, twist_, cmd_);
+  status_.limited_joints = limit_to_joint_limits(chain_, m.q, options_.dt, cmd_);
+  if (!moving && (kin_.position - path_.point(path_.num_points() - 1)).norm() < 1e-4 &&
+      m.qd.lpNorm<Eigen::Infinity>() < 1e-3) {
+    status_.mode = ControlMode::kStopped;
+  } else if (!moving) {
+    status_.mode = ControlMode::kFinishing;
+  }
+  return cmd_;
+}
+
+}  // namespace ppfc::control

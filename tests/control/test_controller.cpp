@@ -1,0 +1,177 @@
+// The closed-loop controller's blocks (Fig. 4 b-d) and its degraded modes, on a small
+// printing setup with an ideal velocity-controlled robot integrated at 1 kHz.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "ocp_fixture.hpp"
+#include "ppfc/control/controller.hpp"
+#include "ppfc/control/external.hpp"
+
+namespace {
+
+using namespace ppfc;
+using Eigen::Vector3d;
+using Eigen::VectorXd;
+
+// Distance along the ray p + t n to the cylinder of the fixture (radius R about the y
+// axis through (xc, ., zc)) shifted by `offset`: the "true" surface of the test.
+double ray_to_cylinder(const Vector3d& p, const Vector3d& n, const Vector3d& offset,
+                       double R = 0.04, double xc = 0.40, double zc = 0.36) {
+  const Eigen::Vector2d o(p.x() - xc - offset.x(), p.z() - zc - offset.z());
+  const Eigen::Vector2d d(n.x(), n.z());
+  const double a = d.squaredNorm(), b = 2 * o.dot(d), c = o.squaredNorm() - R * R;
+  const double disc = b * b - 4 * a * c;
+  if (disc < 0) return std::nan("");
+  return (-b - std::sqrt(disc)) / (2 * a);
+}
+
+struct Loop {
+  std::shared_ptr<problems::PpfcOcp> ocp;
+  std::unique_ptr<control::PpfcController> controller;
+  VectorXd q, qd;
+  double t = 0;
+  Vector3d offset = Vector3d(0, 0, 0.002);  // the true surface is 2 mm higher
+
+  explicit Loop(bool external = true, int lines = 2) {
+    auto chain = ppfc::testing::printing_panda();
+    auto path = ppfc::testing::cylinder_raster(lines);
+    problems::OcpOptions o;
+    ocp = std::make_shared<problems::PpfcOcp>(chain, path, o);
+    std::unique_ptr<control::ExternalController> ext;
+    if (external) ext = std::make_unique<control::LayerHeightController>(4.0, 0.0008, 0.01);
+    solvers::SolverOptions so;
+    so.hessian = solvers::HessianChoice::kGaussNewton;
+    controller = std::make_unique<control::PpfcController>(ocp, solvers::make_solver("ipopt", so),
+                                                           std::move(ext));
+    q = ppfc::testing::solve_ik(chain, path.point(0), path.axis(0));
+    qd = VectorXd::Zero(7);
+  }
+
+  control::Measurement measure() {
+    control::Measurement m;
+    m.time = t;
+    m.q = q;
+    m.qd = qd;
+    kinematics::ChainData d(ocp->chain());
+    kinematics::compute_pose(ocp->chain(), d, q);
+    const double h = ray_to_cylinder(d.position, d.axis, offset);
+    m.process.reading_valid = std::isfinite(h);
+    m.process.reading = h;
+    return m;
+  }
+
+  // One control period; the robot tracks the velocity command exactly.
+  const VectorXd& step() {
+    const VectorXd& cmd = controller->update(measure());
+    const double dt = ocp->options().dt;
+    const int sub = 10;
+    for (int s = 0; s < sub; ++s) q += (dt / sub) * cmd;
+    qd = cmd;
+    t += dt;
+    return cmd;
+  }
+};
+
+TEST(PpfcController, ProjectionRemovesToolVelocityAlongTheAxis) {
+  Loop loop(/*external=*/false);
+  for (int k = 0; k < 30; ++k) {
+    const VectorXd q = loop.q;
+    const VectorXd cmd = loop.step();
+    kinematics::ChainData d(loop.ocp->chain());
+    kinematics::compute_jacobian(loop.ocp->chain(), d, q);
+    const double along_n = d.axis.dot(d.jacobian.topRows<3>() * cmd);
+    EXPECT_NEAR(along_n, 0.0, 1e-12) << "period " << k;
+  }
+}
+
+TEST(PpfcController, ExternalControllerMovesOnlyAlongTheAxis) {
+  auto chain = ppfc::testing::printing_panda();
+  control::LayerHeightController ext(4.0, 0.0008);
+  control::ExternalInput in;
+  in.reading_valid = true;
+  in.reading = 0.0028;  // 2 mm too far
+  const double vn = ext.normal_velocity(in);
+  EXPECT_NEAR(vn, 4.0 * 0.002, 1e-15);
+  const auto path = ppfc::testing::cylinder_raster();
+  const VectorXd q = ppfc::testing::solve_ik(chain, path.point(0), path.axis(0));
+  kinematics::ChainData d(chain);
+  kinematics::compute_jacobian(chain, d, q);
+  control::DampedLeastSquares dls(6, 7, 1e-3);
+  Eigen::Matrix<double, 6, 1> twist;
+  twist << vn * d.axis, Vector3d::Zero();
+  VectorXd qd(7);
+  dls.solve(d.jacobian, twist, qd);
+  const Eigen::Matrix<double, 6, 1> achieved = d.jacobian * qd;
+  EXPECT_LT((achieved.head<3>() - vn * d.axis).norm(), 1e-4 * std::abs(vn));
+  EXPECT_LT(achieved.tail<3>().norm(), 1e-4 * std::abs(vn));
+  // Invalid reading: hold.
+  in.reading_valid = false;
+  EXPECT_EQ(ext.normal_velocity(in), 0.0);
+}
+
+TEST(PpfcController, FollowsThePathAndCorrectsTheHeightError) {
+  Loop loop;
+  double worst_lateral = 0, worst_height = 0;
+  for (int k = 0; k < 300; ++k) {
+    loop.step();
+    const auto& st = loop.controller->status();
+    ASSERT_FALSE(st.solve_failed) << st.message;
+    if (k > 150) {
+      const auto& path = loop.ocp->path();
+      kinematics::ChainData d(loop.ocp->chain());
+      kinematics::compute_pose(loop.ocp->chain(), d, loop.q);
+      worst_lateral =
+          std::max(worst_lateral, std::abs(path.lateral_error(st.tracked.k, d.position)));
+      worst_height = std::max(worst_height,
+                              std::abs(ray_to_cylinder(d.position, d.axis, loop.offset) - 0.0008));
+    }
+  }
+  EXPECT_LT(worst_lateral, 1e-4);
+  EXPECT_LT(worst_height, 1e-4);
+  EXPECT_GT(loop.controller->status().tracked.arc_length, 0.01);
+}
+
+TEST(PpfcController, SurvivesInjectedSolverFailuresByReuseThenDeceleration) {
+  Loop loop;
+  for (int k = 0; k < 50; ++k) loop.step();
+  int failures_left = 3;
+  loop.controller->set_solution_hook([&](problems::OcpSolution& s) {
+    if (failures_left > 0) {
+      --failures_left;
+      s.status = solvers::SolveStatus::kNumericalFailure;
+    }
+  });
+  for (int k = 0; k < 3; ++k) {
+    loop.step();
+    EXPECT_EQ(loop.controller->status().mode, control::ControlMode::kReuse);
+  }
+  loop.step();
+  EXPECT_EQ(loop.controller->status().mode, control::ControlMode::kNormal);
+  // A long outage: after hp - 1 reused periods the controller brakes.
+  loop.controller->set_solution_hook(
+      [](problems::OcpSolution& s) { s.status = solvers::SolveStatus::kNumericalFailure; });
+  bool braked = false;
+  for (int k = 0; k < 200; ++k) {
+    loop.step();
+    braked = braked || loop.controller->status().mode == control::ControlMode::kDecelerate;
+  }
+  EXPECT_TRUE(braked);
+  EXPECT_LT(loop.qd.lpNorm<Eigen::Infinity>(), 1e-3);  // at rest
+  const auto& c = loop.ocp->chain();
+  EXPECT_TRUE((loop.q.array() >= c.position_lower().array()).all());
+  EXPECT_TRUE((loop.q.array() <= c.position_upper().array()).all());
+}
+
+TEST(JointLimits, CommandNeverCrossesALimitWithinOnePeriod) {
+  const auto chain = ppfc::testing::printing_panda();
+  VectorXd q = 0.5 * (chain.position_lower() + chain.position_upper());
+  q[3] = chain.position_upper()[3] - 1e-3;
+  VectorXd qd = VectorXd::Constant(7, 10.0);
+  const int limited = control::limit_to_joint_limits(chain, q, 0.01, qd);
+  EXPECT_EQ(limited, 7);
+  EXPECT_LE(q[3] + 0.01 * qd[3], chain.position_upper()[3] + 1e-15);
+  for (int a = 0; a < 7; ++a) EXPECT_LE(qd[a], chain.velocity_limits()[a]);
+}
+
+}  // namespace
