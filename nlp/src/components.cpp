@@ -143,6 +143,15 @@ void LeastSquaresTerm::on_bind() {
     }
   }
   gn_pattern_ = builder.build(gn_pair_pos_);
+  // Pick the cheaper assembly: the pair list costs one indirect multiply-add per pair,
+  // the dense product about rows * cols^2 / 2 vectorised ones.
+  const double dense_cost = 0.5 * static_cast<double>(residual_size_) * local_size() * local_size();
+  gn_dense_ = local_size() > 0 && dense_cost < 4.0 * static_cast<double>(gn_pair_a_.size());
+  if (gn_dense_) {
+    jac_dense_.setZero(residual_size_, local_size());
+    gn_dense_matrix_.setZero(local_size(), local_size());
+  }
+  gn_cache_weight_ = -1.0;
 
   // Exact pattern: GN plus the residuals' own second derivatives.
   PatternBuilder exact(local_size(), local_size());
@@ -212,13 +221,37 @@ void LeastSquaresTerm::gradient(const ConstVectorRef& x, VectorRef grad) {
 
 void LeastSquaresTerm::gauss_newton_values(const ConstVectorRef& x, double factor,
                                            VectorRef values) {
+  if (is_affine() && gn_cache_weight_ == weight_ && gn_cache_weights_ == residual_weights_) {
+    values = factor * gn_cache_;  // constant: J does not depend on x
+    return;
+  }
   update(x, true);
-  values.setZero();
   const double scale = 2.0 * weight_ * factor;
-  for (std::size_t p = 0; p < gn_pair_a_.size(); ++p) {
-    const Index a = gn_pair_a_[p], b = gn_pair_b_[p];
-    const Index i = jac_pattern_.row[static_cast<std::size_t>(a)];
-    values[gn_pair_pos_[p]] += scale * residual_weights_[i] * jac_[a] * jac_[b];
+  if (gn_dense_) {
+    jac_dense_.setZero();
+    for (Index k = 0; k < jac_pattern_.nnz(); ++k) {
+      const auto uk = static_cast<std::size_t>(k);
+      jac_dense_(jac_pattern_.row[uk], jac_pattern_.col[uk]) =
+          std::sqrt(residual_weights_[jac_pattern_.row[uk]]) * jac_[k];
+    }
+    gn_dense_matrix_.setZero();
+    gn_dense_matrix_.selfadjointView<Eigen::Lower>().rankUpdate(jac_dense_.transpose(), scale);
+    for (Index k = 0; k < gn_pattern_.nnz(); ++k) {
+      const auto uk = static_cast<std::size_t>(k);
+      values[k] = gn_dense_matrix_(gn_pattern_.row[uk], gn_pattern_.col[uk]);
+    }
+  } else {
+    values.setZero();
+    for (std::size_t p = 0; p < gn_pair_a_.size(); ++p) {
+      const Index a = gn_pair_a_[p], b = gn_pair_b_[p];
+      const Index i = jac_pattern_.row[static_cast<std::size_t>(a)];
+      values[gn_pair_pos_[p]] += scale * residual_weights_[i] * jac_[a] * jac_[b];
+    }
+  }
+  if (is_affine() && factor != 0.0) {
+    gn_cache_ = values / factor;
+    gn_cache_weight_ = weight_;
+    gn_cache_weights_ = residual_weights_;
   }
 }
 

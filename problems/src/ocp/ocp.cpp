@@ -138,7 +138,12 @@ class StageCost final : public nlp::LeastSquaresTerm {
         shared_(shared),
         n_(n),
         hp_(hp),
-        dim_(residual_->dimension(n)) {
+        dim_(residual_->dimension(n)),
+        diagonal_(residual_->diagonal_partials()) {
+    if (diagonal_ && dim_ != n) {
+      throw std::invalid_argument("cost term '" + residual_->name() +
+                                  "' declares diagonal partials but its dimension is not n");
+    }
     set_weight(term.weight);
     const unsigned reads = residual_->reads();
     blocks_.resize(static_cast<std::size_t>(hp));
@@ -184,6 +189,10 @@ class StageCost final : public nlp::LeastSquaresTerm {
     for (int i = 0; i < hp_; ++i) {
       for (const auto& b : blocks_[static_cast<std::size_t>(i)]) {
         for (int c = 0; c < n_; ++c) {
+          if (diagonal_) {
+            p.add(i * dim_ + c, b.local_col + c);
+            continue;
+          }
           for (int r = 0; r < dim_; ++r) p.add(i * dim_ + r, b.local_col + c);
         }
       }
@@ -219,6 +228,10 @@ class StageCost final : public nlp::LeastSquaresTerm {
           }
         }
         for (int c = 0; c < n_; ++c) {
+          if (diagonal_) {
+            values[k++] = block_(c, c);
+            continue;
+          }
           for (int rr = 0; rr < dim_; ++rr) values[k++] = block_(rr, c);
         }
       }
@@ -234,6 +247,7 @@ class StageCost final : public nlp::LeastSquaresTerm {
   std::shared_ptr<const StageResidual> residual_;
   PpfcOcp::Impl& shared_;
   int n_, hp_, dim_;
+  bool diagonal_;
   std::vector<std::vector<ColumnBlock>> blocks_;
   StagePartials partials_;
   MatrixXd block_;

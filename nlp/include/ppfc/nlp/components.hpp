@@ -177,6 +177,14 @@ class LeastSquaresTerm : public CostTerm {
   SparsityPattern gn_pattern_;
   SparsityPattern rh_pattern_;  // residual Hessian pattern
   std::vector<Index> gn_pair_a_, gn_pair_b_, gn_pair_pos_;
+  // Dense path for small, dense Jacobians (cheaper than the pair list): J is scattered
+  // into jac_dense_, H = J^T W J formed by Eigen, and gathered at the GN positions.
+  bool gn_dense_ = false;
+  Matrix jac_dense_, gn_dense_matrix_;
+  // Affine residuals have a constant GN Hessian: computed once per weight.
+  Vector gn_cache_;
+  double gn_cache_weight_ = -1.0;
+  Vector gn_cache_weights_;
   SparsityPattern exact_pattern_;
   std::vector<Index> gn_to_exact_;  // GN entry -> exact-Hessian position
   std::vector<Index> rh_to_exact_;  // residual-Hessian entry -> exact-Hessian position

@@ -51,6 +51,7 @@ class InputResidual final : public StageResidual {
   int dimension(int n) const override { return n; }
   unsigned reads() const override { return kReadsU; }
   bool is_affine() const override { return true; }
+  bool diagonal_partials() const override { return true; }
   void calc(const StageContext&, const StageData& d, Eigen::Ref<Eigen::VectorXd> r) const override;
   void calc_diff(const StageContext&, const StageData& d, StagePartials& J) const override;
 };
@@ -61,6 +62,7 @@ class InputRateResidual final : public StageResidual {
   int dimension(int n) const override { return n; }
   unsigned reads() const override { return kReadsU | kReadsUPrev; }
   bool is_affine() const override { return true; }
+  bool diagonal_partials() const override { return true; }
   void calc(const StageContext&, const StageData& d, Eigen::Ref<Eigen::VectorXd> r) const override;
   void calc_diff(const StageContext&, const StageData& d, StagePartials& J) const override;
 };
@@ -71,6 +73,7 @@ class JointVelocityResidual final : public StageResidual {
   int dimension(int n) const override { return n; }
   unsigned reads() const override { return kReadsQd; }
   bool is_affine() const override { return true; }
+  bool diagonal_partials() const override { return true; }
   void calc(const StageContext&, const StageData& d, Eigen::Ref<Eigen::VectorXd> r) const override;
   void calc_diff(const StageContext&, const StageData& d, StagePartials& J) const override;
 };

@@ -71,6 +71,10 @@ class StageResidual {
   // True if the residual is affine in (q_i, q'_i, u_i, u_{i-1}): its Gauss-Newton Hessian
   // is then exact.
   virtual bool is_affine() const { return false; }
+  // True if every partial block is diagonal (dimension(n) == n, residual entry a depends
+  // on joint a only): the OCP then declares only the diagonal entries, which keeps the
+  // Jacobian and Gauss-Newton assembly sparse.
+  virtual bool diagonal_partials() const { return false; }
   // Residual r (size dimension(n)).
   virtual void calc(const StageContext& ctx, const StageData& d,
                     Eigen::Ref<Eigen::VectorXd> r) const = 0;
