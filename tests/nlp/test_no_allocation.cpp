@@ -1,0 +1,254 @@
+// Evaluation after finalize() allocates nothing: objective, gradient, constraints,
+// Jacobian, both Hessians and the per-term costs, at new points and at repeated ones, for a
+// problem made of least-squares terms (hand-written and AutoDiff), an AutoDiff cost, an
+// AutoDiff constraint set and a linear constraint set.
+//
+// This executable (and only this one) replaces the global operator new/delete with
+// counting versions. Eigen's dynamic matrices do not use operator new but malloc, so
+// malloc is counted as well: through glibc's documented malloc interposition (forwarding
+// to __libc_malloc & co.) in a normal build, and through the sanitizer allocator's hooks
+// under AddressSanitizer (which owns malloc there).
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <memory>
+#include <new>
+
+#include "nlp_test_components.hpp"
+
+#if defined(__SANITIZE_ADDRESS__)
+#define PPFC_TEST_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define PPFC_TEST_ASAN 1
+#endif
+#endif
+
+namespace {
+std::atomic<bool> g_counting{false};
+std::atomic<long> g_allocations{0};
+
+void note_allocation() {
+  if (g_counting.load(std::memory_order_relaxed)) {
+    g_allocations.fetch_add(1, std::memory_order_relaxed);
+  }
+}
+
+void* counted_new(std::size_t size) {
+  note_allocation();
+  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+  throw std::bad_alloc();
+}
+
+void* counted_new_aligned(std::size_t size, std::align_val_t align) {
+  note_allocation();
+  const auto a = static_cast<std::size_t>(align);
+  void* p = std::aligned_alloc(a, (size + a - 1) / a * a);
+  if (p == nullptr) throw std::bad_alloc();
+  return p;
+}
+}  // namespace
+
+void* operator new(std::size_t size) {
+  return counted_new(size);
+}
+void* operator new[](std::size_t size) {
+  return counted_new(size);
+}
+void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
+  note_allocation();
+  return std::malloc(size == 0 ? 1 : size);
+}
+void* operator new[](std::size_t size, const std::nothrow_t&) noexcept {
+  note_allocation();
+  return std::malloc(size == 0 ? 1 : size);
+}
+void* operator new(std::size_t size, std::align_val_t a) {
+  return counted_new_aligned(size, a);
+}
+void* operator new[](std::size_t size, std::align_val_t a) {
+  return counted_new_aligned(size, a);
+}
+void operator delete(void* p) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p) noexcept {
+  std::free(p);
+}
+void operator delete(void* p, std::size_t) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p, std::size_t) noexcept {
+  std::free(p);
+}
+void operator delete(void* p, std::align_val_t) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p, std::align_val_t) noexcept {
+  std::free(p);
+}
+void operator delete(void* p, std::size_t, std::align_val_t) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p, std::size_t, std::align_val_t) noexcept {
+  std::free(p);
+}
+void operator delete(void* p, const std::nothrow_t&) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p, const std::nothrow_t&) noexcept {
+  std::free(p);
+}
+
+#if defined(PPFC_TEST_ASAN)
+extern "C" int __sanitizer_install_malloc_and_free_hooks(void (*malloc_hook)(const volatile void*,
+                                                                             std::size_t),
+                                                         void (*free_hook)(const volatile void*));
+namespace {
+void malloc_hook(const volatile void*, std::size_t) {
+  note_allocation();
+}
+void free_hook(const volatile void*) {}
+const bool kHooksInstalled = __sanitizer_install_malloc_and_free_hooks(malloc_hook, free_hook) != 0;
+}  // namespace
+#elif defined(__GLIBC__)
+// glibc allows an executable to replace malloc, free, calloc and realloc; forwarding to
+// the __libc_ entry points keeps one heap for every allocation function.
+extern "C" {
+void* __libc_malloc(std::size_t);
+void* __libc_calloc(std::size_t, std::size_t);
+void* __libc_realloc(void*, std::size_t);
+void __libc_free(void*);
+void* malloc(std::size_t size) {
+  note_allocation();
+  return __libc_malloc(size);
+}
+void* calloc(std::size_t n, std::size_t size) {
+  note_allocation();
+  return __libc_calloc(n, size);
+}
+void* realloc(void* p, std::size_t size) {
+  note_allocation();
+  return __libc_realloc(p, size);
+}
+void free(void* p) {
+  __libc_free(p);
+}
+}
+namespace {
+const bool kHooksInstalled = true;
+}  // namespace
+#else
+namespace {
+const bool kHooksInstalled = false;  // operator new only
+}  // namespace
+#endif
+
+using namespace ppfc::nlp;
+using namespace ppfc::nlp::testing;
+
+namespace {
+
+struct ResidualFn {
+  template <class T>
+  void operator()(const Eigen::Matrix<T, 3, 1>& x, Eigen::Matrix<T, 2, 1>& r) const {
+    using std::exp;
+    r[0] = exp(0.1 * x[0]) - x[1];
+    r[1] = x[1] * x[2] - 2.0;
+  }
+};
+struct CostFn {
+  template <class T>
+  T operator()(const Eigen::Matrix<T, 2, 1>& x) const {
+    using std::sin;
+    return sin(x[0]) * x[1] + x[0] * x[0] * x[1];
+  }
+};
+struct ConstraintFn {
+  template <class T>
+  void operator()(const Eigen::Matrix<T, 5, 1>& x, Eigen::Matrix<T, 2, 1>& g) const {
+    g[0] = x[0] * x[4] + x[1] * x[1];
+    g[1] = x[2] * x[3] - x[0];
+  }
+};
+struct LinearFn {
+  template <class T>
+  void operator()(const Eigen::Matrix<T, 5, 1>& x, Eigen::Matrix<T, 3, 1>& g) const {
+    g[0] = x[0] + 2.0 * x[1] - x[4];
+    g[1] = x[2] - x[3];
+    g[2] = x[0] + x[1] + x[2] + x[3] + x[4];
+  }
+};
+
+long allocations_during(const std::function<void()>& fn) {
+  g_allocations = 0;
+  g_counting = true;
+  fn();
+  g_counting = false;
+  return g_allocations.load();
+}
+
+}  // namespace
+
+TEST(NoAllocation, CounterSeesAllocations) {
+  // The counter works: a std::vector and an Eigen vector are both seen.
+  EXPECT_GT(allocations_during([] { std::make_unique<std::vector<int>>(10)->push_back(1); }), 0);
+  if (kHooksInstalled) {
+    EXPECT_GT(allocations_during([] {
+                Vector v(100);
+                v.setZero();
+                EXPECT_EQ(v.sum(), 0.0);
+              }),
+              0);
+  }
+}
+
+TEST(NoAllocation, EvaluationAfterFinalizeAllocatesNothing) {
+  CompositeProblem p;
+  add_ab_variables(p);                             // a (2), b (3)
+  p.add_cost(std::make_shared<SampleResidual>());  // hand-written LeastSquaresTerm
+  p.add_cost(
+      std::make_shared<AutoDiffResidual<2, 3, ResidualFn>>("adls", std::vector<std::string>{"b"}));
+  p.add_cost(std::make_shared<AutoDiffCost<2, CostFn>>("adcost", std::vector<std::string>{"a"}));
+  p.add_constraints(std::make_shared<AutoDiffConstraint<2, 5, ConstraintFn>>(
+      "adcon", std::vector<std::string>{"b", "a"}, Eigen::Vector2d::Zero(),
+      Eigen::Vector2d::Constant(kInfinity)));
+  p.add_constraints(std::make_shared<AutoDiffConstraint<3, 5, LinearFn>>(
+      "linear", std::vector<std::string>{"a", "b"}, Eigen::Vector3d::Constant(-1.0),
+      Eigen::Vector3d::Constant(1.0), LinearFn{}, /*linear=*/true));
+  p.add_constraints(std::make_shared<CrossConstraint>());
+  p.finalize();
+
+  const auto& s = p.structure();
+  ASSERT_TRUE(s.has_exact_hessian);
+  ASSERT_TRUE(s.has_gauss_newton_hessian);
+  Vector x = s.x_initial, grad(s.num_variables), g(s.num_constraints), jac(s.jacobian.nnz()),
+         hex(s.hessian_exact.nnz()), hgn(s.hessian_gauss_newton.nnz()), lambda(s.num_constraints),
+         costs(static_cast<Index>(p.costs().size()));
+  lambda.setConstant(0.5);
+  double sink = 0.0;
+
+  const long n = allocations_during([&] {
+    for (int k = 0; k < 3; ++k) {
+      x[k % 5] += 0.01;  // a new point each round, then the same point again
+      for (int repeat = 0; repeat < 2; ++repeat) {
+        sink += p.objective(x);
+        p.gradient(x, grad);
+        p.constraints(x, g);
+        p.jacobian_values(x, jac);
+        p.hessian_values(HessianMode::kExact, x, 1.0, lambda, hex);
+        p.hessian_values(HessianMode::kGaussNewton, x, 0.5, lambda, hgn);
+        p.cost_values(x, costs);
+      }
+    }
+    p.refresh_bounds();
+    p.cost("adcost").set_active(false);
+    sink += p.objective(x);
+    p.gradient(x, grad);
+    p.hessian_values(HessianMode::kExact, x, 1.0, lambda, hex);
+  });
+  EXPECT_EQ(n, 0) << "allocations during evaluation";
+  EXPECT_TRUE(std::isfinite(sink));
+  EXPECT_TRUE(grad.allFinite() && jac.allFinite() && hex.allFinite() && hgn.allFinite());
+}
