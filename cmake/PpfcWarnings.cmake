@@ -7,6 +7,11 @@ target_compile_options(ppfc_warnings INTERFACE
 if(PPFC_WERROR)
   target_compile_options(ppfc_warnings INTERFACE -Werror)
 endif()
+if(PPFC_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  # GCC's -Wmaybe-uninitialized misfires inside Eigen's LLT under -fsanitize at -O1
+  # (seen in solvers/src/gpsqp); the sanitizers themselves check real uses.
+  target_compile_options(ppfc_warnings INTERFACE -Wno-maybe-uninitialized)
+endif()
 install(TARGETS ppfc_warnings EXPORT ppfcTargets)
 
 if(PPFC_SANITIZE)
