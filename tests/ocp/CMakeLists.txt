@@ -1,1 +1,2 @@
-ppfc_add_test(test_ocp SOURCES test_ocp.cpp LIBS ppfc::problems ppfc::solvers ppfc::kinematics)
+ppfc_add_test(test_ocp SOURCES test_ocp.cpp test_tool_residual.cpp
+  LIBS ppfc::problems ppfc::solvers ppfc::kinematics)
