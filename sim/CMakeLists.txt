@@ -1,0 +1,8 @@
+# ppfc::sim: the simulated world of the bio-printing experiment (docs/method.md
+# sections 7-8): surfaces (nominal and calibration-shifted true), raster print paths,
+# the layer-height distance sensor, the joint-velocity robot simulator, the 5-DoF
+# start-configuration IK and the JSON scenario (docs/scenario.md).
+file(GLOB_RECURSE PPFC_SIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+ppfc_add_library(sim
+  SOURCES ${PPFC_SIM_SOURCES}
+  PUBLIC_DEPS ppfc::problems ppfc::kinematics nlohmann_json::nlohmann_json)

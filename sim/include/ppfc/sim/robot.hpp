@@ -1,0 +1,90 @@
+#pragma once
+// The simulated arm behind a joint-velocity interface (docs/method.md section 7;
+// docs/scenario.md "simulation"): state (q, q'), commands q'_cmd held over a step and
+// integrated in substeps of at most RobotOptions::dt (1 ms: the Panda's 1 kHz loop).
+// The robot's own low-level controller is a first-order velocity tracker
+//   tau q'' = sat(q'_cmd) - q'       (tau = 0: ideal tracking, q' = sat(q'_cmd)),
+// integrated exactly over each substep. sat() clips to the chain's velocity limits and
+// every clip is reported (StepReport, saturation counters): nothing is clipped
+// silently. Joint positions are NOT clipped: a position beyond [q_min, q_max] is counted
+// as a violation (the real robot would stop with a reflex error) and the smallest
+// margin to the position limits ever seen is kept.
+#include <Eigen/Core>
+
+#include "ppfc/kinematics/chain.hpp"
+
+namespace ppfc::sim {
+
+struct RobotOptions {
+  double dt = 1e-3;            // [s] maximum integration substep
+  double time_constant = 0.0;  // [s] velocity tracking time constant (0: ideal)
+  bool saturate = true;        // clip commands to the velocity limits (always reported)
+  /// Throws std::invalid_argument naming the first bad value.
+  void validate() const;
+};
+
+struct StepReport {
+  bool command_saturated = false;  // some |q'_cmd,j| exceeded its velocity limit
+  int saturated_joints = 0;        // how many
+  double max_command_ratio = 0.0;  // max_j |q'_cmd,j| / q'_max,j
+  bool limit_violated = false;     // q left [q_min, q_max] during this step
+  int substeps = 0;
+  double min_limit_margin = 0.0;  // smallest margin to the position limits in this step
+};
+
+class RobotSimulator {
+ public:
+  /// Throws std::invalid_argument for a q0 / qd0 of the wrong size or non-finite.
+  RobotSimulator(const kinematics::Chain& chain, const Eigen::VectorXd& q0,
+                 const RobotOptions& options = {});
+  RobotSimulator(const kinematics::Chain& chain, const Eigen::VectorXd& q0,
+                 const Eigen::VectorXd& qd0, const RobotOptions& options);
+
+  /// Holds q'_cmd for dt_step seconds (substeps of at most options().dt). Non-finite
+  /// commands throw std::invalid_argument; dt_step must be > 0.
+  StepReport step(const Eigen::VectorXd& qd_cmd, double dt_step);
+  /// One step of options().dt.
+  StepReport step(const Eigen::VectorXd& qd_cmd) { return step(qd_cmd, options_.dt); }
+
+  [[nodiscard]] const Eigen::VectorXd& q() const { return q_; }
+  [[nodiscard]] const Eigen::VectorXd& qd() const { return qd_; }
+  [[nodiscard]] double time() const { return time_; }
+  [[nodiscard]] int num_joints() const { return static_cast<int>(q_.size()); }
+  [[nodiscard]] const RobotOptions& options() const { return options_; }
+  [[nodiscard]] const Eigen::VectorXd& position_lower() const { return q_min_; }
+  [[nodiscard]] const Eigen::VectorXd& position_upper() const { return q_max_; }
+  [[nodiscard]] const Eigen::VectorXd& velocity_limits() const { return qd_max_; }
+
+  /// Number of (substep, joint) samples with q_j outside [q_min,j, q_max,j].
+  [[nodiscard]] long violations() const { return violations_; }
+  /// Per joint.
+  [[nodiscard]] const Eigen::VectorXi& joint_violations() const { return joint_violations_; }
+  /// Smallest min_j min(q_j - q_min,j, q_max,j - q_j) seen so far [rad] (negative once
+  /// a limit was crossed), including the initial state.
+  [[nodiscard]] double min_limit_margin() const { return min_margin_; }
+  /// Number of steps whose command was beyond a velocity limit, and the worst ratio.
+  [[nodiscard]] long saturated_steps() const { return saturated_steps_; }
+  [[nodiscard]] double max_command_ratio() const { return max_ratio_; }
+  /// Largest |q''_j| / q''_max,j seen (only meaningful with time_constant > 0; 0 if
+  /// the chain has no finite acceleration limits).
+  [[nodiscard]] double max_acceleration_ratio() const { return max_acc_ratio_; }
+
+  /// Resets the state and all counters.
+  void reset(const Eigen::VectorXd& q0, const Eigen::VectorXd& qd0);
+
+ private:
+  double margin(const Eigen::VectorXd& q) const;
+
+  RobotOptions options_;
+  Eigen::VectorXd q_min_, q_max_, qd_max_, qdd_max_;
+  Eigen::VectorXd q_, qd_, cmd_;
+  double time_ = 0.0;
+  long violations_ = 0;
+  Eigen::VectorXi joint_violations_;
+  double min_margin_ = 0.0;
+  long saturated_steps_ = 0;
+  double max_ratio_ = 0.0;
+  double max_acc_ratio_ = 0.0;
+};
+
+}  // namespace ppfc::sim

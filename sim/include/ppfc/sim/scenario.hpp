@@ -1,0 +1,194 @@
+#pragma once
+// A scenario: every parameter of one closed-loop run (docs/scenario.md documents the
+// JSON format, every key, unit and default). default_scenario() is the embedded
+// bio-printing case (scenarios/bioprinting.json is its to_json()).
+//
+// Reading is strict: unknown keys, wrong types, out-of-range values and inconsistent
+// limits throw ScenarioError whose message is "<source>: <json.path>: <problem>".
+// Missing keys take their defaults; to_json() writes every field of the resolved
+// scenario (defaults filled in, relative files made absolute, random calibration
+// directions drawn, the calibration transform and the tool offset written out).
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <variant>
+#include <vector>
+
+#include "ppfc/kinematics/chain.hpp"
+#include "ppfc/problems/ocp_options.hpp"
+#include "ppfc/problems/path.hpp"
+#include "ppfc/sim/ik.hpp"
+#include "ppfc/sim/raster.hpp"
+#include "ppfc/sim/robot.hpp"
+#include "ppfc/sim/sensor.hpp"
+#include "ppfc/sim/surface.hpp"
+
+namespace ppfc::sim {
+
+class ScenarioError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// The Panda's usual home posture [0, -pi/4, 0, -3pi/4, 0, pi/2, pi/4] (flange z down).
+[[nodiscard]] Eigen::VectorXd panda_home();
+
+/// Tool (print head) frame in the tip link frame: URDF-style xyz [m] and fixed-axis
+/// roll-pitch-yaw [rad].
+struct ToolOffset {
+  double x = 0.0, y = 0.0, z = 0.1;
+  double roll = 0.0, pitch = 0.0, yaw = 0.0;
+  [[nodiscard]] Eigen::Isometry3d transform() const;
+};
+
+struct RobotConfig {
+  std::string urdf = "embedded:panda";  // "embedded:panda" or a URDF file
+  std::string base_link = "panda_link0";
+  std::string tip_link = "panda_link8";
+  ToolOffset tool;
+  /// [rad/s^2] one per joint; empty: the embedded Panda's (or +inf for other URDFs).
+  std::vector<double> acceleration_limits;
+  double time_constant = 0.0;  // [s] low-level velocity tracking (RobotOptions)
+  bool saturate_velocity = true;
+};
+
+enum class SurfaceShape { kCylinder, kEllipsoid, kPlane };
+const char* to_string(SurfaceShape shape);
+
+struct CylinderParams {
+  double radius = 0.04;
+  Eigen::Vector3d axis_point{0.45, 0.0, 0.36};
+  Eigen::Vector3d axis_direction{0.0, 1.0, 0.0};
+  Eigen::Vector3d reference_direction{0.0, 0.0, 1.0};
+};
+struct EllipsoidParams {
+  Eigen::Vector3d center{0.45, 0.0, 0.32};
+  Eigen::Vector3d semi_axes{0.05, 0.07, 0.08};
+  Eigen::Vector3d rpy{0.0, 0.0, 0.0};  // orientation [rad]
+};
+struct PlaneParams {
+  Eigen::Vector3d origin{0.45, 0.0, 0.40};
+  Eigen::Vector3d normal{0.0, 0.0, 1.0};
+  Eigen::Vector3d u_direction{1.0, 0.0, 0.0};
+};
+struct SurfaceConfig {
+  SurfaceShape shape = SurfaceShape::kCylinder;
+  CylinderParams cylinder;
+  EllipsoidParams ellipsoid;
+  PlaneParams plane;
+};
+
+/// The nominal -> true surface transform (see calibration_error()).
+struct CalibrationConfig {
+  double translation_mm = 2.0;
+  double rotation_deg = 1.0;
+  Eigen::Vector3d translation_direction{0.0, 0.0, -1.0};  // the true skin lies lower
+  Eigen::Vector3d rotation_axis{1.0, 0.0, 0.0};           // tilts the arm's axis
+  Eigen::Vector3d pivot{0.45, 0.0, 0.40};                 // the raster centre
+  /// If true, the two directions are drawn from `seed` (random_calibration_directions)
+  /// when the scenario is read and written resolved.
+  bool random_directions = false;
+  std::uint64_t seed = 1;
+  [[nodiscard]] Eigen::Isometry3d transform() const;
+};
+
+struct PathConfig {
+  std::string source = "raster";  // "raster" | "csv"
+  std::string csv_file;           // for "csv" (relative: to the scenario file)
+  RasterOptions raster;
+};
+
+using BackendValue = std::variant<int, double, std::string>;
+struct SolverConfig {
+  std::string name = "gpsqp";
+  double tolerance = 1e-6;
+  int max_iterations = 50;
+  double time_budget = 0.0;      // [s] per solve; <= 0: none
+  std::string hessian = "auto";  // auto | exact | gauss_newton | quasi_newton
+  int print_level = 0;
+  std::map<std::string, BackendValue> backend;
+};
+
+struct ExternalControllerConfig {
+  std::string kind = "layer_height";  // "layer_height" | "none"
+  double k_h = 5.0;                   // [1/s] gain of eq. 22
+  double h_d = 0.0008;                // [m] desired layer height
+};
+
+struct StartConfig {
+  std::string mode = "auto";              // "auto": IK onto the path start (+ offset) | "explicit"
+  Eigen::VectorXd q;                      // explicit start [rad] (default: the home posture)
+  Eigen::Vector3d offset{0.0, 0.0, 0.0};  // [m] world offset of the IK target point
+  Eigen::VectorXd seed;                   // IK seed (default: home)
+  Eigen::VectorXd nominal;                // IK null-space posture (default: home)
+  double limit_margin = 0.1;              // [rad] the IK keeps this far from the position limits
+};
+
+struct SimulationConfig {
+  double dt = 1e-3;            // [s] integration step of the robot
+  double duration = 120.0;     // [s] hard limit of a run
+  double settling_time = 5.0;  // [s] statistics ignore t < settling_time
+  StartConfig start;
+};
+
+struct Scenario {
+  std::string name = "bioprinting";
+  std::string description;
+  RobotConfig robot;
+  SurfaceConfig surface;
+  CalibrationConfig calibration;
+  PathConfig path;
+  problems::OcpOptions ocp;
+  SolverConfig solver;
+  ExternalControllerConfig external_controller;
+  SensorOptions sensor;
+  SimulationConfig simulation;
+};
+
+/// The embedded bio-printing case on the embedded Panda (docs/scenario.md).
+[[nodiscard]] Scenario default_scenario();
+/// Reads a scenario file; relative file names inside are resolved against its folder.
+[[nodiscard]] Scenario load_scenario(const std::filesystem::path& file);
+/// Parses JSON text; `source` names it in error messages; relative file names are
+/// resolved against `base_directory` (empty: the current directory).
+[[nodiscard]] Scenario parse_scenario(std::string_view text, std::string_view source = "<text>",
+                                      const std::filesystem::path& base_directory = {});
+/// The resolved scenario as JSON (every field; 2-space indented).
+[[nodiscard]] std::string to_json(const Scenario& scenario);
+/// Writes to_json(scenario) to a file; throws ScenarioError if it cannot.
+void write_scenario(const Scenario& scenario, const std::filesystem::path& file);
+
+// ---- building the world of a scenario --------------------------------------------
+/// The chain with the tool offset and acceleration limits applied.
+[[nodiscard]] kinematics::Chain make_chain(const Scenario& scenario);
+[[nodiscard]] std::shared_ptr<const Surface> make_nominal_surface(const Scenario& scenario);
+/// The nominal surface moved by the calibration error.
+[[nodiscard]] std::shared_ptr<const Surface> make_true_surface(const Scenario& scenario);
+/// The raster on the nominal surface, or the CSV file.
+[[nodiscard]] problems::Path make_path(const Scenario& scenario);
+[[nodiscard]] RobotOptions make_robot_options(const Scenario& scenario);
+
+/// Everything a closed-loop run starts from.
+struct World {
+  kinematics::Chain chain;
+  std::shared_ptr<const Surface> nominal_surface;
+  std::shared_ptr<const Surface> true_surface;
+  problems::Path path;
+  Eigen::VectorXd q0;  // start configuration (auto: the IK solution)
+  IkResult start_ik;   // the IK result (mode "auto"); success = true for "explicit"
+};
+/// Builds the world; throws ScenarioError (naming simulation.start) if the start IK
+/// fails or an explicit q is outside the limits.
+[[nodiscard]] World build_world(const Scenario& scenario);
+/// The start configuration alone.
+[[nodiscard]] IkResult solve_start(const Scenario& scenario, const kinematics::Chain& chain,
+                                   const problems::Path& path);
+
+}  // namespace ppfc::sim

@@ -1,0 +1,123 @@
+#include "ppfc/sim/robot.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+namespace ppfc::sim {
+
+void RobotOptions::validate() const {
+  if (!std::isfinite(dt) || !(dt > 0.0)) throw std::invalid_argument("robot dt must be > 0");
+  if (!std::isfinite(time_constant) || time_constant < 0.0) {
+    throw std::invalid_argument("robot time_constant must be finite and >= 0");
+  }
+}
+
+RobotSimulator::RobotSimulator(const kinematics::Chain& chain, const Eigen::VectorXd& q0,
+                               const RobotOptions& options)
+    : RobotSimulator(chain, q0, Eigen::VectorXd::Zero(chain.num_joints()), options) {}
+
+RobotSimulator::RobotSimulator(const kinematics::Chain& chain, const Eigen::VectorXd& q0,
+                               const Eigen::VectorXd& qd0, const RobotOptions& options)
+    : options_(options),
+      q_min_(chain.position_lower()),
+      q_max_(chain.position_upper()),
+      qd_max_(chain.velocity_limits()),
+      qdd_max_(chain.acceleration_limits()) {
+  options_.validate();
+  reset(q0, qd0);
+}
+
+void RobotSimulator::reset(const Eigen::VectorXd& q0, const Eigen::VectorXd& qd0) {
+  const Eigen::Index n = q_min_.size();
+  if (q0.size() != n || qd0.size() != n) {
+    throw std::invalid_argument("robot state: expected " + std::to_string(n) +
+                                " joints, got q of size " + std::to_string(q0.size()) +
+                                " and q' of size " + std::to_string(qd0.size()));
+  }
+  if (!q0.allFinite() || !qd0.allFinite()) throw std::invalid_argument("robot state not finite");
+  q_ = q0;
+  qd_ = qd0;
+  cmd_ = Eigen::VectorXd::Zero(n);
+  time_ = 0.0;
+  violations_ = 0;
+  joint_violations_ = Eigen::VectorXi::Zero(n);
+  min_margin_ = margin(q_);
+  saturated_steps_ = 0;
+  max_ratio_ = 0.0;
+  max_acc_ratio_ = 0.0;
+}
+
+double RobotSimulator::margin(const Eigen::VectorXd& q) const {
+  double m = std::numeric_limits<double>::infinity();
+  for (Eigen::Index j = 0; j < q.size(); ++j) {
+    m = std::min({m, q[j] - q_min_[j], q_max_[j] - q[j]});
+  }
+  return m;
+}
+
+StepReport RobotSimulator::step(const Eigen::VectorXd& qd_cmd, double dt_step) {
+  const Eigen::Index n = q_.size();
+  if (qd_cmd.size() != n) {
+    throw std::invalid_argument("robot step: command of size " + std::to_string(qd_cmd.size()) +
+                                ", expected " + std::to_string(n));
+  }
+  if (!qd_cmd.allFinite()) throw std::invalid_argument("robot step: non-finite command");
+  if (!std::isfinite(dt_step) || !(dt_step > 0.0)) {
+    throw std::invalid_argument("robot step: dt must be > 0");
+  }
+  StepReport rep;
+  for (Eigen::Index j = 0; j < n; ++j) {
+    const double ratio = std::abs(qd_cmd[j]) / qd_max_[j];
+    rep.max_command_ratio = std::max(rep.max_command_ratio, ratio);
+    if (ratio > 1.0) {
+      ++rep.saturated_joints;
+      cmd_[j] = options_.saturate ? std::copysign(qd_max_[j], qd_cmd[j]) : qd_cmd[j];
+    } else {
+      cmd_[j] = qd_cmd[j];
+    }
+  }
+  rep.command_saturated = rep.saturated_joints > 0;
+  if (rep.command_saturated) ++saturated_steps_;
+  max_ratio_ = std::max(max_ratio_, rep.max_command_ratio);
+
+  const int substeps = std::max(1, static_cast<int>(std::ceil(dt_step / options_.dt - 1e-9)));
+  const double h = dt_step / substeps;
+  const double tau = options_.time_constant;
+  const double decay = tau > 0.0 ? std::exp(-h / tau) : 0.0;
+  rep.substeps = substeps;
+  rep.min_limit_margin = std::numeric_limits<double>::infinity();
+  for (int s = 0; s < substeps; ++s) {
+    if (tau > 0.0) {
+      // Exact solution of tau q'' = c - q' over h.
+      for (Eigen::Index j = 0; j < n; ++j) {
+        const double e0 = qd_[j] - cmd_[j];
+        q_[j] += h * cmd_[j] + tau * e0 * (1.0 - decay);
+        const double qd_new = cmd_[j] + e0 * decay;
+        if (std::isfinite(qdd_max_[j]) && qdd_max_[j] > 0.0) {
+          max_acc_ratio_ = std::max(max_acc_ratio_, std::abs(e0) / tau / qdd_max_[j]);
+        }
+        qd_[j] = qd_new;
+      }
+    } else {
+      qd_ = cmd_;
+      q_ += h * qd_;
+    }
+    time_ += h;
+    for (Eigen::Index j = 0; j < n; ++j) {
+      if (q_[j] < q_min_[j] || q_[j] > q_max_[j]) {
+        ++violations_;
+        ++joint_violations_[j];
+        rep.limit_violated = true;
+      }
+    }
+    const double m = margin(q_);
+    rep.min_limit_margin = std::min(rep.min_limit_margin, m);
+    min_margin_ = std::min(min_margin_, m);
+  }
+  return rep;
+}
+
+}  // namespace ppfc::sim
