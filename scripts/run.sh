@@ -5,5 +5,5 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 ./scripts/install-deps.sh >&2
 ./scripts/build.sh release >&2
-if [ $# -eq 0 ]; then set -- demo; fi
+if [ $# -eq 0 ]; then set -- simulate --out out/bioprinting; fi
 exec ./build/apps/ppfc "$@"

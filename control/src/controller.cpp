@@ -24,19 +24,34 @@ const char* to_string(ControlMode mode) {
   return "?";
 }
 
-int limit_to_joint_limits(const kinematics::Chain& chain, const VectorXd& q, double dt,
-                          Eigen::Ref<VectorXd> qd) {
+const char* to_string(NormalProjection p) {
+  switch (p) {
+    case NormalProjection::kJointSpace:
+      return "joint_space";
+    case NormalProjection::kTaskSpace:
+      return "task_space";
+    case NormalProjection::kNone:
+      return "none";
+  }
+  return "?";
+}
+
+int limit_to_joint_limits(const kinematics::Chain& chain, const VectorXd& q, const VectorXd& qd_now,
+                          double dt, Eigen::Ref<VectorXd> qd) {
   int limited = 0;
   for (Eigen::Index a = 0; a < qd.size(); ++a) {
     const double vmax = chain.velocity_limits()[a];
     double lo = -vmax, up = vmax;
-    // Integrated over one period the position must stay inside its limits (a joint that
-    // is already outside may only move back in).
+    // Integrated over one period the position must stay inside its limits, whether the
+    // command is held from the start of the period or ramped to from the current
+    // velocity (a joint that is already outside may only move back in).
     if (std::isfinite(chain.position_upper()[a])) {
-      up = std::min(up, std::max(0.0, (chain.position_upper()[a] - q[a]) / dt));
+      const double room = std::max(0.0, chain.position_upper()[a] - q[a]);
+      up = std::min({up, room / dt, std::max(0.0, 2.0 * room / dt - qd_now[a])});
     }
     if (std::isfinite(chain.position_lower()[a])) {
-      lo = std::max(lo, std::min(0.0, (chain.position_lower()[a] - q[a]) / dt));
+      const double room = std::min(0.0, chain.position_lower()[a] - q[a]);
+      lo = std::max({lo, room / dt, std::min(0.0, 2.0 * room / dt - qd_now[a])});
     }
     double v = qd[a];
     if (!std::isfinite(v)) v = 0.0;
@@ -61,6 +76,7 @@ PpfcController::PpfcController(std::shared_ptr<problems::PpfcOcp> ocp,
       kin_(ocp_->chain()),
       tracker_(ocp_->path()),
       dls_(6, ocp_->num_joints(), options.external_damping),
+      projection_(6, ocp_->num_joints(), 1e-9),
       n_(ocp_->num_joints()),
       hp_(ocp_->horizon()),
       dt_(ocp_->options().dt) {
@@ -161,9 +177,16 @@ const VectorXd& PpfcController::update(const Measurement& m) {
   qd_ppfc_ = m.qd + dt_ * u1_;
   // (c) remove the tool velocity along n: n^T J_p q'_c = 0.
   jn_.noalias() = kin_.axis.transpose() * kin_.jacobian.topRows<3>();
-  const double jj = jn_.squaredNorm();
   qd_c_ = qd_ppfc_;
-  if (jj > 1e-12) qd_c_ -= jn_.transpose() * (jn_.dot(qd_ppfc_) / jj);
+  if (options_.projection == NormalProjection::kJointSpace) {
+    const double jj = jn_.squaredNorm();
+    if (jj > 1e-12) qd_c_ -= jn_.transpose() * (jn_.dot(qd_ppfc_) / jj);
+  } else if (options_.projection == NormalProjection::kTaskSpace) {
+    twist_.head<3>() = jn_.dot(qd_ppfc_) * kin_.axis;
+    twist_.tail<3>().setZero();
+    projection_.solve(kin_.jacobian, twist_, qd_dec_);
+    qd_c_ -= qd_dec_;
+  }
   // (d) the external controller on the decoupled DoF: translation along n only.
   ExternalInput in = m.process;
   in.time = m.time;
@@ -176,7 +199,7 @@ const VectorXd& PpfcController::update(const Measurement& m) {
   dls_.solve(kin_.jacobian, twist_, qd_dec_);
   if (status_.mode == ControlMode::kStopped) qd_c_.setZero();
   cmd_ = qd_c_ + qd_dec_;
-  status_.limited_joints = limit_to_joint_limits(chain_, m.q, dt_, cmd_);
+  status_.limited_joints = limit_to_joint_limits(chain_, m.q, m.qd, dt_, cmd_);
   // The input actually applied this period, for the input-rate term of the next solve.
   u_prev_ = (cmd_ - m.qd) / dt_;
   if (!u_prev_.allFinite()) u_prev_.setZero();
@@ -248,7 +271,7 @@ const VectorXd& TrackingController::update(const Measurement& m) {
   twist_[3] = b1.dot(w);
   twist_[4] = b2.dot(w);
   dls_.solve(task_, twist_, cmd_);
-  status_.limited_joints = limit_to_joint_limits(chain_, m.q, options_.dt, cmd_);
+  status_.limited_joints = limit_to_joint_limits(chain_, m.q, m.qd, options_.dt, cmd_);
   if (!moving && (kin_.position - path_.point(path_.num_points() - 1)).norm() < 1e-4 &&
       m.qd.lpNorm<Eigen::Infinity>() < 1e-3) {
     status_.mode = ControlMode::kStopped;

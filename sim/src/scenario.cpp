@@ -449,6 +449,20 @@ void read_external(Reader r, ExternalControllerConfig& c) {
   r.finish();
 }
 
+void read_controller(Reader r, ControllerConfig& c) {
+  r.choice("kind", c.kind, {"ppfc", "tracking"});
+  r.choice("projection", c.projection, {"joint_space", "task_space", "none"});
+  r.number("external_damping", c.external_damping, kNonNegative, "must be >= 0");
+  r.number(
+      "brake_fraction", c.brake_fraction, [](double x) { return x > 0.0 && x <= 1.0; },
+      "must be in (0, 1]");
+  r.number("stop_time", c.stop_time, kPositive, "must be > 0");
+  r.number("position_gain", c.position_gain, kNonNegative, "must be >= 0");
+  r.number("orientation_gain", c.orientation_gain, kNonNegative, "must be >= 0");
+  r.number("tracking_damping", c.tracking_damping, kNonNegative, "must be >= 0");
+  r.finish();
+}
+
 void read_sensor(Reader r, SensorOptions& o) {
   r.number("noise_std", o.noise_std, kNonNegative, "must be >= 0");
   r.number("rate_hz", o.rate_hz, kNonNegative, "must be >= 0 (0: every call)");
@@ -665,6 +679,7 @@ Scenario parse_scenario(std::string_view text, std::string_view source_view,
   read_ocp(r.object("ocp"), s.ocp);
   read_solver(r.object("solver"), s.solver);
   read_external(r.object("external_controller"), s.external_controller);
+  read_controller(r.object("controller"), s.controller);
   read_sensor(r.object("sensor"), s.sensor);
   read_simulation(r.object("simulation"), s.simulation);
   r.finish();
@@ -711,6 +726,67 @@ Scenario parse_scenario(std::string_view text, std::string_view source_view,
   }
   check_with_chain(source, s);
   return s;
+}
+
+OcpProblemFile parse_ocp_problem(std::string_view text, std::string_view source_view,
+                                 const std::filesystem::path& base_directory) {
+  const std::string source(source_view);
+  json root;
+  try {
+    root = json::parse(text.begin(), text.end());
+  } catch (const json::parse_error& e) {
+    throw ScenarioError(source + ": (top level): invalid JSON: " + e.what());
+  }
+  OcpProblemFile f;
+  f.scenario = default_scenario();
+  Scenario& s = f.scenario;
+  Reader r(source, root, "");
+  read_robot(r.object("robot"), s.robot, base_directory);
+  if (s.robot.urdf != "embedded:panda" && !r.object("robot").has("acceleration_limits")) {
+    s.robot.acceleration_limits.clear();
+  }
+  read_surface(r.object("surface"), s.surface);
+  read_path(r.object("path"), s.path, base_directory);
+  read_ocp(r.object("ocp"), s.ocp);
+  {
+    Reader st = r.object("state");
+    if (!r.has("state")) r.fail_at("state", "required: {\"q\": [...], \"qd\": [...], ...}");
+    st.vector("q", f.q);
+    st.vector("qd", f.qd);
+    st.vector("u0", f.u0);
+    int k0 = 0;
+    st.integer(
+        "k0", k0, [](int x) { return x >= 0; }, "must be >= 0");
+    f.k0 = static_cast<std::size_t>(k0);
+    st.finish();
+    if (f.q.size() == 0) st.fail_at("state.q", "required");
+    if (f.qd.size() == 0) f.qd = Eigen::VectorXd::Zero(f.q.size());
+    if (f.u0.size() == 0) f.u0 = Eigen::VectorXd::Zero(f.q.size());
+  }
+  r.vector("mu", f.mu);
+  r.finish();
+  check_with_chain(source, s);
+  const int n = make_chain(s).num_joints();
+  auto size_check = [&](const Eigen::VectorXd& v, const char* key, Eigen::Index expected) {
+    if (v.size() != expected) {
+      r.fail_at(
+          key, "has " + std::to_string(v.size()) + " values, expected " + std::to_string(expected));
+    }
+  };
+  size_check(f.q, "state.q", n);
+  size_check(f.qd, "state.qd", n);
+  size_check(f.u0, "state.u0", n);
+  if (f.mu.size() == 0) f.mu = Eigen::VectorXd::Zero(n * s.ocp.hp);
+  size_check(f.mu, "mu", static_cast<Eigen::Index>(n) * s.ocp.hp);
+  return f;
+}
+
+OcpProblemFile load_ocp_problem(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw ScenarioError(file.string() + ": cannot be read");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parse_ocp_problem(text.str(), file.string(), file.parent_path());
 }
 
 Scenario load_scenario(const std::filesystem::path& file) {
@@ -829,6 +905,17 @@ std::string to_json(const Scenario& s) {
   j["external_controller"] = ojson{{"kind", s.external_controller.kind},
                                    {"k_h", s.external_controller.k_h},
                                    {"h_d", s.external_controller.h_d}};
+  {
+    const ControllerConfig& c = s.controller;
+    j["controller"] = ojson{{"kind", c.kind},
+                            {"projection", c.projection},
+                            {"external_damping", c.external_damping},
+                            {"brake_fraction", c.brake_fraction},
+                            {"stop_time", c.stop_time},
+                            {"position_gain", c.position_gain},
+                            {"orientation_gain", c.orientation_gain},
+                            {"tracking_damping", c.tracking_damping}};
+  }
   {
     const SensorOptions& o = s.sensor;
     ojson r;

@@ -168,7 +168,7 @@ TEST(JointLimits, CommandNeverCrossesALimitWithinOnePeriod) {
   VectorXd q = 0.5 * (chain.position_lower() + chain.position_upper());
   q[3] = chain.position_upper()[3] - 1e-3;
   VectorXd qd = VectorXd::Constant(7, 10.0);
-  const int limited = control::limit_to_joint_limits(chain, q, 0.01, qd);
+  const int limited = control::limit_to_joint_limits(chain, q, VectorXd::Zero(7), 0.01, qd);
   EXPECT_EQ(limited, 7);
   EXPECT_LE(q[3] + 0.01 * qd[3], chain.position_upper()[3] + 1e-15);
   for (int a = 0; a < 7; ++a) EXPECT_LE(qd[a], chain.velocity_limits()[a]);

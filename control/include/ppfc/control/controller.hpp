@@ -60,7 +60,17 @@ struct ControlStatus {
   bool solve_failed = false;
 };
 
+// Block (c): how the tool velocity along n induced by the PPFC is removed.
+enum class NormalProjection {
+  kJointSpace,  // the letter's: q'_c = (I - j_n^T j_n / (j_n j_n^T)) q'_ppfc, j_n = n^T J_p
+  kTaskSpace,   // q'_c = q'_ppfc - J^+ [n n^T J_p q'_ppfc; 0]: removes only the normal
+                // translation, leaving the other five tool velocities as planned
+  kNone,        // no projection (for comparisons)
+};
+const char* to_string(NormalProjection p);
+
 struct ControllerOptions {
+  NormalProjection projection = NormalProjection::kTaskSpace;
   // Damping of the pseudo-inverse used for the external controller's joint velocities.
   double external_damping = 1e-3;
   // Braking acceleration used when decelerating, as a fraction of each joint's
@@ -114,6 +124,7 @@ class PpfcController final : public Controller {
   kinematics::ChainData kin_;
   problems::SegmentTracker tracker_;
   DampedLeastSquares dls_;
+  DampedLeastSquares projection_;  // nearly undamped: the normal velocity must vanish
   int n_, hp_;
   double dt_;
 
@@ -164,9 +175,12 @@ class TrackingController final : public Controller {
   ControlStatus status_;
 };
 
-// Limits a joint-velocity command so that, integrated over dt from q, no position limit
-// is crossed and no velocity limit exceeded. Returns the number of joints limited.
-int limit_to_joint_limits(const kinematics::Chain& chain, const Eigen::VectorXd& q, double dt,
+// Limits a joint-velocity command so that over the next period of length dt, whether
+// the command is held from the start or ramped to from the current velocity qd_now, no
+// position limit is crossed and no velocity limit exceeded. Returns the number of
+// joints limited.
+int limit_to_joint_limits(const kinematics::Chain& chain, const Eigen::VectorXd& q,
+                          const Eigen::VectorXd& qd_now, double dt,
                           Eigen::Ref<Eigen::VectorXd> qd_cmd);
 
 }  // namespace ppfc::control

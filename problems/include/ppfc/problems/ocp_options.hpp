@@ -17,7 +17,7 @@ Formulation formulation_from_string(const std::string& name);  // "condensed" | 
 
 struct OcpWeights {
   double lateral_error = 2.0e7;     // k_d   [1/m^2]       eq. 12
-  double axis_alignment = 2.0e5;    // k_a   [-]           eq. 12
+  double axis_alignment = 2.0e7;    // k_a   [-]           eq. 12
   double tangential_speed = 2.0e3;  // k_v   [s^2/m^2]     eq. 13
   double input = 1.0e-3;            // k_u   [s^4/rad^2]   eq. 4
   double input_rate = 1.0e-3;       // k_du  [s^4/rad^2]   eq. 4

@@ -122,6 +122,19 @@ struct ExternalControllerConfig {
   double h_d = 0.0008;                // [m] desired layer height
 };
 
+// Which controller runs the loop, and its own parameters.
+struct ControllerConfig {
+  std::string kind = "ppfc";  // "ppfc" | "tracking" (the time-parameterised baseline)
+  std::string projection =
+      "task_space";                // block (c): task_space | joint_space (the letter's) | none
+  double external_damping = 1e-3;  // damped pseudo-inverse of the external controller
+  double brake_fraction = 0.5;     // braking acceleration / acceleration limit
+  double stop_time = 0.5;          // [s] speed ramp before the path end
+  double position_gain = 20.0;     // [1/s] tracking baseline
+  double orientation_gain = 20.0;  // [1/s] tracking baseline
+  double tracking_damping = 1e-3;  // tracking baseline
+};
+
 struct StartConfig {
   std::string mode = "auto";              // "auto": IK onto the path start (+ offset) | "explicit"
   Eigen::VectorXd q;                      // explicit start [rad] (default: the home posture)
@@ -148,6 +161,7 @@ struct Scenario {
   problems::OcpOptions ocp;
   SolverConfig solver;
   ExternalControllerConfig external_controller;
+  ControllerConfig controller;
   SensorOptions sensor;
   SimulationConfig simulation;
 };
@@ -174,6 +188,18 @@ void write_scenario(const Scenario& scenario, const std::filesystem::path& file)
 /// The raster on the nominal surface, or the CSV file.
 [[nodiscard]] problems::Path make_path(const Scenario& scenario);
 [[nodiscard]] RobotOptions make_robot_options(const Scenario& scenario);
+
+/// An `ppfc ocp eval` problem file (docs/ocp-eval.md): the robot, path and ocp sections
+/// of a scenario plus one OCP state and a decision vector.
+struct OcpProblemFile {
+  Scenario scenario;  // robot, surface/path and ocp sections as read (others default)
+  Eigen::VectorXd q, qd, u0;
+  std::size_t k0 = 0;
+  Eigen::VectorXd mu;  // empty: zeros
+};
+[[nodiscard]] OcpProblemFile parse_ocp_problem(std::string_view text, std::string_view source,
+                                               const std::filesystem::path& base_directory = {});
+[[nodiscard]] OcpProblemFile load_ocp_problem(const std::filesystem::path& file);
 
 /// Everything a closed-loop run starts from.
 struct World {

@@ -1,0 +1,116 @@
+// `ppfc simulate`: the closed-loop simulation of a scenario (default: the embedded
+// bio-printing experiment), with a progress bar, a summary table like the letter's
+// Table II, and (with --out) the per-period log, JSON summary, resolved scenario, path
+// and plots.
+#include <chrono>
+#include <filesystem>
+#include <iostream>
+#include <string>
+
+#include "command.hpp"
+#include "ppfc/problems/path.hpp"
+#include "ppfc/sim/closed_loop.hpp"
+#include "ppfc/sim/scenario.hpp"
+
+namespace {
+
+struct SimulateOptions {
+  std::string scenario;
+  std::string solver;
+  std::string controller;
+  std::string out;
+  bool no_external = false;
+  bool quiet = false;
+  double duration = 0.0;
+};
+
+int run_simulate(const SimulateOptions& o) {
+  ppfc::sim::Scenario scenario =
+      o.scenario.empty() ? ppfc::sim::default_scenario() : ppfc::sim::load_scenario(o.scenario);
+  if (o.duration > 0.0) {
+    scenario.simulation.duration = o.duration;
+    if (scenario.simulation.settling_time >= o.duration) {
+      scenario.simulation.settling_time = 0.5 * o.duration;
+    }
+  }
+  ppfc::sim::RunOptions ro;
+  ro.solver = o.solver;
+  ro.controller = o.controller;
+  ro.external_off = o.no_external;
+  if (!ro.solver.empty()) scenario.solver.name = ro.solver;
+  if (!ro.controller.empty()) scenario.controller.kind = ro.controller;
+  if (ro.external_off) scenario.external_controller.kind = "none";
+
+  std::filesystem::path out;
+  if (!o.out.empty()) {
+    out = o.out;
+    std::error_code ec;
+    std::filesystem::create_directories(out, ec);
+    if (ec || !std::filesystem::is_directory(out)) {
+      throw std::runtime_error("--out " + o.out + ": cannot create the folder");
+    }
+  }
+  const auto start = std::chrono::steady_clock::now();
+  const bool tty = !o.quiet;
+  ro.progress = [&](double fraction, const ppfc::sim::PeriodRecord& r) {
+    if (!tty) return;
+    const int width = 30;
+    const int filled = static_cast<int>(fraction * width);
+    std::cerr << "\r[" << std::string(static_cast<std::size_t>(filled), '#')
+              << std::string(static_cast<std::size_t>(width - filled), '.') << "] "
+              << static_cast<int>(100 * fraction) << "%  t = " << static_cast<int>(r.time)
+              << " s  lateral " << 1e3 * r.lateral_error << " mm      " << std::flush;
+  };
+  ppfc::sim::ClosedLoop loop(scenario, ro);
+  std::cerr << "ppfc simulate: " << scenario.name << ", " << scenario.controller.kind
+            << " controller, solver " << scenario.solver.name << ", path "
+            << 1e3 * loop.world().path.length() << " mm, " << loop.world().path.num_points()
+            << " points\n";
+  const ppfc::sim::RunSummary summary = loop.run();
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (tty) std::cerr << "\r" << std::string(80, ' ') << "\r";
+  std::cout << ppfc::sim::summary_table(summary);
+  std::cout << "(simulated " << summary.duration << " s in " << wall << " s of wall time)\n";
+  if (!out.empty()) {
+    ppfc::sim::write_records_csv(loop.records(), out / "log.csv");
+    ppfc::sim::write_text_file(out / "summary.json", ppfc::sim::summary_json(summary));
+    ppfc::sim::write_text_file(out / "scenario.json", ppfc::sim::to_json(scenario));
+    ppfc::sim::write_text_file(out / "path.csv",
+                               ppfc::problems::format_path_csv(loop.world().path));
+    std::string message;
+    const auto plots = ppfc::sim::write_plots(loop.records(), loop.world(), summary, out, message);
+    if (!message.empty()) std::cerr << "ppfc simulate: warning: " << message << "\n";
+    std::cout << "wrote " << (out / "log.csv").string() << ", summary.json, scenario.json, "
+              << "path.csv";
+    for (const auto& p : plots) std::cout << ", " << p.filename().string();
+    std::cout << "\n";
+  }
+  return summary.completed ? 0 : 3;
+}
+
+const ppfc::app::CommandRegistration kSimulate{ppfc::app::Command{
+    "simulate",
+    "Closed-loop simulation of a scenario (default: the embedded bio-printing experiment)",
+    [](CLI::App& sub) -> std::function<int()> {
+      auto o = std::make_shared<SimulateOptions>();
+      sub.add_option("--scenario", o->scenario,
+                     "Scenario file (JSON, docs/scenario.md); default: the embedded one")
+          ->check(CLI::ExistingFile);
+      sub.add_option("--solver", o->solver, "OCP solver: gpsqp or ipopt (overrides the scenario)")
+          ->check(CLI::IsMember({"gpsqp", "ipopt"}));
+      sub.add_option("--controller", o->controller,
+                     "ppfc (default) or tracking (time-parameterised baseline)")
+          ->check(CLI::IsMember({"ppfc", "tracking"}));
+      sub.add_option("--out", o->out,
+                     "Folder for log.csv, summary.json, scenario.json, "
+                     "path.csv and SVG plots");
+      sub.add_flag("--no-external", o->no_external,
+                   "Switch the external (layer-height) controller off");
+      sub.add_option("--duration", o->duration, "Limit the simulated time [s]")
+          ->check(CLI::PositiveNumber);
+      sub.add_flag("--quiet", o->quiet, "No progress bar");
+      return [o] { return run_simulate(*o); };
+    }}};
+
+}  // namespace

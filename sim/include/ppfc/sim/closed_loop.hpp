@@ -1,0 +1,122 @@
+#pragma once
+// The closed-loop simulation of a scenario (method.md sections 6-8): each control period
+// the tool's distance sensor measures the layer height on the TRUE surface, the
+// controller (PPFC or the tracking baseline) turns the measured joint state and reading
+// into a joint-velocity command, and the robot integrates it at 1 kHz. Every period is
+// recorded; the summary holds the letter's Table II figures and the solver statistics.
+#include <Eigen/Core>
+
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "ppfc/control/controller.hpp"
+#include "ppfc/sim/robot.hpp"
+#include "ppfc/sim/scenario.hpp"
+#include "ppfc/sim/sensor.hpp"
+
+namespace ppfc::sim {
+
+// One control period, as logged (CSV columns in docs/simulation.md).
+struct PeriodRecord {
+  double time = 0.0;
+  Eigen::VectorXd q, qd;
+  Eigen::Vector3d position, axis;               // tool, measured (forward kinematics)
+  Eigen::Vector3d desired_point, desired_axis;  // path at the tracked (k, lambda)
+  std::size_t segment = 0;
+  double lambda = 0.0, arc_length = 0.0;
+  bool height_valid = false;
+  double height_measured = 0.0;  // sensor reading [m] (NaN if invalid)
+  double height_true = 0.0;      // noise-free distance along n to the true surface [m]
+  double lateral_error = 0.0;    // signed, w_k . (p - p_d,k) [m]
+  double axis_error_deg = 0.0;   // angle between n and n_d(p) [deg]
+  double height_error = 0.0;     // height_true - h_d [m]
+  double speed = 0.0;            // progress speed d(arc length)/dt [m/s]
+  double solve_time = 0.0;       // [s]
+  int iterations = 0, outer_iterations = 0;
+  std::string solve_status;
+  control::ControlMode mode = control::ControlMode::kNormal;
+  int limited_joints = 0;
+  double normal_velocity = 0.0;  // external controller [m/s]
+  std::string event;             // why the mode is not normal, if it is not
+};
+
+struct Statistic {
+  double rms = 0.0, mean = 0.0, std = 0.0, max_abs = 0.0, p99 = 0.0;
+  long count = 0;
+};
+Statistic statistic(const std::vector<double>& values);
+
+struct RunSummary {
+  std::string scenario, controller, solver, formulation;
+  bool completed = false;  // the path end was reached and the robot stopped
+  double duration = 0.0;   // simulated seconds
+  long periods = 0;
+  double settling_time = 0.0;                // statistics ignore t < settling_time
+  double path_length = 0.0, progress = 0.0;  // [m] arc length reached
+  Statistic lateral_error_mm, axis_error_deg, height_error_mm, speed_mm_s, solve_time_ms;
+  Statistic iterations, outer_iterations;
+  double v_d_mm_s = 0.0;
+  double desired_height_mm = 0.0;
+  long solver_failures = 0;           // periods whose solve was not usable
+  std::map<std::string, long> modes;  // periods per control mode
+  long limited_commands = 0;          // periods with a command limited for safety
+  double min_joint_margin = 0.0;      // [rad], smallest distance to a position limit
+  long joint_limit_violations = 0;
+  long saturated_commands = 0;  // robot-side velocity saturations
+  long invalid_readings = 0;
+  std::string machine;  // CPU model, for solve times
+};
+
+struct RunOptions {
+  // Overrides of the scenario (empty: as in the scenario).
+  std::string solver;      // "gpsqp" | "ipopt"
+  std::string controller;  // "ppfc" | "tracking"
+  bool external_off = false;
+  // Fault injection (tests, reliability runs): called with every OCP solution.
+  control::SolutionHook solution_hook;
+  // Progress: called every `progress_every` periods with the fraction of path done.
+  std::function<void(double fraction, const PeriodRecord&)> progress;
+  int progress_every = 100;
+  bool keep_records = true;
+};
+
+class ClosedLoop {
+ public:
+  explicit ClosedLoop(Scenario scenario, RunOptions options = {});
+  ~ClosedLoop();
+  RunSummary run();
+  const std::vector<PeriodRecord>& records() const { return records_; }
+  const World& world() const { return world_; }
+  const Scenario& scenario() const { return scenario_; }
+
+ private:
+  Scenario scenario_;
+  RunOptions options_;
+  World world_;
+  std::vector<PeriodRecord> records_;
+};
+
+// Converts the scenario's solver section (throws ScenarioError for a bad value).
+solvers::SolverOptions solver_options(const SolverConfig& config);
+
+// Output of a run (each file written to a temporary name and renamed, so a failed run
+// never leaves a half-written file behind).
+void write_records_csv(const std::vector<PeriodRecord>& records, const std::filesystem::path& file);
+std::string summary_json(const RunSummary& summary);
+void write_text_file(const std::filesystem::path& file, const std::string& text);
+// A table like the letter's Table II, for people.
+std::string summary_table(const RunSummary& summary);
+// SVG plots by gnuplot (desired vs executed path, errors and height over time,
+// solve-time histogram). Returns the files written; an empty list and a warning in
+// `message` when gnuplot is unavailable.
+std::vector<std::filesystem::path> write_plots(const std::vector<PeriodRecord>& records,
+                                               const World& world, const RunSummary& summary,
+                                               const std::filesystem::path& dir,
+                                               std::string& message);
+std::string machine_description();
+
+}  // namespace ppfc::sim

@@ -1,0 +1,231 @@
+#include "ppfc/sim/closed_loop.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <numeric>
+
+#include "ppfc/control/external.hpp"
+#include "ppfc/kinematics/evaluate.hpp"
+#include "ppfc/problems/ocp.hpp"
+#include "ppfc/solvers/solver.hpp"
+
+namespace ppfc::sim {
+
+using Eigen::VectorXd;
+
+Statistic statistic(const std::vector<double>& values) {
+  Statistic s;
+  s.count = static_cast<long>(values.size());
+  if (values.empty()) return s;
+  double sum = 0, sq = 0;
+  for (double v : values) {
+    sum += v;
+    sq += v * v;
+    s.max_abs = std::max(s.max_abs, std::abs(v));
+  }
+  const double n = static_cast<double>(values.size());
+  s.mean = sum / n;
+  s.rms = std::sqrt(sq / n);
+  s.std = std::sqrt(std::max(0.0, sq / n - s.mean * s.mean));
+  std::vector<double> a(values.size());
+  std::transform(values.begin(), values.end(), a.begin(), [](double v) { return std::abs(v); });
+  const auto idx = static_cast<std::size_t>(std::ceil(0.99 * n)) - 1;
+  std::nth_element(a.begin(), a.begin() + static_cast<std::ptrdiff_t>(idx), a.end());
+  s.p99 = a[idx];
+  return s;
+}
+
+solvers::SolverOptions solver_options(const SolverConfig& c) {
+  solvers::SolverOptions o;
+  o.tolerance = c.tolerance;
+  o.max_iterations = c.max_iterations;
+  o.time_budget = c.time_budget;
+  o.print_level = c.print_level;
+  if (c.hessian == "auto") {
+    o.hessian = solvers::HessianChoice::kAuto;
+  } else if (c.hessian == "exact") {
+    o.hessian = solvers::HessianChoice::kExact;
+  } else if (c.hessian == "gauss_newton") {
+    o.hessian = solvers::HessianChoice::kGaussNewton;
+  } else if (c.hessian == "quasi_newton") {
+    o.hessian = solvers::HessianChoice::kQuasiNewton;
+  } else {
+    throw ScenarioError("solver.hessian: unknown value \"" + c.hessian +
+                        "\" (known: auto, exact, gauss_newton, quasi_newton)");
+  }
+  for (const auto& [k, v] : c.backend) {
+    std::visit([&, key = k](const auto& x) { o.backend[key] = x; }, v);
+  }
+  return o;
+}
+
+ClosedLoop::ClosedLoop(Scenario scenario, RunOptions options)
+    : scenario_(std::move(scenario)),
+      options_(std::move(options)),
+      world_(build_world(scenario_)) {}
+
+ClosedLoop::~ClosedLoop() = default;
+
+RunSummary ClosedLoop::run() {
+  records_.clear();
+  const Scenario& sc = scenario_;
+  const auto& chain = world_.chain;
+  const auto& path = world_.path;
+  const std::string kind = options_.controller.empty() ? sc.controller.kind : options_.controller;
+  const std::string solver_name = options_.solver.empty() ? sc.solver.name : options_.solver;
+  const double dt = sc.ocp.dt;
+
+  auto make_external = [&]() -> std::unique_ptr<control::ExternalController> {
+    if (options_.external_off || sc.external_controller.kind == "none") {
+      return std::make_unique<control::NoExternalController>();
+    }
+    return std::make_unique<control::LayerHeightController>(sc.external_controller.k_h,
+                                                            sc.external_controller.h_d);
+  };
+  std::unique_ptr<control::Controller> controller;
+  if (kind == "ppfc") {
+    auto ocp = std::make_shared<problems::PpfcOcp>(chain, path, sc.ocp);
+    control::ControllerOptions co;
+    co.external_damping = sc.controller.external_damping;
+    co.brake_fraction = sc.controller.brake_fraction;
+    co.stop_time = sc.controller.stop_time;
+    co.projection = sc.controller.projection == "task_space" ? control::NormalProjection::kTaskSpace
+                    : sc.controller.projection == "none"     ? control::NormalProjection::kNone
+                                                         : control::NormalProjection::kJointSpace;
+    auto ppfc = std::make_unique<control::PpfcController>(
+        ocp, solvers::make_solver(solver_name, solver_options(sc.solver)), make_external(), co);
+    if (options_.solution_hook) ppfc->set_solution_hook(options_.solution_hook);
+    controller = std::move(ppfc);
+  } else if (kind == "tracking") {
+    control::TrackingOptions to;
+    to.position_gain = sc.controller.position_gain;
+    to.orientation_gain = sc.controller.orientation_gain;
+    to.damping = sc.controller.tracking_damping;
+    to.dt = dt;
+    to.v_d = sc.ocp.v_d;
+    controller = std::make_unique<control::TrackingController>(chain, path, make_external(), to);
+  } else {
+    throw ScenarioError("controller.kind: unknown value \"" + kind + "\" (known: ppfc, tracking)");
+  }
+
+  RobotSimulator robot(chain, world_.q0, make_robot_options(sc));
+  DistanceSensor sensor(*world_.true_surface, sc.sensor);
+  kinematics::ChainData kin(chain);
+
+  RunSummary sum;
+  sum.scenario = sc.name;
+  sum.controller = kind;
+  sum.solver = kind == "ppfc" ? solver_name : "none";
+  sum.formulation = problems::to_string(sc.ocp.formulation);
+  sum.settling_time = sc.simulation.settling_time;
+  sum.path_length = path.length();
+  sum.v_d_mm_s = 1e3 * sc.ocp.v_d;
+  sum.desired_height_mm = 1e3 * sc.external_controller.h_d;
+  sum.machine = machine_description();
+
+  std::vector<double> lateral, axis, height, speed, solve_ms, iters, outers;
+  const int substeps = std::max(1, static_cast<int>(std::ceil(dt / sc.simulation.dt - 1e-9)));
+  VectorXd previous_cmd = robot.qd(), ramp = robot.qd();
+  const long max_periods = static_cast<long>(std::floor(sc.simulation.duration / dt)) + 1;
+  double prev_arc = 0.0;
+  PeriodRecord rec;
+  for (long k = 0; k < max_periods; ++k) {
+    const double t = static_cast<double>(k) * dt;
+    kinematics::compute_pose(chain, kin, robot.q());
+    const SensorReading reading = sensor.measure(t, kin.position, kin.axis);
+    const SensorReading truth = sensor.ideal(t, kin.position, kin.axis);
+    control::Measurement m;
+    m.time = t;
+    m.q = robot.q();
+    m.qd = robot.qd();
+    m.process.reading_valid = reading.valid;
+    m.process.reading_stale = reading.stale;
+    m.process.reading = reading.value;
+    const VectorXd cmd = controller->update(m);
+    const control::ControlStatus& st = controller->status();
+
+    rec.time = t;
+    rec.q = m.q;
+    rec.qd = m.qd;
+    rec.position = kin.position;
+    rec.axis = kin.axis;
+    rec.segment = st.tracked.k;
+    rec.lambda = st.tracked.lambda;
+    rec.arc_length = st.tracked.arc_length;
+    const double lam = std::clamp(rec.lambda, 0.0, path.segment(rec.segment).length);
+    rec.desired_point = path.desired_point(rec.segment, lam);
+    rec.desired_axis = path.desired_axis(rec.segment, rec.lambda);
+    rec.height_valid = reading.valid;
+    rec.height_measured = reading.valid ? reading.value : std::nan("");
+    rec.height_true = truth.valid ? truth.true_distance : std::nan("");
+    rec.lateral_error = path.lateral_error(rec.segment, kin.position);
+    rec.axis_error_deg =
+        std::acos(std::clamp(kin.axis.dot(rec.desired_axis), -1.0, 1.0)) * 180.0 / M_PI;
+    rec.height_error = rec.height_true - sc.external_controller.h_d;
+    rec.speed = k == 0 ? 0.0 : (rec.arc_length - prev_arc) / dt;
+    prev_arc = rec.arc_length;
+    rec.solve_time = st.solve_time;
+    rec.iterations = st.iterations;
+    rec.outer_iterations = st.outer_iterations;
+    rec.solve_status = kind == "ppfc" ? solvers::to_string(st.solve_status) : "-";
+    rec.mode = st.mode;
+    rec.limited_joints = st.limited_joints;
+    rec.normal_velocity = st.normal_velocity;
+    rec.event = st.message;
+
+    ++sum.modes[control::to_string(st.mode)];
+    if (st.solve_failed) ++sum.solver_failures;
+    if (st.limited_joints > 0) ++sum.limited_commands;
+    if (!reading.valid) ++sum.invalid_readings;
+    const bool moving =
+        st.mode == control::ControlMode::kNormal || st.mode == control::ControlMode::kReuse;
+    if (t >= sc.simulation.settling_time && st.mode != control::ControlMode::kStopped) {
+      lateral.push_back(1e3 * rec.lateral_error);
+      axis.push_back(rec.axis_error_deg);
+      if (std::isfinite(rec.height_error)) height.push_back(1e3 * rec.height_error);
+      // Progress speed away from the start and the stopping ramp at the end.
+      if (moving && rec.arc_length < path.length() - sc.ocp.v_d * 2.0 * sc.controller.stop_time) {
+        speed.push_back(1e3 * rec.speed);
+      }
+    }
+    if (kind == "ppfc" && st.mode != control::ControlMode::kFinishing &&
+        st.mode != control::ControlMode::kStopped) {
+      solve_ms.push_back(1e3 * st.solve_time);
+      iters.push_back(st.iterations);
+      outers.push_back(st.outer_iterations);
+    }
+    if (options_.keep_records) records_.push_back(rec);
+    if (options_.progress && options_.progress_every > 0 && k % options_.progress_every == 0) {
+      options_.progress(std::clamp(rec.arc_length / path.length(), 0.0, 1.0), rec);
+    }
+    sum.periods = k + 1;
+    sum.duration = t;
+    sum.progress = rec.arc_length;
+    if (controller->finished()) {
+      sum.completed = true;
+      break;
+    }
+    // The robot's 1 kHz loop receives the command as a linear ramp from the previous
+    // one: joint velocities are continuous, and the motion over the period is the
+    // constant-acceleration motion the OCP's model (eq. 1) predicts.
+    for (int s = 1; s <= substeps; ++s) {
+      ramp = previous_cmd + (static_cast<double>(s) / substeps) * (cmd - previous_cmd);
+      robot.step(ramp, dt / substeps);
+    }
+    previous_cmd = cmd;
+  }
+  sum.lateral_error_mm = statistic(lateral);
+  sum.axis_error_deg = statistic(axis);
+  sum.height_error_mm = statistic(height);
+  sum.speed_mm_s = statistic(speed);
+  sum.solve_time_ms = statistic(solve_ms);
+  sum.iterations = statistic(iters);
+  sum.outer_iterations = statistic(outers);
+  sum.min_joint_margin = robot.min_limit_margin();
+  sum.joint_limit_violations = robot.violations();
+  sum.saturated_commands = robot.saturated_steps();
+  return sum;
+}
+
+}  // namespace ppfc::sim

@@ -1,0 +1,247 @@
+// Output of a closed-loop run: CSV log, JSON summary, a readable table, gnuplot plots.
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+
+#include "ppfc/problems/path.hpp"
+#include "ppfc/sim/closed_loop.hpp"
+
+namespace ppfc::sim {
+
+namespace {
+
+std::filesystem::path temporary_name(const std::filesystem::path& file) {
+  return file.string() + ".partial";
+}
+
+nlohmann::ordered_json stat_json(const Statistic& s) {
+  return {{"rms", s.rms},     {"mean", s.mean}, {"std", s.std},
+          {"max", s.max_abs}, {"p99", s.p99},   {"count", s.count}};
+}
+
+}  // namespace
+
+void write_text_file(const std::filesystem::path& file, const std::string& text) {
+  const auto tmp = temporary_name(file);
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw std::runtime_error(file.string() + ": cannot be written");
+    out << text;
+    out.flush();
+    if (!out) {
+      std::error_code ec;
+      std::filesystem::remove(tmp, ec);
+      throw std::runtime_error(file.string() + ": write failed");
+    }
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, file, ec);
+  if (ec) {
+    std::filesystem::remove(tmp, ec);
+    throw std::runtime_error(file.string() + ": cannot be written (" + ec.message() + ")");
+  }
+}
+
+void write_records_csv(const std::vector<PeriodRecord>& records,
+                       const std::filesystem::path& file) {
+  std::ostringstream os;
+  os << std::setprecision(10);
+  const int n = records.empty() ? 0 : static_cast<int>(records.front().q.size());
+  os << "time";
+  for (int a = 1; a <= n; ++a) os << ",q" << a;
+  for (int a = 1; a <= n; ++a) os << ",qd" << a;
+  os << ",px,py,pz,nx,ny,nz,pdx,pdy,pdz,ndx,ndy,ndz,segment,lambda,arc_length,height_valid,"
+        "height_measured,height_true,lateral_error,axis_error_deg,height_error,speed,"
+        "solve_time,iterations,outer_iterations,status,mode,limited_joints,normal_velocity\n";
+  for (const auto& r : records) {
+    os << r.time;
+    for (int a = 0; a < n; ++a) os << ',' << r.q[a];
+    for (int a = 0; a < n; ++a) os << ',' << r.qd[a];
+    for (const auto* v : {&r.position, &r.axis, &r.desired_point, &r.desired_axis}) {
+      os << ',' << (*v)[0] << ',' << (*v)[1] << ',' << (*v)[2];
+    }
+    os << ',' << r.segment << ',' << r.lambda << ',' << r.arc_length << ','
+       << (r.height_valid ? 1 : 0) << ',' << r.height_measured << ',' << r.height_true << ','
+       << r.lateral_error << ',' << r.axis_error_deg << ',' << r.height_error << ',' << r.speed
+       << ',' << r.solve_time << ',' << r.iterations << ',' << r.outer_iterations << ','
+       << r.solve_status << ',' << control::to_string(r.mode) << ',' << r.limited_joints << ','
+       << r.normal_velocity << '\n';
+  }
+  write_text_file(file, os.str());
+}
+
+std::string summary_json(const RunSummary& s) {
+  nlohmann::ordered_json j;
+  j["scenario"] = s.scenario;
+  j["controller"] = s.controller;
+  j["solver"] = s.solver;
+  j["formulation"] = s.formulation;
+  j["completed"] = s.completed;
+  j["duration_s"] = s.duration;
+  j["periods"] = s.periods;
+  j["settling_time_s"] = s.settling_time;
+  j["path_length_m"] = s.path_length;
+  j["progress_m"] = s.progress;
+  j["lateral_error_mm"] = stat_json(s.lateral_error_mm);
+  j["axis_misalignment_deg"] = stat_json(s.axis_error_deg);
+  j["layer_height_error_mm"] = stat_json(s.height_error_mm);
+  j["progress_speed_mm_s"] = stat_json(s.speed_mm_s);
+  j["desired_speed_mm_s"] = s.v_d_mm_s;
+  j["desired_layer_height_mm"] = s.desired_height_mm;
+  j["solve_time_ms"] = stat_json(s.solve_time_ms);
+  j["iterations"] = stat_json(s.iterations);
+  j["outer_iterations"] = stat_json(s.outer_iterations);
+  j["solver_failures"] = s.solver_failures;
+  j["modes"] = s.modes;
+  j["limited_commands"] = s.limited_commands;
+  j["min_joint_limit_margin_rad"] = s.min_joint_margin;
+  j["joint_limit_violations"] = s.joint_limit_violations;
+  j["robot_velocity_saturations"] = s.saturated_commands;
+  j["invalid_sensor_readings"] = s.invalid_readings;
+  j["machine"] = s.machine;
+  return j.dump(2) + "\n";
+}
+
+std::string summary_table(const RunSummary& s) {
+  std::ostringstream os;
+  os << std::fixed;
+  os << "scenario " << s.scenario << " | controller " << s.controller << " | solver " << s.solver
+     << " (" << s.formulation << ")\n";
+  os << "path " << std::setprecision(1) << 1e3 * s.progress << " of " << 1e3 * s.path_length
+     << " mm in " << std::setprecision(2) << s.duration << " s (" << s.periods
+     << " periods): " << (s.completed ? "completed" : "NOT completed") << "\n";
+  os << "statistics after a settling phase of " << s.settling_time << " s\n\n";
+  os << std::left << std::setw(30) << "" << std::right << std::setw(11) << "RMS" << std::setw(11)
+     << "std" << std::setw(11) << "max" << std::setw(11) << "mean"
+     << "\n";
+  auto row = [&](const std::string& name, const Statistic& st, int prec) {
+    if (st.count == 0) {
+      os << std::left << std::setw(30) << name << std::right << std::setw(11) << "n/a"
+         << "  (no valid sample)\n";
+      return;
+    }
+    os << std::left << std::setw(30) << name << std::right << std::setprecision(prec)
+       << std::setw(11) << st.rms << std::setw(11) << st.std << std::setw(11) << st.max_abs
+       << std::setw(11) << st.mean << "\n";
+  };
+  row("lateral error [mm]", s.lateral_error_mm, 4);
+  row("axis misalignment [deg]", s.axis_error_deg, 4);
+  row("layer height error [mm]", s.height_error_mm, 4);
+  row("progress speed [mm/s]", s.speed_mm_s, 3);
+  os << std::left << std::setw(30) << "  desired speed v_d [mm/s]" << std::right
+     << std::setprecision(3) << std::setw(11) << s.v_d_mm_s << "\n";
+  if (s.controller == "ppfc") {
+    os << "\nsolve time [ms]: mean " << std::setprecision(3) << s.solve_time_ms.mean << ", std "
+       << s.solve_time_ms.std << ", p99 " << s.solve_time_ms.p99 << ", max "
+       << s.solve_time_ms.max_abs << "  (" << s.machine << ")\n";
+    os << "iterations per period: mean " << std::setprecision(2) << s.iterations.mean << ", max "
+       << std::setprecision(0) << s.iterations.max_abs << "; Algorithm 2 outer iterations: mean "
+       << std::setprecision(2) << s.outer_iterations.mean << ", max " << std::setprecision(0)
+       << s.outer_iterations.max_abs << "\n";
+    os << "solver failures: " << s.solver_failures << "\n";
+  }
+  os << "modes:";
+  for (const auto& [k, v] : s.modes) os << " " << k << " " << v;
+  os << "\nminimum joint-limit margin " << std::setprecision(4) << s.min_joint_margin
+     << " rad, joint-limit violations " << s.joint_limit_violations
+     << ", commands limited for safety " << s.limited_commands << "\n";
+  return os.str();
+}
+
+std::string machine_description() {
+  std::ifstream in("/proc/cpuinfo");
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind("model name", 0) == 0) {
+      const auto colon = line.find(':');
+      if (colon != std::string::npos) return line.substr(colon + 2);
+    }
+  }
+  return "unknown CPU";
+}
+
+std::vector<std::filesystem::path> write_plots(const std::vector<PeriodRecord>& records,
+                                               const World& world, const RunSummary& summary,
+                                               const std::filesystem::path& dir,
+                                               std::string& message) {
+  std::vector<std::filesystem::path> written;
+  if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) {
+    message = "gnuplot not found: no plots written (scripts/install-deps.sh installs it)";
+    return written;
+  }
+  // Plot data in one small file (gnuplot reads whitespace-separated columns).
+  std::ostringstream data;
+  data << std::setprecision(9);
+  data << "# t px py pz pdx pdy pdz lateral_mm axis_deg height_true_mm height_meas_mm "
+          "solve_ms\n";
+  for (const auto& r : records) {
+    data << r.time << ' ' << r.position.x() << ' ' << r.position.y() << ' ' << r.position.z() << ' '
+         << r.desired_point.x() << ' ' << r.desired_point.y() << ' ' << r.desired_point.z() << ' '
+         << 1e3 * r.lateral_error << ' ' << r.axis_error_deg << ' '
+         << (std::isfinite(r.height_true) ? 1e3 * r.height_true : NAN) << ' '
+         << (std::isfinite(r.height_measured) ? 1e3 * r.height_measured : NAN) << ' '
+         << 1e3 * r.solve_time << '\n';
+  }
+  std::ostringstream pathdata;
+  pathdata << std::setprecision(9);
+  for (const auto& p : world.path.points())
+    pathdata << p.x() << ' ' << p.y() << ' ' << p.z() << '\n';
+  const auto data_file = dir / "plot_data.txt";
+  const auto path_file = dir / "plot_path.txt";
+  write_text_file(data_file, data.str());
+  write_text_file(path_file, pathdata.str());
+
+  std::ostringstream gp;
+  gp << "set terminal svg size 1000,700 dynamic background rgb 'white' font 'sans,12'\n"
+     << "set datafile missing 'nan'\n"
+     << "set output '" << (dir / "path.svg").string() << "'\n"
+     << "set title 'Desired and executed tool path (top view, mm) - " << summary.controller
+     << "'\nset xlabel 'x [mm]'\nset ylabel 'y [mm]'\nset size ratio -1\nset grid\n"
+     << "plot '" << path_file.string()
+     << "' using ($1*1e3):($2*1e3) with lines lw 2 lc rgb '#999999' title 'desired path', '"
+     << data_file.string()
+     << "' using ($2*1e3):($3*1e3) with lines lw 1 lc rgb '#d62728' title 'executed'\n"
+     << "set size noratio\nunset title\n"
+     << "set output '" << (dir / "errors.svg").string() << "'\n"
+     << "set multiplot layout 3,1 title 'Errors over time (" << summary.controller << ", "
+     << summary.solver << ")'\nset xlabel 'time [s]'\n"
+     << "set ylabel 'lateral error [mm]'\nplot '" << data_file.string()
+     << "' using 1:8 with lines lc rgb '#1f77b4' notitle\n"
+     << "set ylabel 'axis misalignment [deg]'\nplot '" << data_file.string()
+     << "' using 1:9 with lines lc rgb '#2ca02c' notitle\n"
+     << "set ylabel 'layer height [mm]'\nplot '" << data_file.string()
+     << "' using 1:11 with lines lc rgb '#bbbbbb' title 'measured', '' using 1:10 with lines lw 2 "
+        "lc rgb '#d62728' title 'true', "
+     << summary.desired_height_mm << " with lines dt 2 lc rgb 'black' title 'h_d'\n"
+     << "unset multiplot\n";
+  if (summary.controller == "ppfc") {
+    gp << "set output '" << (dir / "solve_time.svg").string() << "'\n"
+       << "set title 'OCP solve time per period (" << summary.solver << ")'\n"
+       << "set xlabel 'solve time [ms]'\nset ylabel 'periods'\nset style fill solid 0.6\n"
+       << "binwidth = " << std::max(1e-3, summary.solve_time_ms.max_abs / 60.0) << "\n"
+       << "bin(x) = binwidth * floor(x / binwidth) + binwidth / 2\n"
+       << "plot '" << data_file.string()
+       << "' using (bin($12)):(1.0) smooth frequency with boxes lc rgb '#1f77b4' notitle\n";
+  }
+  const auto script = dir / "plots.gp";
+  write_text_file(script, gp.str());
+  const std::string cmd =
+      "gnuplot '" + script.string() + "' 2>'" + (dir / "gnuplot.log").string() + "'";
+  if (std::system(cmd.c_str()) != 0) {
+    message = "gnuplot failed; see " + (dir / "gnuplot.log").string();
+    return written;
+  }
+  std::error_code ec;
+  std::filesystem::remove(dir / "gnuplot.log", ec);
+  for (const char* f : {"path.svg", "errors.svg", "solve_time.svg"}) {
+    if (std::filesystem::exists(dir / f)) written.push_back(dir / f);
+  }
+  return written;
+}
+
+}  // namespace ppfc::sim
