@@ -1,0 +1,65 @@
+// The ppfc simulate command: outputs on a short run, and a clear error for a bad file.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+namespace {
+
+struct Run {
+  int status = -1;
+  std::string output;
+};
+
+Run run(const std::string& args) {
+  Run r;
+  const std::string cmd = std::string(PPFC_CLI) + " " + args + " 2>&1";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  if (pipe == nullptr) return r;
+  std::array<char, 4096> buf{};
+  while (fgets(buf.data(), static_cast<int>(buf.size()), pipe) != nullptr) r.output += buf.data();
+  const int status = pclose(pipe);
+  r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+TEST(SimulateCli, WritesLogSummaryScenarioPathAndPlots) {
+  const auto dir = std::filesystem::temp_directory_path() / "ppfc_simulate_cli_test";
+  std::filesystem::remove_all(dir);
+  const auto r = run("simulate --duration 1.5 --quiet --out " + dir.string());
+  // A 1.5 s run does not complete the path: exit status 3, but every file is written.
+  EXPECT_EQ(r.status, 3) << r.output;
+  EXPECT_NE(r.output.find("lateral error [mm]"), std::string::npos) << r.output;
+  for (const char* f : {"log.csv", "summary.json", "scenario.json", "path.csv"}) {
+    EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
+  }
+  std::ifstream log(dir / "log.csv");
+  std::string header;
+  std::getline(log, header);
+  EXPECT_NE(header.find("lateral_error"), std::string::npos);
+  int lines = 0;
+  for (std::string line; std::getline(log, line);) ++lines;
+  EXPECT_EQ(lines, 151);
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    EXPECT_NE(e.path().extension(), ".partial") << "half-written file left: " << e.path();
+  }
+  std::filesystem::remove_all(dir);
+}
+
+TEST(SimulateCli, BadScenarioFileIsAClearError) {
+  const auto file = std::filesystem::temp_directory_path() / "ppfc_bad_scenario.json";
+  {
+    std::ofstream out(file);
+    out << R"({"ocp": {"hp": -3}})";
+  }
+  const auto r = run("simulate --quiet --scenario " + file.string());
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.output.find("ocp.hp"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(file.string()), std::string::npos) << r.output;
+  std::filesystem::remove(file);
+}
+
+}  // namespace
