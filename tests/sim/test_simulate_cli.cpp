@@ -63,3 +63,36 @@ TEST(SimulateCli, BadScenarioFileIsAClearError) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(OcpEvalCli, PrintsTermsTotalGradientSegmentsAndPositions) {
+  const auto r =
+      run("ocp eval --problem " + std::string(PPFC_SOURCE_DIR) + "/scenarios/ocp_problem.json");
+  ASSERT_EQ(r.status, 0) << r.output;
+  for (const char* key : {"\"terms\"", "\"lateral_error\"", "\"total\"", "\"gradient\"",
+                          "\"segments\"", "\"tool_positions\""}) {
+    EXPECT_NE(r.output.find(key), std::string::npos) << key << "\n" << r.output;
+  }
+}
+
+TEST(OcpEvalCli, DerivativeCheckPassesOnTheExample) {
+  const auto r =
+      run("ocp check --problem " + std::string(PPFC_SOURCE_DIR) + "/scenarios/ocp_problem.json");
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("derivative check passed"), std::string::npos) << r.output;
+}
+
+TEST(OcpEvalCli, WrongStateSizeNamesTheKey) {
+  const auto file = std::filesystem::temp_directory_path() / "ppfc_bad_ocp_problem.json";
+  {
+    std::ofstream out(file);
+    out << R"({"state": {"q": [0, 0, 0]}})";
+  }
+  const auto r = run("ocp eval --problem " + file.string());
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.output.find("state.q"), std::string::npos) << r.output;
+  std::filesystem::remove(file);
+}
+
+}  // namespace
