@@ -272,8 +272,10 @@ const VectorXd& TrackingController::update(const Measurement& m) {
   twist_[4] = b2.dot(w);
   dls_.solve(task_, twist_, cmd_);
   status_.limited_joints = limit_to_joint_limits(chain_, m.q, m.qd, options_.dt, cmd_);
-  if (!moving && (kin_.position - path_.point(path_.num_points() - 1)).norm() < 1e-4 &&
-      m.qd.lpNorm<Eigen::Infinity>() < 1e-3) {
+  // At the end: tangentially at the last point (the normal offset belongs to the
+  // external controller) and at rest up to the external controller's corrections.
+  const Eigen::Vector3d to_end = path_.point(path_.num_points() - 1) - kin_.position;
+  if (!moving && (Pt * to_end).norm() < 1e-4 && m.qd.lpNorm<Eigen::Infinity>() < 1e-3) {
     status_.mode = ControlMode::kStopped;
   } else if (!moving) {
     status_.mode = ControlMode::kFinishing;
