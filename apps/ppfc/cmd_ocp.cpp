@@ -32,7 +32,8 @@ Instance load(const std::string& path) {
   const auto& sc = in.file.scenario;
   auto chain = ppfc::sim::make_chain(sc);
   auto p = ppfc::sim::make_path(sc);
-  in.ocp = std::make_unique<ppfc::problems::PpfcOcp>(chain, p, sc.ocp);
+  in.ocp =
+      std::make_unique<ppfc::problems::PpfcOcp>(chain, p, sc.ocp, ppfc::sim::make_cost_terms(sc));
   ppfc::problems::OcpState st{in.file.q, in.file.qd, in.file.u0, in.file.k0};
   try {
     in.ocp->set_state(st);

@@ -6,8 +6,10 @@
 #include <numeric>
 
 #include "ppfc/control/external.hpp"
+#include "ppfc/control/force.hpp"
 #include "ppfc/kinematics/evaluate.hpp"
 #include "ppfc/problems/ocp.hpp"
+#include "ppfc/sim/variants.hpp"
 #include "ppfc/solvers/solver.hpp"
 
 namespace ppfc::sim {
@@ -80,12 +82,17 @@ RunSummary ClosedLoop::run() {
     if (options_.external_off || sc.external_controller.kind == "none") {
       return std::make_unique<control::NoExternalController>();
     }
+    if (sc.external_controller.kind == "contact_force") {
+      return std::make_unique<control::ContactForceController>(sc.external_controller.gain,
+                                                               sc.external_controller.desired_force,
+                                                               sc.external_controller.max_speed);
+    }
     return std::make_unique<control::LayerHeightController>(sc.external_controller.k_h,
                                                             sc.external_controller.h_d);
   };
   std::unique_ptr<control::Controller> controller;
   if (kind == "ppfc") {
-    auto ocp = std::make_shared<problems::PpfcOcp>(chain, path, sc.ocp);
+    auto ocp = std::make_shared<problems::PpfcOcp>(chain, path, sc.ocp, make_cost_terms(sc));
     control::ControllerOptions co;
     co.external_damping = sc.controller.external_damping;
     co.brake_fraction = sc.controller.brake_fraction;
@@ -112,6 +119,19 @@ RunSummary ClosedLoop::run() {
   RobotSimulator robot(chain, world_.q0, make_robot_options(sc));
   DistanceSensor sensor(*world_.true_surface, sc.sensor);
   kinematics::ChainData kin(chain);
+  // Process variants: a simulated contact force replaces the distance reading of the
+  // external controller; the monitor collects the variant's own metrics.
+  const bool force_contact = sc.external_controller.kind == "contact_force";
+  std::unique_ptr<ContactForceSensor> force_sensor;
+  if (force_contact) {
+    ContactForceOptions fo;
+    fo.stiffness = sc.external_controller.stiffness;
+    fo.noise_std = sc.external_controller.noise;
+    fo.seed = sc.sensor.seed + 1;
+    force_sensor = std::make_unique<ContactForceSensor>(*world_.true_surface, fo);
+  }
+  ProcessMonitor monitor(process_targets(sc));
+  ContactReading contact;
 
   RunSummary sum;
   sum.scenario = sc.name;
@@ -142,6 +162,12 @@ RunSummary ClosedLoop::run() {
     m.process.reading_valid = reading.valid;
     m.process.reading_stale = reading.stale;
     m.process.reading = reading.value;
+    if (force_sensor) {
+      contact = force_sensor->measure(t, kin.position, kin.axis);
+      m.process.reading_valid = true;
+      m.process.reading_stale = false;
+      m.process.reading = contact.force;
+    }
     const VectorXd cmd = controller->update(m);
     const control::ControlStatus& st = controller->status();
 
@@ -173,6 +199,7 @@ RunSummary ClosedLoop::run() {
     rec.limited_joints = st.limited_joints;
     rec.normal_velocity = st.normal_velocity;
     rec.event = st.message;
+    rec.contact_force = force_sensor ? contact.force : std::nan("");
 
     ++sum.modes[control::to_string(st.mode)];
     if (st.solve_failed) ++sum.solver_failures;
@@ -194,6 +221,11 @@ RunSummary ClosedLoop::run() {
       solve_ms.push_back(1e3 * st.solve_time);
       iters.push_back(st.iterations);
       outers.push_back(st.outer_iterations);
+    }
+    if (monitor.targets().any()) {
+      monitor.add(dt, t >= sc.simulation.settling_time && moving, kin.axis,
+                  path.segment(rec.segment).e, rec.desired_axis, rec.lateral_error, rec.arc_length,
+                  force_sensor ? &contact : nullptr);
     }
     if (options_.keep_records) records_.push_back(rec);
     if (options_.progress && options_.progress_every > 0 && k % options_.progress_every == 0) {
@@ -225,6 +257,7 @@ RunSummary ClosedLoop::run() {
   sum.min_joint_margin = robot.min_limit_margin();
   sum.joint_limit_violations = robot.violations();
   sum.saturated_commands = robot.saturated_steps();
+  sum.process_metrics = monitor.metrics();
   return sum;
 }
 

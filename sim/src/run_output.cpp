@@ -104,6 +104,7 @@ std::string summary_json(const RunSummary& s) {
   j["robot_velocity_saturations"] = s.saturated_commands;
   j["invalid_sensor_readings"] = s.invalid_readings;
   j["machine"] = s.machine;
+  if (!s.process_metrics.empty()) j["process_metrics"] = s.process_metrics;
   return j.dump(2) + "\n";
 }
 
@@ -150,6 +151,13 @@ std::string summary_table(const RunSummary& s) {
   os << "\nminimum joint-limit margin " << std::setprecision(4) << s.min_joint_margin
      << " rad, joint-limit violations " << s.joint_limit_violations
      << ", commands limited for safety " << s.limited_commands << "\n";
+  if (!s.process_metrics.empty()) {
+    os << "\nprocess metrics:\n";
+    for (const auto& [k, v] : s.process_metrics) {
+      os << "  " << std::left << std::setw(34) << k << std::right << std::setprecision(4)
+         << std::setw(12) << v << "\n";
+    }
+  }
   return os.str();
 }
 

@@ -13,6 +13,8 @@
 #include "ppfc/kinematics/error.hpp"
 #include "ppfc/kinematics/evaluate.hpp"
 #include "ppfc/kinematics/panda.hpp"
+#include "ppfc/problems/residuals.hpp"
+#include "ppfc/problems/variants.hpp"
 
 namespace ppfc::sim {
 
@@ -38,6 +40,8 @@ const char* to_string(SurfaceShape shape) {
       return "ellipsoid";
     case SurfaceShape::kPlane:
       return "plane";
+    case SurfaceShape::kFillet:
+      return "fillet";
   }
   return "?";
 }
@@ -266,10 +270,23 @@ void read_robot(Reader r, RobotConfig& c, const std::filesystem::path& base) {
 
 void read_surface(Reader r, SurfaceConfig& c) {
   std::string shape = to_string(c.shape);
-  r.choice("shape", shape, {"cylinder", "ellipsoid", "plane"});
+  r.choice("shape", shape, {"cylinder", "ellipsoid", "plane", "fillet"});
   c.shape = shape == "cylinder"    ? SurfaceShape::kCylinder
             : shape == "ellipsoid" ? SurfaceShape::kEllipsoid
+            : shape == "fillet"    ? SurfaceShape::kFillet
                                    : SurfaceShape::kPlane;
+  {
+    Reader s = r.object("fillet");
+    s.vec3("origin", c.fillet.origin);
+    s.vec3("joint_direction", c.fillet.joint_direction, true);
+    s.vec3("bisector", c.fillet.bisector, true);
+    s.finish();
+    const Eigen::Vector3d a = c.fillet.joint_direction.normalized();
+    const Eigen::Vector3d b = c.fillet.bisector;
+    if ((b - b.dot(a) * a).norm() < 1e-6 * b.norm()) {
+      s.fail_at(s.child("bisector"), "must not be parallel to joint_direction");
+    }
+  }
   {
     Reader s = r.object("cylinder");
     s.number("radius", c.cylinder.radius, kPositive, "must be > 0");
@@ -363,17 +380,74 @@ void read_raster(Reader r, RasterOptions& o) {
 }
 
 void read_path(Reader r, PathConfig& c, const std::filesystem::path& base) {
-  r.choice("source", c.source, {"raster", "csv"});
+  r.choice("source", c.source, {"raster", "csv", "fillet"});
   r.string("csv_file", c.csv_file);
   c.csv_file = resolve_file(c.csv_file, base);
   if (c.source == "csv" && c.csv_file.empty()) {
     r.fail_at(r.child("csv_file"), "required when source is \"csv\"");
   }
   read_raster(r.object("raster"), c.raster);
+  {
+    Reader f = r.object("fillet");
+    f.number("length", c.fillet.length, kPositive, "must be > 0");
+    f.number("start", c.fillet.start);
+    f.number("point_spacing", c.fillet.point_spacing, kPositive, "must be > 0");
+    f.number("height", c.fillet.height, kNonNegative, "must be >= 0");
+    f.finish();
+  }
   r.finish();
 }
 
-void read_ocp(Reader r, problems::OcpOptions& o) {
+// ocp.costs: [{"term": name, "weight": w, "params": {key: number}}, ...]; every term
+// is created once here so that unknown names and bad parameters fail while reading.
+void read_costs(Reader& r, const json& v, std::vector<CostTermConfig>& out) {
+  const std::string p = r.child("costs");
+  if (!v.is_array()) r.fail_at(p, "expected an array of {term, weight, params}");
+  problems::register_variant_terms();
+  const auto& registry = problems::CostTermRegistry::global();
+  out.clear();
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    const std::string pi = p + "[" + std::to_string(i) + "]";
+    if (!v[i].is_object()) {
+      r.fail_at(pi, "expected an object, got " + std::string(type_name(v[i])));
+    }
+    Reader e(r.source(), v[i], pi);
+    CostTermConfig c;
+    if (!e.has("term")) e.fail_at(e.child("term"), "required");
+    e.string("term", c.term);
+    if (!registry.contains(c.term)) {
+      std::string known;
+      for (const auto& n : registry.names()) known += (known.empty() ? "" : ", ") + n;
+      e.fail_at(e.child("term"), "unknown cost term \"" + c.term + "\" (known: " + known + ")");
+    }
+    e.number("weight", c.weight, kNonNegative, "must be >= 0");
+    if (const json* params = e.get("params")) {
+      const std::string pp = e.child("params");
+      if (!params->is_object()) {
+        e.fail_at(pp, "expected an object of numbers, got " + std::string(type_name(*params)));
+      }
+      for (auto it = params->begin(); it != params->end(); ++it) {
+        c.params[it.key()] = e.number_value(it.value(), pp + "." + it.key());
+      }
+      try {
+        (void)registry.create(c.term, c.params);
+      } catch (const std::exception& ex) {
+        e.fail_at(pp, ex.what());
+      }
+    } else {
+      try {
+        (void)registry.create(c.term, c.params);
+      } catch (const std::exception& ex) {
+        e.fail_at(e.child("term"), ex.what());
+      }
+    }
+    e.finish();
+    out.push_back(std::move(c));
+  }
+}
+
+void read_ocp(Reader r, problems::OcpOptions& o, std::vector<CostTermConfig>& costs) {
+  if (const json* c = r.get("costs")) read_costs(r, *c, costs);
   r.integer(
       "hp", o.hp, [](int x) { return x >= 1; }, "must be >= 1");
   r.number("dt", o.dt, kPositive, "must be > 0");
@@ -443,9 +517,14 @@ void read_solver(Reader r, SolverConfig& c) {
 }
 
 void read_external(Reader r, ExternalControllerConfig& c) {
-  r.choice("kind", c.kind, {"layer_height", "none"});
+  r.choice("kind", c.kind, {"layer_height", "contact_force", "none"});
   r.number("k_h", c.k_h, kNonNegative, "must be >= 0");
   r.number("h_d", c.h_d, kNonNegative, "must be >= 0");
+  r.number("stiffness", c.stiffness, kPositive, "must be > 0");
+  r.number("desired_force", c.desired_force, kNonNegative, "must be >= 0");
+  r.number("gain", c.gain, kNonNegative, "must be >= 0");
+  r.number("noise", c.noise, kNonNegative, "must be >= 0");
+  r.number("max_speed", c.max_speed, kPositive, "must be > 0");
   r.finish();
 }
 
@@ -676,7 +755,7 @@ Scenario parse_scenario(std::string_view text, std::string_view source_view,
   json transform;
   read_calibration(r.object("calibration"), s.calibration, s.surface, s.path.raster,
                    check_transform, transform);
-  read_ocp(r.object("ocp"), s.ocp);
+  read_ocp(r.object("ocp"), s.ocp, s.costs);
   read_solver(r.object("solver"), s.solver);
   read_external(r.object("external_controller"), s.external_controller);
   read_controller(r.object("controller"), s.controller);
@@ -711,6 +790,13 @@ Scenario parse_scenario(std::string_view text, std::string_view source_view,
     r.fail_at("external_controller.h_d",
               "outside the sensor range (sensor.min_range, "
               "sensor.max_range)");
+  }
+  if (s.path.source == "fillet" && s.surface.shape != SurfaceShape::kFillet) {
+    r.fail_at("path.source", "\"fillet\" needs surface.shape \"fillet\"");
+  }
+  if (s.path.source == "raster" && s.surface.shape == SurfaceShape::kFillet) {
+    r.fail_at("path.source",
+              "a raster on the fillet crosses the joint: use \"fillet\" (or \"csv\")");
   }
   if (s.path.source == "raster") {
     try {
@@ -747,7 +833,7 @@ OcpProblemFile parse_ocp_problem(std::string_view text, std::string_view source_
   }
   read_surface(r.object("surface"), s.surface);
   read_path(r.object("path"), s.path, base_directory);
-  read_ocp(r.object("ocp"), s.ocp);
+  read_ocp(r.object("ocp"), s.ocp, s.costs);
   {
     Reader st = r.object("state");
     if (!r.has("state")) r.fail_at("state", "required: {\"q\": [...], \"qd\": [...], ...}");
@@ -834,6 +920,11 @@ std::string to_json(const Scenario& s) {
     r["plane"] = ojson{{"origin", vec3_json(c.plane.origin)},
                        {"normal", vec3_json(c.plane.normal)},
                        {"u_direction", vec3_json(c.plane.u_direction)}};
+    if (c.shape == SurfaceShape::kFillet) {
+      r["fillet"] = ojson{{"origin", vec3_json(c.fillet.origin)},
+                          {"joint_direction", vec3_json(c.fillet.joint_direction)},
+                          {"bisector", vec3_json(c.fillet.bisector)}};
+    }
     j["surface"] = r;
   }
   {
@@ -863,6 +954,13 @@ std::string to_json(const Scenario& s) {
                         {"center_v", o.center_v},
                         {"start_corner", to_string(o.start_corner)},
                         {"lines_along", to_string(o.lines_along)}};
+    if (s.path.source == "fillet") {
+      const FilletPathOptions& f = s.path.fillet;
+      r["fillet"] = ojson{{"length", f.length},
+                          {"start", f.start},
+                          {"point_spacing", f.point_spacing},
+                          {"height", f.height}};
+    }
     j["path"] = r;
   }
   {
@@ -884,6 +982,19 @@ std::string to_json(const Scenario& s) {
     r["axis_interpolation"] =
         o.axis_interpolation == problems::AxisInterpolation::kClamped ? "clamped" : "extrapolated";
     r["limit_margin"] = o.limit_margin;
+    if (!s.costs.empty()) {
+      ojson costs = ojson::array();
+      for (const CostTermConfig& c : s.costs) {
+        ojson e{{"term", c.term}, {"weight", c.weight}};
+        if (!c.params.empty()) {
+          ojson params = ojson::object();
+          for (const auto& [k, v] : c.params) params[k] = v;
+          e["params"] = params;
+        }
+        costs.push_back(e);
+      }
+      r["costs"] = costs;
+    }
     j["ocp"] = r;
   }
   {
@@ -905,6 +1016,14 @@ std::string to_json(const Scenario& s) {
   j["external_controller"] = ojson{{"kind", s.external_controller.kind},
                                    {"k_h", s.external_controller.k_h},
                                    {"h_d", s.external_controller.h_d}};
+  if (s.external_controller.kind == "contact_force") {
+    const ExternalControllerConfig& c = s.external_controller;
+    j["external_controller"]["stiffness"] = c.stiffness;
+    j["external_controller"]["desired_force"] = c.desired_force;
+    j["external_controller"]["gain"] = c.gain;
+    j["external_controller"]["noise"] = c.noise;
+    j["external_controller"]["max_speed"] = c.max_speed;
+  }
   {
     const ControllerConfig& c = s.controller;
     j["controller"] = ojson{{"kind", c.kind},
@@ -999,6 +1118,8 @@ std::shared_ptr<const Surface> make_nominal_surface(const Scenario& s) {
                                         c.ellipsoid.rpy.z()));
     case SurfaceShape::kPlane:
       return std::make_shared<Plane>(c.plane.origin, c.plane.normal, c.plane.u_direction);
+    case SurfaceShape::kFillet:
+      return std::make_shared<Fillet>(c.fillet.origin, c.fillet.joint_direction, c.fillet.bisector);
   }
   throw ScenarioError("surface.shape: unknown shape");
 }
@@ -1009,7 +1130,56 @@ std::shared_ptr<const Surface> make_true_surface(const Scenario& s) {
 
 problems::Path make_path(const Scenario& s) {
   if (s.path.source == "csv") return problems::load_path_csv(s.path.csv_file);
+  if (s.path.source == "fillet") {
+    const auto surface = make_nominal_surface(s);
+    const auto* fillet = dynamic_cast<const Fillet*>(surface.get());
+    if (fillet == nullptr) throw ScenarioError("path.source: \"fillet\" needs a fillet surface");
+    return generate_fillet_path(*fillet, s.path.fillet);
+  }
   return generate_raster_path(*make_nominal_surface(s), s.path.raster);
+}
+
+std::vector<problems::WeightedResidual> make_cost_terms(const Scenario& s) {
+  if (s.costs.empty()) return problems::paper_cost_terms(s.ocp.weights);
+  problems::register_variant_terms();
+  const auto& registry = problems::CostTermRegistry::global();
+  std::vector<problems::WeightedResidual> terms;
+  for (std::size_t i = 0; i < s.costs.size(); ++i) {
+    const CostTermConfig& c = s.costs[i];
+    try {
+      terms.push_back({registry.create(c.term, c.params), c.weight});
+    } catch (const std::exception& e) {
+      throw ScenarioError("ocp.costs[" + std::to_string(i) + "]: " + e.what());
+    }
+  }
+  return terms;
+}
+
+ProcessTargets process_targets(const Scenario& s) {
+  ProcessTargets t;
+  auto param = [](const CostTermConfig& c, const char* key, double fallback) {
+    const auto it = c.params.find(key);
+    return it == c.params.end() ? fallback : it->second;
+  };
+  for (const CostTermConfig& c : s.costs) {
+    if (c.term == "torch_angles") {
+      t.torch = true;
+      t.work_angle_deg = param(c, "work_angle_deg", 0.0);
+      t.travel_angle_deg = param(c, "travel_angle_deg", 0.0);
+    } else if (c.term == "weave_lateral") {
+      t.weave = true;
+      t.weave_amplitude_mm = param(c, "amplitude_mm", 0.0);
+      t.weave_wavelength_mm = param(c, "wavelength_mm", 10.0);
+    } else if (c.term == "axis_cone") {
+      t.cone = true;
+      t.cone_half_angle_deg = param(c, "half_angle_deg", 5.0);
+    }
+  }
+  if (s.external_controller.kind == "contact_force") {
+    t.force = true;
+    t.desired_force = s.external_controller.desired_force;
+  }
+  return t;
 }
 
 RobotOptions make_robot_options(const Scenario& s) {

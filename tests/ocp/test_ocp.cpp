@@ -240,7 +240,21 @@ TEST(Ocp, IpoptSolvesBothFormulationsToTheSameOptimumWithinTheLimits) {
     if (a.segments == b.segments) {  // the same frozen K: the same NLP
       ++compared;
       EXPECT_NEAR(a.objective, b.objective, 1e-6 * std::max(1.0, std::abs(a.objective)));
-      EXPECT_LT((a.mu - b.mu).cwiseAbs().maxCoeff(), 1e-4);
+      // mu itself is determined only up to the flat directions of the cost: the axis
+      // term (1 - cos)^2 is quartic in the angle and contributes almost no curvature
+      // near alignment, so mu may differ by ~1e-3 along directions where J changes by
+      // ~1e-9. Compare in the metric of the Gauss-Newton Hessian: the solutions must be
+      // equally good to 1e-6 of the objective, and close in plain terms too.
+      const VectorXd d = a.mu - b.mu;
+      const auto& pat = condensed.problem().structure().hessian_gauss_newton;
+      VectorXd hv(pat.nnz());
+      condensed.problem().hessian_values(nlp::HessianMode::kGaussNewton, a.mu, 1.0,
+                                         VectorXd::Zero(condensed.problem().num_constraints()),
+                                         hv);
+      Eigen::MatrixXd H;
+      nlp::scatter_to_dense(pat, {hv.data(), static_cast<std::size_t>(hv.size())}, H, true);
+      EXPECT_LE(0.5 * d.dot(H * d), 1e-6 * std::max(1.0, std::abs(a.objective)));
+      EXPECT_LT(d.cwiseAbs().maxCoeff(), 1e-2);
     }
     // Segment indices never decrease along the horizon.
     EXPECT_TRUE(std::is_sorted(a.segments.begin(), a.segments.end()));

@@ -41,6 +41,7 @@ struct PeriodRecord {
   control::ControlMode mode = control::ControlMode::kNormal;
   int limited_joints = 0;
   double normal_velocity = 0.0;  // external controller [m/s]
+  double contact_force = 0.0;    // measured contact force [N] (contact_force only, else NaN)
   std::string event;             // why the mode is not normal, if it is not
 };
 
@@ -69,6 +70,9 @@ struct RunSummary {
   long saturated_commands = 0;  // robot-side velocity saturations
   long invalid_readings = 0;
   std::string machine;  // CPU model, for solve times
+  // Metrics of the process variant (docs/variants.md), filled when the scenario has
+  // process targets (torch angles, weave, contact force, tool cone); empty otherwise.
+  std::map<std::string, double> process_metrics;
 };
 
 struct RunOptions {

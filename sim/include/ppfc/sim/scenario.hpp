@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "ppfc/kinematics/chain.hpp"
+#include "ppfc/problems/cost_registry.hpp"
 #include "ppfc/problems/ocp_options.hpp"
 #include "ppfc/problems/path.hpp"
 #include "ppfc/sim/ik.hpp"
@@ -29,6 +30,7 @@
 #include "ppfc/sim/robot.hpp"
 #include "ppfc/sim/sensor.hpp"
 #include "ppfc/sim/surface.hpp"
+#include "ppfc/sim/variants.hpp"
 
 namespace ppfc::sim {
 
@@ -59,7 +61,7 @@ struct RobotConfig {
   bool saturate_velocity = true;
 };
 
-enum class SurfaceShape { kCylinder, kEllipsoid, kPlane };
+enum class SurfaceShape { kCylinder, kEllipsoid, kPlane, kFillet };
 const char* to_string(SurfaceShape shape);
 
 struct CylinderParams {
@@ -78,11 +80,18 @@ struct PlaneParams {
   Eigen::Vector3d normal{0.0, 0.0, 1.0};
   Eigen::Vector3d u_direction{1.0, 0.0, 0.0};
 };
+/// Two plates at 90 degrees (welding, docs/variants.md): see sim::Fillet.
+struct FilletParams {
+  Eigen::Vector3d origin{0.45, 0.0, 0.30};         // a point of the joint line
+  Eigen::Vector3d joint_direction{0.0, 1.0, 0.0};  // along the joint
+  Eigen::Vector3d bisector{0.0, 0.0, 1.0};         // into the free space between the plates
+};
 struct SurfaceConfig {
   SurfaceShape shape = SurfaceShape::kCylinder;
   CylinderParams cylinder;
   EllipsoidParams ellipsoid;
   PlaneParams plane;
+  FilletParams fillet;  // written only when shape is "fillet"
 };
 
 /// The nominal -> true surface transform (see calibration_error()).
@@ -100,9 +109,10 @@ struct CalibrationConfig {
 };
 
 struct PathConfig {
-  std::string source = "raster";  // "raster" | "csv"
+  std::string source = "raster";  // "raster" | "csv" | "fillet" (surface.shape "fillet")
   std::string csv_file;           // for "csv" (relative: to the scenario file)
   RasterOptions raster;
+  FilletPathOptions fillet;  // for "fillet" (written only then)
 };
 
 using BackendValue = std::variant<int, double, std::string>;
@@ -117,9 +127,25 @@ struct SolverConfig {
 };
 
 struct ExternalControllerConfig {
-  std::string kind = "layer_height";  // "layer_height" | "none"
+  std::string kind = "layer_height";  // "layer_height" | "contact_force" | "none"
   double k_h = 5.0;                   // [1/s] gain of eq. 22
   double h_d = 0.0008;                // [m] desired layer height
+  // contact_force (polishing, docs/variants.md): v_n = gain (desired_force - F_m), the
+  // force F_m = stiffness * penetration + noise from a simulated contact. Written only
+  // when kind is "contact_force".
+  double stiffness = 5000.0;    // [N/m]
+  double desired_force = 10.0;  // [N]
+  double gain = 1e-3;           // [m/(N s)]
+  double noise = 0.1;           // [N] standard deviation of the force sensor
+  double max_speed = 0.02;      // [m/s] saturation of v_n
+};
+
+/// One entry of ocp.costs: a registered cost term (problems::CostTermRegistry), its
+/// weight and its parameters.
+struct CostTermConfig {
+  std::string term;
+  double weight = 1.0;
+  problems::TermParameters params;
 };
 
 // Which controller runs the loop, and its own parameters.
@@ -159,6 +185,9 @@ struct Scenario {
   CalibrationConfig calibration;
   PathConfig path;
   problems::OcpOptions ocp;
+  /// ocp.costs: the cost terms by registry name; empty: the letter's six terms with
+  /// ocp.weights (paper_cost_terms).
+  std::vector<CostTermConfig> costs;
   SolverConfig solver;
   ExternalControllerConfig external_controller;
   ControllerConfig controller;
@@ -188,6 +217,11 @@ void write_scenario(const Scenario& scenario, const std::filesystem::path& file)
 /// The raster on the nominal surface, or the CSV file.
 [[nodiscard]] problems::Path make_path(const Scenario& scenario);
 [[nodiscard]] RobotOptions make_robot_options(const Scenario& scenario);
+/// The OCP's cost terms: ocp.costs created with CostTermRegistry::global() (after
+/// problems::register_variant_terms()), or paper_cost_terms(ocp.weights) when empty.
+[[nodiscard]] std::vector<problems::WeightedResidual> make_cost_terms(const Scenario& scenario);
+/// The metrics a run of this scenario reports (RunSummary::process_metrics).
+[[nodiscard]] ProcessTargets process_targets(const Scenario& scenario);
 
 /// An `ppfc ocp eval` problem file (docs/ocp-eval.md): the robot, path and ocp sections
 /// of a scenario plus one OCP state and a decision vector.
