@@ -249,8 +249,7 @@ TEST(Ocp, IpoptSolvesBothFormulationsToTheSameOptimumWithinTheLimits) {
       const auto& pat = condensed.problem().structure().hessian_gauss_newton;
       VectorXd hv(pat.nnz());
       condensed.problem().hessian_values(nlp::HessianMode::kGaussNewton, a.mu, 1.0,
-                                         VectorXd::Zero(condensed.problem().num_constraints()),
-                                         hv);
+                                         VectorXd::Zero(condensed.problem().num_constraints()), hv);
       Eigen::MatrixXd H;
       nlp::scatter_to_dense(pat, {hv.data(), static_cast<std::size_t>(hv.size())}, H, true);
       EXPECT_LE(0.5 * d.dot(H * d), 1e-6 * std::max(1.0, std::abs(a.objective)));
