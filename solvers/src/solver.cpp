@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "ppfc/solvers/gpsqp.hpp"
 #include "ppfc/solvers/ipopt_solver.hpp"
 
 namespace ppfc::solvers {
@@ -75,11 +76,12 @@ nlp::HessianMode resolve_hessian(HessianChoice choice, const nlp::ProblemStructu
 }
 
 std::vector<std::string> solver_names() {
-  return {"ipopt"};
+  return {"ipopt", "gpsqp"};
 }
 
 std::unique_ptr<Solver> make_solver(std::string_view name, const SolverOptions& options) {
   if (name == "ipopt") return make_ipopt_solver(options);
+  if (name == "gpsqp") return make_gpsqp_solver(options);
   std::string known;
   for (const auto& n : solver_names()) known += (known.empty() ? "" : ", ") + n;
   throw std::invalid_argument("unknown solver '" + std::string(name) + "' (known: " + known + ")");

@@ -1,0 +1,115 @@
+#pragma once
+// gpsqp: the paper's solver, a sequential quadratic programming method whose QP steps
+// are computed by a primal gradient-projection / active-set method (docs/gpsqp.md).
+//
+//   * At every iterate: a strictly convex QP model with the problem's Hessian (exact or
+//     Gauss-Newton, per SolverOptions::hessian) or a damped BFGS matrix, made positive
+//     definite (exact Hessians: augmented-Lagrangian convexification on the predicted
+//     active set, then a diagonal shift), with the linearised constraints and bounds.
+//   * QP: range-space active-set method. The step is the Rosen projection, in the
+//     metric of the Hessian, of the Newton step onto the null space of the working
+//     set; constraints are added by a ratio test and dropped by the sign of their
+//     multipliers; Bland's smallest-index rule after a run of degenerate steps.
+//     A projected-gradient (Cauchy) step, through an exact Euclidean projection that
+//     decomposes over the independent blocks of the constraint Jacobian, can change
+//     many active constraints at once before the active-set refinement.
+//   * Problems with only linear constraints are solved on a feasible path (the start
+//     is first projected onto the feasible set); general problems use an l1 merit
+//     function with a backtracking line search and an elastic QP when the linearised
+//     constraints are inconsistent.
+//   * Dense Eigen Cholesky for small problems, SuiteSparse CHOLMOD for large sparse
+//     ones; all workspaces are sized on the first solve of a structure, re-solves of
+//     the same structure allocate nothing.
+//
+// Options come from two places: SolverOptions (tolerance, max_iterations, time_budget,
+// hessian, print_level) and GpsqpOptions below. make_gpsqp_solver / make_solver("gpsqp")
+// read GpsqpOptions from SolverOptions::backend by the field names below, e.g.
+// backend["linear_solver"] = "sparse", backend["cauchy_step"] = "never",
+// backend["sparse_threshold"] = 100. Unknown names or bad values: kInvalidOption.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "ppfc/solvers/solver.hpp"
+
+namespace ppfc::solvers {
+
+struct GpsqpOptions {
+  // --- linear algebra -------------------------------------------------------------
+  enum class LinearSolver { kAuto, kDense, kSparse };
+  // "auto": sparse CHOLMOD when num_variables >= sparse_threshold and the Hessian
+  // pattern fills at most sparse_max_density of the lower triangle; else dense Eigen LLT.
+  // "dense" / "sparse" force a path (the quasi-Newton matrix is dense: with
+  // HessianChoice::kQuasiNewton "sparse" is refused, "auto" picks dense).
+  LinearSolver linear_solver = LinearSolver::kAuto;
+  int sparse_threshold = 300;        // variables
+  double sparse_max_density = 0.05;  // nnz(lower triangle) / (n (n + 1) / 2)
+
+  // --- QP (active-set) --------------------------------------------------------------
+  // When to take a projected-gradient (Cauchy) step before the active-set iterations:
+  // "auto": when the QP starts without a working set from a previous QP or from the
+  // multipliers on entry; "always"; "never".
+  enum class CauchyStep { kAuto, kAlways, kNever };
+  CauchyStep cauchy_step = CauchyStep::kAuto;
+  int max_qp_iterations = 0;            // per QP; 0: 10 (n + m) + 100
+  int bland_after = 3;                  // consecutive zero-length steps before Bland's rule
+  double feasibility_tolerance = 1e-9;  // QP: constraint activity / feasibility (scaled)
+  double dependency_tolerance = 1e-10;  // relative norm below which a normal is dependent
+  double multiplier_tolerance = 1e-12;  // drop only multipliers more negative than this
+
+  // --- SQP --------------------------------------------------------------------------
+  double acceptable_tolerance = 1e-6;  // kAcceptable after acceptable_iterations stalls
+  int acceptable_iterations = 10;
+  double armijo = 1e-4;                  // sufficient-decrease constant of the line search
+  double backtrack = 0.5;                // step reduction factor
+  double min_step = 1e-12;               // line search gives up below this step length
+  double penalty_initial = 1.0;          // l1 merit penalty, raised to 1.1 |lambda|_inf + 1e-6
+  double elastic_penalty = 1e4;          // elastic QP: rho = max(elastic_penalty, 10 |lambda|)
+  double elastic_regularization = 1e-6;  // eps/2 |s|^2 on the elastic slacks
+  bool second_order_correction = true;   // one SOC trial when a full step is rejected
+  double regularization_min = 1e-10;     // first shift tried if H is not pos. definite
+  double regularization_max = 1e12;      // kNumericalFailure beyond
+  double bfgs_damping = 0.2;             // Powell's damping threshold
+};
+
+// Parses SolverOptions::backend into GpsqpOptions; throws std::invalid_argument naming
+// the option for an unknown name or a bad value.
+GpsqpOptions parse_gpsqp_options(const SolverOptions& options);
+
+// Independent blocks of a constraint Jacobian: the connected components of the
+// bipartite graph of rows and variables (an entry (i, j) joins row i and variable j).
+struct ConstraintBlocks {
+  Index count = 0;
+  std::vector<Index> row_block;       // size m
+  std::vector<Index> variable_block;  // size n; -1 for variables in no constraint
+  std::vector<Index> rows_in_block, variables_in_block;  // sizes, per block
+};
+ConstraintBlocks find_constraint_blocks(const nlp::SparsityPattern& jacobian);
+
+class GpsqpSolver final : public Solver {
+ public:
+  explicit GpsqpSolver(const SolverOptions& options = {}, const GpsqpOptions& extra = {});
+  ~GpsqpSolver() override;
+  std::string_view name() const override { return "gpsqp"; }
+  const SolverOptions& options() const override { return options_; }
+  const GpsqpOptions& gpsqp_options() const { return extra_; }
+  // Counters in result.counters: qp_iterations, active_set_changes, qp_solves,
+  // cauchy_steps, elastic_qps, projections, regularizations, line_search_backtracks,
+  // sparse (0/1: which linear-algebra path ran), constraint_blocks,
+  // second_order_corrections, convexifications.
+  void solve(nlp::Problem& problem, SolveResult& result, StartPoint start) override;
+  using Solver::solve;
+
+ private:
+  friend std::unique_ptr<Solver> make_gpsqp_solver(const SolverOptions& options);
+  struct Impl;
+  SolverOptions options_;
+  GpsqpOptions extra_;
+  std::string option_error_;  // non-empty: every solve returns kInvalidOption
+  std::unique_ptr<Impl> impl_;
+};
+
+// Never throws for bad backend options: the solve reports kInvalidOption instead.
+std::unique_ptr<Solver> make_gpsqp_solver(const SolverOptions& options = {});
+
+}  // namespace ppfc::solvers

@@ -1,0 +1,1122 @@
+// gpsqp: the SQP outer loop (docs/gpsqp.md): QP model, QP start (projection, Cauchy
+// step, warm working set), elastic fallback, l1-merit line search with a second-order
+// correction, damped BFGS, convergence tests and the result.
+#include "ppfc/solvers/gpsqp.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <exception>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include "gpsqp_internal.hpp"
+
+namespace ppfc::solvers {
+
+namespace gpsqp {
+void check_options(const SolverOptions& so, const GpsqpOptions& o);
+}  // namespace gpsqp
+
+using namespace gpsqp;  // NOLINT: internal names of this backend
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+bool finite(double v) {
+  return std::abs(v) < kInf;
+}
+
+// Counter keys, constructed once (a map lookup with a literal longer than the small-
+// string buffer would allocate a temporary key on every solve).
+const std::string& key(int i) {
+  static const std::string keys[] = {"qp_iterations",
+                                     "active_set_changes",
+                                     "qp_solves",
+                                     "cauchy_steps",
+                                     "elastic_qps",
+                                     "projections",
+                                     "regularizations",
+                                     "line_search_backtracks",
+                                     "sparse",
+                                     "constraint_blocks",
+                                     "second_order_corrections",
+                                     "convexifications"};
+  return keys[i];
+}
+
+struct Failure {
+  SolveStatus status;
+  const char* message;
+};
+
+}  // namespace
+
+struct GpsqpSolver::Impl {
+  // --- frozen structure ----------------------------------------------------------------
+  bool ready = false;
+  Index n = 0, m = 0;
+  nlp::HessianMode mode = nlp::HessianMode::kNone;
+  bool quasi_newton = false;
+  bool sparse = false;
+  bool all_linear = false;
+  std::vector<Index> jac_row, jac_col, hess_row, hess_col;
+  std::vector<bool> linear;
+  GpsqpOptions::LinearSolver requested = GpsqpOptions::LinearSolver::kAuto;
+
+  // --- evaluation buffers ----------------------------------------------------------------
+  Vector x, xt, grad, gradt, g, gt, jac, jact, hvals;
+  Vector lambda, zl, zu;        // current multipliers (Hessian, result)
+  Vector lam_qp, zl_qp, zu_qp;  // from the last QP
+  Vector stat;                  // stationarity residual
+  double f = 0.0, ft = 0.0;
+
+  // --- QP model ------------------------------------------------------------------------
+  SpdFactor factor;
+  std::vector<Index> hess_pos;  // problem Hessian entry -> dense index / CSC position
+  Matrix bfgs;
+  Matrix hsave, aa;          // convexification (dense path)
+  Vector ab, hsave_s, aa_s;  // (sparse path: values in the factor's CSC order)
+  std::vector<Index> diag_pos, jtj_ptr, jtj_pos, jtj_a, jtj_b;
+  Vector bs, sv, yv, rv;
+  bool bfgs_scaled = false;
+  double last_shift = 0.0;
+  QpData qp, qpe;
+  std::vector<Index> jac_to_row, jac_to_row_e;
+  WorkingSet ws, wse;
+  QpSolver qs, qse;
+  BlockProjector proj;
+  Index num_blocks = 0;
+  Vector d, dc, de, zero, gq, row_lo0, row_hi0;
+  std::vector<Index> cand_id;
+  std::vector<int> cand_sig;
+  Index ncand = 0;
+  bool elastic_used = false;
+
+  // --- per-solve state -----------------------------------------------------------------
+  double counters[12] = {};
+  const GpsqpOptions* o = nullptr;
+  const SolverOptions* so = nullptr;
+  Stopwatch clock;
+  QpSettings qset;  // the QP steps
+  QpSettings pset;  // projections (never capped by max_qp_iterations)
+
+  bool same_structure(const nlp::ProblemStructure& s, nlp::HessianMode md, bool qn,
+                      GpsqpOptions::LinearSolver req) const;
+  void setup(const nlp::ProblemStructure& s, nlp::HessianMode md, bool qn);
+  void build_hessian(nlp::Problem& problem);
+  void factor_hessian();
+  void build_qp(const nlp::ProblemStructure& s);
+  QpStatus solve_qp(bool allow_cauchy);
+  QpStatus solve_elastic(double rho);
+  void take_multipliers(const Vector& y, Index dim);
+  void remember_working_set(const WorkingSet& w, Index dim);
+  double violation_l1(const nlp::ProblemStructure& s, const Vector& gv) const;
+  double violation_inf(const nlp::ProblemStructure& s, const Vector& xv, const Vector& gv) const;
+  void stationarity(const Vector& gr, const Vector& jv, const Vector& lam, const Vector& l,
+                    const Vector& u);
+  void bfgs_update();
+};
+
+// --- structure ---------------------------------------------------------------------------
+
+bool GpsqpSolver::Impl::same_structure(const nlp::ProblemStructure& s, nlp::HessianMode md, bool qn,
+                                       GpsqpOptions::LinearSolver req) const {
+  if (!ready || s.num_variables != n || s.num_constraints != m || md != mode ||
+      qn != quasi_newton || req != requested) {
+    return false;
+  }
+  if (s.jacobian.row != jac_row || s.jacobian.col != jac_col || s.linear_constraint != linear) {
+    return false;
+  }
+  if (!qn) {
+    const auto& h = s.hessian(md);
+    if (h.row != hess_row || h.col != hess_col) return false;
+  }
+  return true;
+}
+
+void GpsqpSolver::Impl::setup(const nlp::ProblemStructure& s, nlp::HessianMode md, bool qn) {
+  ready = false;
+  n = s.num_variables;
+  m = s.num_constraints;
+  mode = md;
+  quasi_newton = qn;
+  requested = o->linear_solver;
+  jac_row = s.jacobian.row;
+  jac_col = s.jacobian.col;
+  linear = s.linear_constraint;
+  all_linear = s.all_constraints_linear();
+  const nlp::SparsityPattern* hp = qn ? nullptr : &s.hessian(md);
+  hess_row = hp != nullptr ? hp->row : std::vector<Index>{};
+  hess_col = hp != nullptr ? hp->col : std::vector<Index>{};
+
+  x.setZero(n);
+  xt.setZero(n);
+  grad.setZero(n);
+  gradt.setZero(n);
+  stat.setZero(n);
+  g.setZero(m);
+  gt.setZero(m);
+  jac.setZero(s.jacobian.nnz());
+  jact.setZero(s.jacobian.nnz());
+  hvals.setZero(hp != nullptr ? hp->nnz() : 0);
+  lambda.setZero(m);
+  lam_qp.setZero(m);
+  zl.setZero(n);
+  zu.setZero(n);
+  zl_qp.setZero(n);
+  zu_qp.setZero(n);
+
+  // Linear algebra path.
+  const double nnz_lower = hp != nullptr ? hp->nnz() : 0.0;
+  const double full_lower = 0.5 * static_cast<double>(n) * (static_cast<double>(n) + 1.0);
+  switch (o->linear_solver) {
+    case GpsqpOptions::LinearSolver::kDense:
+      sparse = false;
+      break;
+    case GpsqpOptions::LinearSolver::kSparse:
+      sparse = true;
+      break;
+    case GpsqpOptions::LinearSolver::kAuto:
+      sparse = !qn && n >= o->sparse_threshold && nnz_lower <= o->sparse_max_density * full_lower;
+      break;
+  }
+  hess_pos.assign(hess_row.size(), 0);
+  if (sparse) {
+    // CSC lower pattern = problem pattern + the whole diagonal + the pattern of J'J (for
+    // the convexification of factor_hessian()).
+    std::vector<std::vector<Index>> colrows(uz(n));
+    for (Index j = 0; j < n; ++j) colrows[uz(j)].push_back(j);
+    for (std::size_t k = 0; k < hess_row.size(); ++k) {
+      colrows[uz(hess_col[k])].push_back(hess_row[k]);
+    }
+    std::vector<std::vector<Index>> row_cols(uz(m));
+    for (std::size_t k = 0; k < jac_row.size(); ++k) row_cols[uz(jac_row[k])].push_back(jac_col[k]);
+    for (const auto& rc : row_cols) {
+      for (Index a : rc) {
+        for (Index b : rc) {
+          if (a >= b) colrows[uz(b)].push_back(a);
+        }
+      }
+    }
+    std::vector<Index> cp(uz(n) + 1, 0), ri;
+    for (Index j = 0; j < n; ++j) {
+      auto& c = colrows[uz(j)];
+      std::sort(c.begin(), c.end());
+      c.erase(std::unique(c.begin(), c.end()), c.end());
+      ri.insert(ri.end(), c.begin(), c.end());
+      cp[uz(j) + 1] = static_cast<Index>(ri.size());
+    }
+    auto pos = [&](Index r, Index c) {
+      const auto first = ri.begin() + cp[uz(c)];
+      const auto last = ri.begin() + cp[uz(c) + 1];
+      return static_cast<Index>(std::lower_bound(first, last, r) - ri.begin());
+    };
+    for (std::size_t k = 0; k < hess_row.size(); ++k) hess_pos[k] = pos(hess_row[k], hess_col[k]);
+    diag_pos.assign(uz(n), 0);
+    for (Index j = 0; j < n; ++j) diag_pos[uz(j)] = pos(j, j);
+    // For row r (its CSR entries a, b with col_a >= col_b): position of a_a a_b.
+    jtj_ptr.assign(uz(m) + 1, 0);
+    jtj_pos.clear();
+    jtj_a.clear();
+    jtj_b.clear();
+    {
+      std::vector<Index> count(uz(m) + 1, 0);
+      for (Index r : jac_row) ++count[uz(r) + 1];
+      for (Index r = 0; r < m; ++r) count[uz(r) + 1] += count[uz(r)];
+      for (Index r = 0; r < m; ++r) {
+        const auto& rc = row_cols[uz(r)];  // in CSC (column) order = CSR order below
+        for (std::size_t ia = 0; ia < rc.size(); ++ia) {
+          for (std::size_t ib = 0; ib <= ia; ++ib) {
+            jtj_pos.push_back(pos(std::max(rc[ia], rc[ib]), std::min(rc[ia], rc[ib])));
+            jtj_a.push_back(count[uz(r)] + static_cast<Index>(ia));
+            jtj_b.push_back(count[uz(r)] + static_cast<Index>(ib));
+          }
+        }
+        jtj_ptr[uz(r) + 1] = static_cast<Index>(jtj_pos.size());
+      }
+    }
+    const auto nnz = static_cast<Index>(ri.size());
+    hsave_s.setZero(nnz);
+    aa_s.setZero(nnz);
+    ab.setZero(n);
+    factor.setup_sparse(n, std::move(cp), std::move(ri));
+  } else {
+    factor.setup_dense(n);
+    hsave.setZero(n, n);
+    aa.setZero(n, n);
+    ab.setZero(n);
+    for (std::size_t k = 0; k < hess_row.size(); ++k) {
+      hess_pos[k] = hess_row[k] + n * hess_col[k];
+    }
+  }
+  if (qn) {
+    bfgs.setIdentity(n, n);
+    bs.setZero(n);
+    sv.setZero(n);
+    yv.setZero(n);
+    rv.setZero(n);
+  }
+
+  // QP: constraint rows in CSR.
+  qp.metric = Metric{&factor, n, 0, 1.0};
+  qp.resize(n, m);
+  std::vector<Index> count(uz(m) + 1, 0);
+  for (Index r : jac_row) ++count[uz(r) + 1];
+  for (Index r = 0; r < m; ++r) count[uz(r) + 1] += count[uz(r)];
+  qp.a.rows = m;
+  qp.a.cols = n;
+  qp.a.ptr = count;
+  qp.a.idx.assign(jac_row.size(), 0);
+  qp.a.val.setZero(static_cast<Index>(jac_row.size()));
+  jac_to_row.assign(jac_row.size(), 0);
+  {
+    std::vector<Index> next(count.begin(), count.end() - 1);
+    for (std::size_t k = 0; k < jac_row.size(); ++k) {
+      const Index pos = next[uz(jac_row[k])]++;
+      qp.a.idx[uz(pos)] = jac_col[k];
+      jac_to_row[k] = pos;
+    }
+  }
+  ws.setup(n, n + m);
+  qs.setup(n, m);
+  proj.setup(qp.a, n);
+  num_blocks = proj.num_blocks();
+  d.setZero(n);
+  dc.setZero(n);
+  zero.setZero(n);
+  gq.setZero(n);
+  row_lo0.setZero(m);
+  row_hi0.setZero(m);
+  cand_id.assign(uz(n + m), 0);
+  cand_sig.assign(uz(n + m), 0);
+  ncand = 0;
+
+  // Elastic QP: variables [d; v; w], rows J d + v - w.
+  const Index ne = n + 2 * m;
+  qpe.metric = Metric{&factor, n, 2 * m, o->elastic_regularization};
+  qpe.resize(ne, m);
+  qpe.a.rows = m;
+  qpe.a.cols = ne;
+  qpe.a.ptr.assign(uz(m) + 1, 0);
+  for (Index r = 0; r < m; ++r) qpe.a.ptr[uz(r) + 1] = qp.a.ptr[uz(r) + 1] + 2 * (r + 1);
+  qpe.a.idx.assign(jac_row.size() + 2 * uz(m), 0);
+  qpe.a.val.setZero(static_cast<Index>(qpe.a.idx.size()));
+  for (Index r = 0; r < m; ++r) {
+    Index pos = qpe.a.ptr[uz(r)];
+    for (Index k = qp.a.ptr[uz(r)]; k < qp.a.ptr[uz(r) + 1]; ++k)
+      qpe.a.idx[uz(pos++)] = qp.a.idx[uz(k)];
+    qpe.a.idx[uz(pos)] = n + r;
+    qpe.a.val[pos++] = 1.0;
+    qpe.a.idx[uz(pos)] = n + m + r;
+    qpe.a.val[pos] = -1.0;
+  }
+  jac_to_row_e.assign(jac_row.size(), 0);
+  for (std::size_t k = 0; k < jac_row.size(); ++k) {
+    const Index r = jac_row[k];
+    jac_to_row_e[k] = jac_to_row[k] + 2 * r;
+  }
+  wse.setup(ne, ne + m);
+  qse.setup(ne, m);
+  de.setZero(ne);
+  last_shift = 0.0;
+  bfgs_scaled = false;
+  ready = true;
+}
+
+// --- QP model ----------------------------------------------------------------------------
+
+void GpsqpSolver::Impl::build_hessian(nlp::Problem& problem) {
+  if (quasi_newton) {
+    factor.dense() = bfgs;
+    return;
+  }
+  problem.hessian_values(mode, x, 1.0, lambda, hvals);
+  if (factor.is_sparse()) {
+    Vector& hv = factor.sparse_values();
+    hv.setZero();
+    for (std::size_t k = 0; k < hess_pos.size(); ++k)
+      hv[hess_pos[k]] += hvals[static_cast<Index>(k)];
+  } else {
+    Matrix& h = factor.dense();
+    h.setZero();
+    double* hd = h.data();
+    for (std::size_t k = 0; k < hess_pos.size(); ++k) {
+      const double v = hvals[static_cast<Index>(k)];
+      hd[hess_pos[k]] += v;
+      if (hess_row[k] != hess_col[k]) hd[hess_col[k] + n * hess_row[k]] += v;
+    }
+  }
+}
+
+void GpsqpSolver::Impl::factor_hessian() {
+  if (factor.factor(0.0)) {
+    last_shift = 0.0;
+    return;
+  }
+  // Not positive definite. First, augmented-Lagrangian convexification on the predicted
+  // active set A (equalities and the previous working set): H + rho sum_A a a', with
+  // c - rho sum_A a b, leaves the QP solution unchanged while A stays active, and makes
+  // H positive definite for a large enough rho at points satisfying the second-order
+  // sufficient conditions (Debreu). Exact Hessians only. Then, if still needed, a
+  // diagonal shift.
+  // Gauss-Newton (and BFGS) matrices are positive semidefinite by construction: a failed
+  // factor means singular, not indefinite, and a small shift is the right repair.
+  if (mode == nlp::HessianMode::kExact && !quasi_newton && (ncand > 0 || m > 0)) {
+    const bool sp = factor.is_sparse();
+    if (sp) {
+      hsave_s = factor.sparse_values();
+      aa_s.setZero();
+    } else {
+      hsave = factor.dense();
+      aa.setZero();
+    }
+    ab.setZero();
+    bool any = false;
+    auto accumulate = [&](Index id, int sig) {
+      const double b = sig > 0 ? qp.lo(id) : qp.hi(id);
+      if (!finite(b)) return;
+      any = true;
+      if (sp) {
+        if (id < n) {
+          aa_s[diag_pos[uz(id)]] += 1.0;
+          ab[id] += b;
+          return;
+        }
+        const Index r = id - n;
+        for (Index k = jtj_ptr[uz(r)]; k < jtj_ptr[uz(r) + 1]; ++k) {
+          aa_s[jtj_pos[uz(k)]] += qp.a.val[jtj_a[uz(k)]] * qp.a.val[jtj_b[uz(k)]];
+        }
+        qp.a.axpy(r, b, ab.data());
+        return;
+      }
+      gq.setZero();
+      WorkingSet::normal(qp, id, 1, gq.data());
+      aa.noalias() += gq * gq.transpose();
+      ab += b * gq;
+    };
+    for (Index r = 0; r < m; ++r) {
+      if (qp.row_lo[r] == qp.row_hi[r]) accumulate(n + r, 1);
+    }
+    for (Index c = 0; c < ncand; ++c) {
+      const Index id = cand_id[uz(c)];
+      if (qp.lo(id) != qp.hi(id)) accumulate(id, cand_sig[uz(c)]);
+    }
+    if (any) {
+      double hmax = 0.0, amax = 0.0;
+      if (sp) {
+        for (Index j = 0; j < n; ++j) {
+          hmax = std::max(hmax, std::abs(hsave_s[diag_pos[uz(j)]]));
+          amax = std::max(amax, aa_s[diag_pos[uz(j)]]);
+        }
+      } else {
+        hmax = hsave.diagonal().cwiseAbs().maxCoeff();
+        amax = aa.diagonal().maxCoeff();
+      }
+      const double hscale = std::max(1.0, hmax);
+      const double ascale = std::max(1e-12, amax);
+      for (double rho = hscale / ascale; rho <= 1e6 * hscale / ascale; rho *= 10.0) {
+        if (sp) {
+          factor.sparse_values() = hsave_s + rho * aa_s;
+        } else {
+          factor.dense() = hsave + rho * aa;
+        }
+        if (factor.factor(0.0)) {
+          qp.c -= rho * ab;
+          last_shift = 0.0;
+          counters[11] += 1;
+          return;
+        }
+      }
+      if (sp) {
+        factor.sparse_values() = hsave_s;
+      } else {
+        factor.dense() = hsave;
+      }
+    }
+  }
+  const double scale = std::max(1.0, factor.max_abs_diagonal());
+  double shift = std::max(o->regularization_min * scale, last_shift / 4.0);
+  while (!factor.factor(shift)) {
+    shift *= 10.0;
+    if (shift > o->regularization_max * scale) {
+      throw Failure{SolveStatus::kNumericalFailure,
+                    "the QP Hessian could not be made positive definite"};
+    }
+  }
+  last_shift = shift;
+  counters[6] += 1;
+}
+
+void GpsqpSolver::Impl::build_qp(const nlp::ProblemStructure& s) {
+  qp.c = grad;
+  for (std::size_t k = 0; k < jac_to_row.size(); ++k) {
+    qp.a.val[jac_to_row[k]] = jac[static_cast<Index>(k)];
+  }
+  for (Index r = 0; r < m; ++r) {
+    qp.row_lo[r] = finite(s.g_lower[r]) ? s.g_lower[r] - g[r] : -kInf;
+    qp.row_hi[r] = finite(s.g_upper[r]) ? s.g_upper[r] - g[r] : kInf;
+  }
+  for (Index j = 0; j < n; ++j) {
+    qp.var_lo[j] = finite(s.x_lower[j]) ? std::min(0.0, s.x_lower[j] - x[j]) : -kInf;
+    qp.var_hi[j] = finite(s.x_upper[j]) ? std::max(0.0, s.x_upper[j] - x[j]) : kInf;
+  }
+}
+
+void GpsqpSolver::Impl::remember_working_set(const WorkingSet& w, Index dim) {
+  ncand = 0;
+  for (Index pos = 0; pos < w.size(); ++pos) {
+    const Index id = w.id(pos);
+    Index mapped = -1;
+    if (id < n) {
+      mapped = id;
+    } else if (id >= dim) {
+      mapped = n + (id - dim);
+    }
+    if (mapped < 0) continue;  // an elastic slack bound
+    cand_id[uz(ncand)] = mapped;
+    cand_sig[uz(ncand)] = w.sigma(pos);
+    ++ncand;
+  }
+}
+
+void GpsqpSolver::Impl::take_multipliers(const Vector& y, Index dim) {
+  for (Index j = 0; j < n; ++j) {
+    zl_qp[j] = std::max(0.0, y[j]);
+    zu_qp[j] = std::max(0.0, -y[j]);
+  }
+  for (Index r = 0; r < m; ++r) lam_qp[r] = -y[dim + r];
+}
+
+QpStatus GpsqpSolver::Impl::solve_qp(bool allow_cauchy) {
+  counters[2] += 1;
+  const double ftol = o->feasibility_tolerance;
+  // A feasible start: d = 0, or its projection onto the linearised feasible set.
+  d.setZero();
+  bool feasible0 = true;
+  for (Index r = 0; r < m && feasible0; ++r) {
+    const double lo = qp.row_lo[r];
+    const double hi = qp.row_hi[r];
+    if (lo > ftol * std::max(1.0, std::abs(lo)) || -hi > ftol * std::max(1.0, std::abs(hi))) {
+      feasible0 = false;
+    }
+  }
+  bool refreshed = false;
+  QpCounters qc;
+  if (!feasible0) {
+    proj.refresh(qp);
+    refreshed = true;
+    counters[5] += 1;
+    const bool ok = proj.project(zero, d, pset, qc);
+    counters[0] += static_cast<double>(qc.iterations);
+    qc = QpCounters{};
+    if (!ok) return QpStatus::kInfeasible;
+  }
+  auto active = [&](Index id, int sig) {
+    const double v = id < n ? d[id] : qp.a.dot(id - n, d.data());
+    const double b = sig > 0 ? qp.lo(id) : qp.hi(id);
+    return finite(b) && std::abs(v - b) <= ftol * std::max(1.0, std::abs(b));
+  };
+  auto add_start_set = [&](bool all_active) {
+    ws.clear();
+    for (Index id = 0; id < n + m; ++id) {
+      if (qp.lo(id) == qp.hi(id)) ws.add(qp, id, 1, o->dependency_tolerance);
+    }
+    for (Index c = 0; c < ncand; ++c) {
+      const Index id = cand_id[uz(c)];
+      if (ws.state(id) == 0 && active(id, cand_sig[uz(c)])) {
+        ws.add(qp, id, cand_sig[uz(c)], o->dependency_tolerance);
+      }
+    }
+    if (all_active) {
+      for (Index id = 0; id < n + m; ++id) {
+        if (ws.state(id) != 0) continue;
+        if (active(id, 1)) {
+          ws.add(qp, id, 1, o->dependency_tolerance);
+        } else if (active(id, -1)) {
+          ws.add(qp, id, -1, o->dependency_tolerance);
+        }
+      }
+    }
+  };
+  const bool cauchy =
+      allow_cauchy && (o->cauchy_step == GpsqpOptions::CauchyStep::kAlways ||
+                       (o->cauchy_step == GpsqpOptions::CauchyStep::kAuto && ncand == 0));
+  if (cauchy) {
+    // Projected-gradient step d_c = P(d - t g), t from the curvature along g, with
+    // backtracking on sufficient decrease of the QP objective.
+    qp.metric.multiply(d.data(), gq.data());
+    gq += qp.c;
+    const double gg = gq.squaredNorm();
+    if (gg > 0.0) {
+      qp.metric.multiply(gq.data(), dc.data());
+      const double ghg = gq.dot(dc);
+      double t = ghg > 0.0 ? gg / ghg : 1.0;
+      if (!refreshed) proj.refresh(qp);
+      const double q0 = qs.value(qp, d);
+      for (int tries = 0; tries < 4; ++tries) {
+        de.head(n) = d - t * gq;
+        Vector& y0 = qs.scratch();
+        y0 = de.head(n);
+        if (!proj.project(y0, dc, pset, qc)) break;
+        const double q1 = qs.value(qp, dc);
+        if (q1 < q0 + 1e-4 * gq.dot(dc - d)) {
+          d = dc;
+          counters[3] += 1;
+          break;
+        }
+        t *= 0.25;
+      }
+      counters[0] += static_cast<double>(qc.iterations);
+      qc = QpCounters{};
+    }
+  }
+  add_start_set(cauchy || ncand == 0);
+  const QpStatus st = qs.primal(qp, d, ws, qset, qc);
+  counters[0] += static_cast<double>(qc.iterations);
+  counters[1] += static_cast<double>(qc.changes);
+  take_multipliers(qs.y(), n);
+  remember_working_set(ws, n);
+  return st;
+}
+
+QpStatus GpsqpSolver::Impl::solve_elastic(double rho) {
+  counters[4] += 1;
+  const Index ne = n + 2 * m;
+  for (std::size_t k = 0; k < jac_to_row_e.size(); ++k) {
+    qpe.a.val[jac_to_row_e[k]] = jac[static_cast<Index>(k)];
+  }
+  qpe.c.head(n) = qp.c;
+  qpe.c.tail(2 * m).setConstant(rho);
+  qpe.var_lo.head(n) = qp.var_lo;
+  qpe.var_hi.head(n) = qp.var_hi;
+  qpe.var_lo.tail(2 * m).setZero();
+  qpe.var_hi.tail(2 * m).setConstant(kInf);
+  qpe.row_lo = qp.row_lo;
+  qpe.row_hi = qp.row_hi;
+  de.setZero();
+  for (Index r = 0; r < m; ++r) {
+    if (qp.row_lo[r] > 0.0) de[n + r] = qp.row_lo[r];
+    if (qp.row_hi[r] < 0.0) de[n + m + r] = -qp.row_hi[r];
+  }
+  wse.clear();
+  const double ftol = o->feasibility_tolerance;
+  for (Index id = 0; id < ne + m; ++id) {
+    const double lo = qpe.lo(id);
+    const double hi = qpe.hi(id);
+    const double v = id < ne ? de[id] : qpe.a.dot(id - ne, de.data());
+    if (lo == hi) {
+      wse.add(qpe, id, 1, o->dependency_tolerance);
+    } else if (finite(lo) && std::abs(v - lo) <= ftol * std::max(1.0, std::abs(lo))) {
+      wse.add(qpe, id, 1, o->dependency_tolerance);
+    } else if (finite(hi) && std::abs(v - hi) <= ftol * std::max(1.0, std::abs(hi))) {
+      wse.add(qpe, id, -1, o->dependency_tolerance);
+    }
+  }
+  QpCounters qc;
+  const QpStatus st = qse.primal(qpe, de, wse, qset, qc);
+  counters[0] += static_cast<double>(qc.iterations);
+  counters[1] += static_cast<double>(qc.changes);
+  d = de.head(n);
+  take_multipliers(qse.y(), ne);
+  remember_working_set(wse, ne);
+  return st;
+}
+
+// --- merit, KKT, BFGS --------------------------------------------------------------------
+
+double GpsqpSolver::Impl::violation_l1(const nlp::ProblemStructure& s, const Vector& gv) const {
+  double v = 0.0;
+  // Violations at the level of rounding errors (1e-14 relative) do not count: a penalty
+  // times evaluation noise would otherwise swamp the decrease near a solution.
+  for (Index r = 0; r < m; ++r) {
+    const double viol = std::max({0.0, s.g_lower[r] - gv[r], gv[r] - s.g_upper[r]});
+    if (viol > 1e-14 * (1.0 + std::abs(gv[r]))) v += viol;
+  }
+  return v;
+}
+
+double GpsqpSolver::Impl::violation_inf(const nlp::ProblemStructure& s, const Vector& xv,
+                                        const Vector& gv) const {
+  double v = 0.0;
+  for (Index j = 0; j < n; ++j) v = std::max({v, s.x_lower[j] - xv[j], xv[j] - s.x_upper[j]});
+  for (Index r = 0; r < m; ++r) v = std::max({v, s.g_lower[r] - gv[r], gv[r] - s.g_upper[r]});
+  return v;
+}
+
+void GpsqpSolver::Impl::stationarity(const Vector& gr, const Vector& jv, const Vector& lam,
+                                     const Vector& l, const Vector& u) {
+  stat = gr;
+  for (std::size_t k = 0; k < jac_row.size(); ++k) {
+    stat[jac_col[k]] += lam[jac_row[k]] * jv[static_cast<Index>(k)];
+  }
+  stat += u - l;
+}
+
+void GpsqpSolver::Impl::bfgs_update() {
+  // s = x_new - x, y = grad L(x_new, lambda_qp) - grad L(x, lambda_qp).
+  const double sy = sv.dot(yv);
+  if (!bfgs_scaled) {
+    const double yy = yv.squaredNorm();
+    if (sy > 0.0 && yy > 0.0) {
+      bfgs.setIdentity();
+      bfgs *= yy / sy;
+      bfgs_scaled = true;
+    }
+  }
+  bs.noalias() = bfgs * sv;
+  const double sbs = sv.dot(bs);
+  if (!(sbs > 0.0)) return;
+  double theta = 1.0;
+  if (sy < o->bfgs_damping * sbs) theta = (1.0 - o->bfgs_damping) * sbs / (sbs - sy);
+  rv = theta * yv + (1.0 - theta) * bs;
+  const double sr = sv.dot(rv);
+  if (!(sr > 0.0)) return;
+  bfgs.noalias() -= (bs / sbs) * bs.transpose();
+  bfgs.noalias() += (rv / sr) * rv.transpose();
+}
+
+// --- the solver ----------------------------------------------------------------------------
+
+GpsqpSolver::GpsqpSolver(const SolverOptions& options, const GpsqpOptions& extra)
+    : options_(options), extra_(extra), impl_(std::make_unique<Impl>()) {
+  try {
+    check_options(options_, extra_);
+  } catch (const std::exception& e) {
+    option_error_ = e.what();
+  }
+}
+
+GpsqpSolver::~GpsqpSolver() = default;
+
+void GpsqpSolver::solve(nlp::Problem& problem, SolveResult& result, StartPoint start) {
+  Impl& im = *impl_;
+  im.clock = Stopwatch();
+  im.o = &extra_;
+  im.so = &options_;
+  for (double& c : im.counters) c = 0.0;
+  result.iterations = 0;
+  auto finish = [&](SolveStatus st, const char* msg) {
+    result.status = st;
+    // Capacity for every message of this backend, so that re-solves never allocate.
+    if (result.message.capacity() < 128) result.message.reserve(128);
+    result.message = msg;
+    result.wall_time = im.clock.seconds();
+    for (int i = 0; i < 12; ++i) result.counters[key(i)] = im.counters[i];
+  };
+  if (!option_error_.empty()) {
+    result.status = SolveStatus::kInvalidOption;
+    result.message = option_error_;
+    result.wall_time = im.clock.seconds();
+    return;
+  }
+  try {
+    const nlp::ProblemStructure& s = problem.structure();
+    nlp::HessianMode mode;
+    try {
+      mode = resolve_hessian(options_.hessian, s);
+    } catch (const nlp::ProblemError& e) {
+      result.status = SolveStatus::kInvalidOption;
+      result.message = std::string("gpsqp: ") + e.what();
+      result.wall_time = im.clock.seconds();
+      return;
+    }
+    const bool qn = mode == nlp::HessianMode::kNone;
+    if (qn && extra_.linear_solver == GpsqpOptions::LinearSolver::kSparse) {
+      result.status = SolveStatus::kInvalidOption;
+      result.message =
+          "gpsqp: the quasi-Newton (BFGS) matrix is dense; linear_solver=sparse "
+          "needs an exact or Gauss-Newton Hessian";
+      result.wall_time = im.clock.seconds();
+      return;
+    }
+    if (!im.same_structure(s, mode, qn, extra_.linear_solver)) {
+      nlp::validate_structure(s);
+      im.setup(s, mode, qn);
+    } else {
+      // Bounds may have changed since the last solve: check them cheaply.
+      for (Index j = 0; j < im.n; ++j) {
+        if (!(s.x_lower[j] <= s.x_upper[j]) || s.x_lower[j] == kInf || s.x_upper[j] == -kInf) {
+          throw nlp::ProblemError("variable bounds are invalid");
+        }
+      }
+      for (Index r = 0; r < im.m; ++r) {
+        if (!(s.g_lower[r] <= s.g_upper[r]) || s.g_lower[r] == kInf || s.g_upper[r] == -kInf) {
+          throw nlp::ProblemError("constraint bounds are invalid");
+        }
+      }
+    }
+    const Index n = im.n;
+    const Index m = im.m;
+    im.counters[8] = im.factor.is_sparse() ? 1.0 : 0.0;
+    im.counters[9] = static_cast<double>(im.num_blocks);
+    im.qset.max_iterations = extra_.max_qp_iterations > 0 ? extra_.max_qp_iterations
+                                                          : 10 * static_cast<int>(n + m) + 100;
+    im.qset.bland_after = extra_.bland_after;
+    im.qset.feasibility_tolerance = extra_.feasibility_tolerance;
+    im.qset.dependency_tolerance = extra_.dependency_tolerance;
+    im.qset.multiplier_tolerance = extra_.multiplier_tolerance;
+    im.qset.clock = &im.clock;
+    im.qset.deadline = options_.time_budget;
+    im.pset = im.qset;
+    im.pset.max_iterations = 10 * static_cast<int>(n + m) + 100;
+    im.pset.deadline = 0.0;
+
+    // Start point and multipliers. The BFGS matrix is kept only for a primal-dual warm
+    // start (the curvature seen by the previous solve); otherwise it restarts.
+    im.last_shift = 0.0;
+    if (qn && start != StartPoint::kPrimalDual) {
+      im.bfgs.setIdentity();
+      im.bfgs_scaled = false;
+    }
+    im.ncand = 0;
+    im.lambda.setZero();
+    im.zl.setZero();
+    im.zu.setZero();
+    if (start == StartPoint::kProblemInitial) {
+      im.x = s.x_initial;
+    } else {
+      if (result.x.size() != n) {
+        throw nlp::ProblemError("warm start: result.x has the wrong size");
+      }
+      im.x = result.x;
+      if (start == StartPoint::kPrimalDual) {
+        if (result.lambda.size() != m || result.z_lower.size() != n || result.z_upper.size() != n) {
+          throw nlp::ProblemError("warm start: the multipliers have the wrong sizes");
+        }
+        im.lambda = result.lambda;
+        im.zl = result.z_lower;
+        im.zu = result.z_upper;
+        for (Index j = 0; j < n; ++j) {
+          if (im.zl[j] > 0.0) {
+            im.cand_id[uz(im.ncand)] = j;
+            im.cand_sig[uz(im.ncand++)] = 1;
+          } else if (im.zu[j] > 0.0) {
+            im.cand_id[uz(im.ncand)] = j;
+            im.cand_sig[uz(im.ncand++)] = -1;
+          }
+        }
+        for (Index r = 0; r < m; ++r) {
+          if (im.lambda[r] != 0.0) {
+            im.cand_id[uz(im.ncand)] = n + r;
+            im.cand_sig[uz(im.ncand++)] = im.lambda[r] > 0.0 ? -1 : 1;
+          }
+        }
+      }
+    }
+    if (!im.x.allFinite()) throw nlp::ProblemError("the start point is not finite");
+    for (Index j = 0; j < n; ++j) im.x[j] = std::clamp(im.x[j], s.x_lower[j], s.x_upper[j]);
+
+    // Evaluate at the start.
+    im.f = problem.objective(im.x);
+    problem.gradient(im.x, im.grad);
+    if (m > 0) {
+      problem.constraints(im.x, im.g);
+      problem.jacobian_values(im.x, im.jac);
+    }
+    const double tol = options_.tolerance;
+    const bool feasible_path = im.all_linear;
+    const double ftol_path = std::max(extra_.feasibility_tolerance, 0.0);
+
+    // Feasible path: project an infeasible start onto the linear feasible set first.
+    if (feasible_path && m > 0 && im.violation_inf(s, im.x, im.g) > ftol_path) {
+      im.build_qp(s);
+      im.proj.refresh(im.qp);
+      QpCounters qc;
+      im.counters[5] += 1;
+      const bool ok = im.proj.project(im.zero, im.d, im.pset, qc);
+      im.counters[0] += static_cast<double>(qc.iterations);
+      if (!ok) {
+        result.x = im.x;
+        result.lambda.setZero(m);
+        result.z_lower.setZero(n);
+        result.z_upper.setZero(n);
+        result.g = im.g;
+        result.objective = im.f;
+        result.constraint_violation = im.violation_inf(s, im.x, im.g);
+        result.kkt_residual = 0.0;
+        finish(SolveStatus::kInfeasible, "the linear constraints are inconsistent");
+        return;
+      }
+      im.x += im.d;
+      for (Index j = 0; j < n; ++j) im.x[j] = std::clamp(im.x[j], s.x_lower[j], s.x_upper[j]);
+      im.f = problem.objective(im.x);
+      problem.gradient(im.x, im.grad);
+      problem.constraints(im.x, im.g);
+      problem.jacobian_values(im.x, im.jac);
+    }
+
+    double penalty = feasible_path ? 0.0 : extra_.penalty_initial;
+    SolveStatus status = SolveStatus::kMaxIterations;
+    const char* message = "iteration limit reached";
+    int acceptable_count = 0;
+    int infeasible_count = 0;  // consecutive elastic iterations without progress
+    double best_viol = kInf;
+    double kkt = kInf;
+    bool have_kkt = false;
+    int iter = 0;
+    for (;; ++iter) {
+      if (iter >= options_.max_iterations) break;
+      if (options_.time_budget > 0.0 && im.clock.seconds() > options_.time_budget) {
+        status = SolveStatus::kTimeBudget;
+        message = "time budget reached";
+        break;
+      }
+      // QP model at x.
+      im.build_hessian(problem);
+      im.build_qp(s);
+      im.factor_hessian();
+      QpStatus qst = im.solve_qp(true);
+      bool elastic = false;
+      if (qst == QpStatus::kInfeasible) {
+        if (feasible_path) {
+          status = SolveStatus::kInfeasible;
+          message = "the linear constraints are inconsistent";
+          break;
+        }
+        const double rho =
+            std::max(extra_.elastic_penalty, 10.0 * im.lambda.lpNorm<Eigen::Infinity>());
+        qst = im.solve_elastic(rho);
+        elastic = true;
+      }
+      if (qst == QpStatus::kNumerical) {
+        status = SolveStatus::kNumericalFailure;
+        message = "the QP method broke down (dependent working set)";
+        break;
+      }
+      const bool qp_budget = qst == QpStatus::kTimeBudget;
+
+      // Line search on the l1 merit function (on f alone on the feasible path).
+      const double viol0 = im.violation_l1(s, im.g);
+      double lin_viol = 0.0;
+      if (elastic) {
+        for (Index r = 0; r < m; ++r) {
+          const double ad = im.qp.a.dot(r, im.d.data());
+          lin_viol += std::max({0.0, im.qp.row_lo[r] - ad, ad - im.qp.row_hi[r]});
+        }
+      }
+      if (!feasible_path) {
+        penalty = std::max(penalty, 1.1 * im.lam_qp.lpNorm<Eigen::Infinity>() + 1e-6);
+      }
+      const double phi0 = im.f + penalty * viol0;
+      double dphi = im.grad.dot(im.d) - penalty * (viol0 - lin_viol);
+      dphi = std::min(dphi, 0.0);
+      const double dnorm = im.d.lpNorm<Eigen::Infinity>();
+      double alpha = 1.0;
+      bool accepted = false;
+      bool tried_soc = false;
+      for (;;) {
+        im.xt = im.x + alpha * im.d;
+        for (Index j = 0; j < n; ++j) im.xt[j] = std::clamp(im.xt[j], s.x_lower[j], s.x_upper[j]);
+        im.ft = problem.objective(im.xt);
+        if (m > 0) problem.constraints(im.xt, im.gt);
+        const double phi = im.ft + penalty * im.violation_l1(s, im.gt);
+        // Armijo, relaxed by 10 eps |phi| for rounding errors (as Ipopt's line search).
+        const double noise = 10.0 * std::numeric_limits<double>::epsilon() * std::abs(phi0);
+        if (phi <= phi0 + extra_.armijo * alpha * dphi + noise || dnorm == 0.0) {
+          accepted = true;
+          break;
+        }
+        if (alpha == 1.0 && !tried_soc && !feasible_path && extra_.second_order_correction &&
+            !elastic) {
+          // Second-order correction: shift the linearised constraints by the curvature
+          // seen along d and solve the QP once more from the same model.
+          tried_soc = true;
+          im.row_lo0 = im.qp.row_lo;
+          im.row_hi0 = im.qp.row_hi;
+          for (Index r = 0; r < m; ++r) {
+            const double ad = im.qp.a.dot(r, im.d.data());
+            const double shift = im.gt[r] - im.g[r] - ad;
+            im.qp.row_lo[r] -= shift;
+            im.qp.row_hi[r] -= shift;
+          }
+          im.dc = im.d;
+          im.zl.swap(im.zl_qp);  // keep the QP multipliers of the main step
+          im.zu.swap(im.zu_qp);
+          im.lambda.swap(im.lam_qp);
+          const QpStatus sst = im.solve_qp(false);
+          im.counters[10] += 1;
+          bool soc_ok = false;
+          if (sst == QpStatus::kOptimal) {
+            im.xt = im.x + im.d;
+            for (Index j = 0; j < n; ++j) {
+              im.xt[j] = std::clamp(im.xt[j], s.x_lower[j], s.x_upper[j]);
+            }
+            im.ft = problem.objective(im.xt);
+            if (m > 0) problem.constraints(im.xt, im.gt);
+            const double phi_s = im.ft + penalty * im.violation_l1(s, im.gt);
+            soc_ok = phi_s <= phi0 + extra_.armijo * dphi;
+          }
+          // Restore the main step's multipliers (the SOC QP's are discarded).
+          im.zl.swap(im.zl_qp);
+          im.zu.swap(im.zu_qp);
+          im.lambda.swap(im.lam_qp);
+          im.qp.row_lo = im.row_lo0;
+          im.qp.row_hi = im.row_hi0;
+          if (soc_ok) {
+            accepted = true;
+            break;
+          }
+          im.d = im.dc;
+        }
+        alpha *= extra_.backtrack;
+        im.counters[7] += 1;
+        if (alpha < extra_.min_step) break;
+      }
+      if (!accepted) {
+        status = SolveStatus::kNumericalFailure;
+        message = "the line search failed";
+        break;
+      }
+      // Accept: derivatives at the new point.
+      problem.gradient(im.xt, im.gradt);
+      if (m > 0) problem.jacobian_values(im.xt, im.jact);
+      if (im.quasi_newton) {
+        im.sv = im.xt - im.x;
+        im.stationarity(im.gradt, im.jact, im.lam_qp, im.zero, im.zero);
+        im.yv = im.stat;
+        im.stationarity(im.grad, im.jac, im.lam_qp, im.zero, im.zero);
+        im.yv -= im.stat;
+        im.bfgs_update();
+      }
+      im.x.swap(im.xt);
+      im.grad.swap(im.gradt);
+      im.g.swap(im.gt);
+      im.jac.swap(im.jact);
+      im.f = im.ft;
+      im.lambda = im.lam_qp;
+      im.zl = im.zl_qp;
+      im.zu = im.zu_qp;
+      result.iterations = iter + 1;
+
+      // Convergence test at the new point with the QP multipliers.
+      im.stationarity(im.grad, im.jac, im.lambda, im.zl, im.zu);
+      const double dual_inf = n > 0 ? im.stat.lpNorm<Eigen::Infinity>() : 0.0;
+      double compl_inf = 0.0;
+      for (Index r = 0; r < m; ++r) {
+        if (im.lambda[r] > 0.0 && finite(s.g_upper[r])) {
+          compl_inf = std::max(compl_inf, im.lambda[r] * std::abs(s.g_upper[r] - im.g[r]));
+        } else if (im.lambda[r] < 0.0 && finite(s.g_lower[r])) {
+          compl_inf = std::max(compl_inf, -im.lambda[r] * std::abs(im.g[r] - s.g_lower[r]));
+        }
+      }
+      for (Index j = 0; j < n; ++j) {
+        if (im.zl[j] > 0.0) compl_inf = std::max(compl_inf, im.zl[j] * (im.x[j] - s.x_lower[j]));
+        if (im.zu[j] > 0.0) compl_inf = std::max(compl_inf, im.zu[j] * (s.x_upper[j] - im.x[j]));
+      }
+      const double mult_sum = im.lambda.lpNorm<1>() + im.zl.lpNorm<1>() + im.zu.lpNorm<1>();
+      const double sd = std::max(100.0, mult_sum / std::max<double>(1.0, m + 2.0 * n)) / 100.0;
+      const double viol = im.violation_inf(s, im.x, im.g);
+      kkt = dual_inf;
+      have_kkt = true;
+      if (options_.print_level > 0) {
+        std::printf("gpsqp %3d f=% .10e viol=%.2e dual=%.2e compl=%.2e alpha=%.2e%s\n", iter, im.f,
+                    viol, dual_inf, compl_inf, alpha, elastic ? " elastic" : "");
+      }
+      if (qp_budget) {
+        status = SolveStatus::kTimeBudget;
+        message = "time budget reached inside the QP";
+        break;
+      }
+      if (dual_inf <= tol * sd && compl_inf <= tol * sd && viol <= tol && !elastic) {
+        status = SolveStatus::kConverged;
+        message = "converged";
+        break;
+      }
+      const bool acc = dual_inf <= extra_.acceptable_tolerance * sd &&
+                       compl_inf <= extra_.acceptable_tolerance * sd &&
+                       viol <= extra_.acceptable_tolerance;
+      acceptable_count = acc ? acceptable_count + 1 : 0;
+      const bool stalled = alpha * dnorm <= 1e-15 * (1.0 + im.x.lpNorm<Eigen::Infinity>());
+      if (acc && (acceptable_count >= extra_.acceptable_iterations || stalled)) {
+        status = SolveStatus::kAcceptable;
+        message = "acceptable point (progress stalled below the tolerance)";
+        break;
+      }
+      // Local infeasibility: elastic QPs for 10 iterations without a 1e-6 relative
+      // decrease of the l1 violation, at a point stationary for the violation (the
+      // gradient of sum_i viol_i(x), projected on the bounds, below 1e-4).
+      const double viol1 = im.violation_l1(s, im.g);
+      if (elastic && viol > extra_.acceptable_tolerance && viol1 > best_viol * (1.0 - 1e-6)) {
+        ++infeasible_count;
+      } else {
+        infeasible_count = 0;
+      }
+      best_viol = std::min(best_viol, viol1);
+      if (infeasible_count >= 10 || (elastic && stalled && viol > extra_.acceptable_tolerance)) {
+        im.gq.setZero();
+        for (std::size_t k = 0; k < im.jac_row.size(); ++k) {
+          const Index r = im.jac_row[k];
+          const double sg = im.g[r] > s.g_upper[r] ? 1.0 : (im.g[r] < s.g_lower[r] ? -1.0 : 0.0);
+          im.gq[im.jac_col[k]] += sg * im.jac[static_cast<Index>(k)];
+        }
+        double tv = 0.0;
+        for (Index j = 0; j < n; ++j) {
+          const double gj = im.gq[j];
+          const bool blocked =
+              (gj > 0.0 && im.x[j] <= s.x_lower[j]) || (gj < 0.0 && im.x[j] >= s.x_upper[j]);
+          if (!blocked) tv = std::max(tv, std::abs(gj));
+        }
+        if (tv <= 1e-4 || stalled) {
+          status = SolveStatus::kInfeasible;
+          message =
+              "the constraints appear locally infeasible (a stationary point of the "
+              "constraint violation)";
+          break;
+        }
+      }
+    }
+    // Result at x.
+    result.x = im.x;
+    result.objective = im.f;
+    result.g = im.g;
+    result.lambda = im.lambda;
+    result.z_lower = im.zl;
+    result.z_upper = im.zu;
+    result.constraint_violation = im.violation_inf(s, im.x, im.g);
+    if (!have_kkt) {
+      im.stationarity(im.grad, im.jac, im.lambda, im.zl, im.zu);
+      kkt = n > 0 ? im.stat.lpNorm<Eigen::Infinity>() : 0.0;
+    }
+    result.kkt_residual = kkt;
+    finish(status, message);
+  } catch (const Failure& fl) {
+    finish(fl.status, fl.message);
+  } catch (const nlp::EvaluationError& e) {
+    result.status = SolveStatus::kEvaluationError;
+    result.message = std::string("gpsqp: ") + e.what();
+    result.wall_time = im.clock.seconds();
+  } catch (const nlp::ProblemError& e) {
+    im.ready = false;
+    result.status = SolveStatus::kInvalidProblem;
+    result.message = std::string("gpsqp: ") + e.what();
+    result.wall_time = im.clock.seconds();
+  } catch (const std::exception& e) {
+    im.ready = false;
+    result.status = SolveStatus::kNumericalFailure;
+    result.message = std::string("gpsqp: ") + e.what();
+    result.wall_time = im.clock.seconds();
+  } catch (...) {
+    im.ready = false;
+    result.status = SolveStatus::kNumericalFailure;
+    result.message = "gpsqp: unknown exception";
+    result.wall_time = im.clock.seconds();
+  }
+}
+
+std::unique_ptr<Solver> make_gpsqp_solver(const SolverOptions& options) {
+  GpsqpOptions extra;
+  std::string error;
+  try {
+    extra = parse_gpsqp_options(options);
+  } catch (const std::invalid_argument& e) {
+    error = e.what();
+  }
+  auto solver = std::make_unique<GpsqpSolver>(options, extra);
+  if (!error.empty()) solver->option_error_ = error;
+  return solver;
+}
+
+}  // namespace ppfc::solvers

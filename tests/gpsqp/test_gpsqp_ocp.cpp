@@ -1,0 +1,193 @@
+// gpsqp on the PPFC OCP (problems/ocp.hpp) at 60 states along the bio-printing raster of
+// tests/ocp/ocp_fixture.hpp, Gauss-Newton Hessian, both formulations: the optimum must
+// match Ipopt's within 1e-6 (relative) whenever both end with the same frozen segments,
+// and every gpsqp iterate stays inside the joint limits (feasible path).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <random>
+
+#include "ocp_fixture.hpp"
+#include "ppfc/solvers/gpsqp.hpp"
+#include "ppfc/solvers/solver.hpp"
+
+namespace {
+
+using namespace ppfc;
+using Eigen::VectorXd;
+
+// A state at point `k` of the path, moving along it at about v_d.
+problems::OcpState state_at(const problems::PpfcOcp& ocp, std::size_t k, std::mt19937& rng) {
+  std::normal_distribution<double> g(0.0, 1.0);
+  const auto& seg = ocp.path().segment(k);
+  const Eigen::Vector3d p =
+      seg.p + 0.3 * seg.length * seg.e + 2e-4 * Eigen::Vector3d(g(rng), g(rng), g(rng));
+  problems::OcpState s;
+  s.q = ppfc::testing::solve_ik(ocp.chain(), p, seg.n);
+  const auto& c = ocp.chain();
+  s.q = s.q.array()
+            .max(c.position_lower().array() + 0.05)
+            .min(c.position_upper().array() - 0.05)
+            .matrix();
+  kinematics::ChainData d(ocp.chain());
+  kinematics::compute_jacobian(ocp.chain(), d, s.q);
+  const Eigen::MatrixXd Jp = d.jacobian.topRows<3>();
+  s.qd = Jp.transpose() * (Jp * Jp.transpose()).ldlt().solve(0.005 * seg.e);
+  for (int a = 0; a < 7; ++a) s.qd[a] += 0.01 * g(rng);
+  s.u0 = 0.2 * VectorXd::NullaryExpr(7, [&] { return g(rng); });
+  s.k0 = k;
+  return s;
+}
+
+struct Outcome {
+  int states = 0, compared = 0, converged = 0;
+  double max_gap = 0.0;
+  double gpsqp_time = 0.0, ipopt_time = 0.0;
+};
+
+Outcome run(problems::Formulation formulation, const char* linear_solver, int states,
+            double tolerance = 1e-10) {
+  problems::OcpOptions oo;
+  oo.formulation = formulation;
+  problems::PpfcOcp a(ppfc::testing::printing_panda(), ppfc::testing::cylinder_raster(), oo);
+  problems::PpfcOcp b(ppfc::testing::printing_panda(), ppfc::testing::cylinder_raster(), oo);
+  solvers::SolverOptions so;
+  so.tolerance = tolerance;
+  so.hessian = solvers::HessianChoice::kGaussNewton;
+  so.backend["linear_solver"] = std::string(linear_solver);
+  if (std::getenv("GPSQP_OCP_PRINT") != nullptr) so.print_level = 1;
+  auto gp = solvers::make_solver("gpsqp", so);
+  solvers::SolverOptions si;
+  si.tolerance = 1e-10;
+  si.hessian = solvers::HessianChoice::kGaussNewton;
+  si.backend["bound_relax_factor"] = 0.0;  // compare against the unrelaxed limits
+  auto ip = solvers::make_solver("ipopt", si);
+  std::mt19937 rng(23);
+  Outcome out;
+  const std::size_t segments = a.path().num_segments();
+  for (int i = 0; i < states; ++i) {
+    const std::size_t k =
+        static_cast<std::size_t>(i) * (segments - 1) / static_cast<std::size_t>(states);
+    const auto s = state_at(a, k, rng);
+    a.set_state(s);
+    b.set_state(s);
+    const VectorXd guess = VectorXd::Zero(a.num_inputs());
+    const auto rg = a.solve(*gp, guess);
+    const auto ri = b.solve(*ip, guess);
+    ++out.states;
+    EXPECT_TRUE(solvers::usable(rg.status)) << "state " << i << ": " << rg.message;
+    EXPECT_TRUE(solvers::usable(ri.status)) << "state " << i << ": " << ri.message;
+    out.converged += solvers::succeeded(rg.status) ? 1 : 0;
+    if (!solvers::succeeded(rg.status) && std::getenv("GPSQP_OCP_VERBOSE") != nullptr) {
+      std::printf("state %d: %s (%s), %d inner iterations, %d outer\n", i,
+                  solvers::to_string(rg.status), rg.message.c_str(), rg.inner_iterations,
+                  rg.outer_iterations);
+    }
+    EXPECT_LE(rg.constraint_violation, 1e-9) << "state " << i;
+    out.gpsqp_time += rg.solve_time;
+    out.ipopt_time += ri.solve_time;
+    if (rg.segments == ri.segments) {
+      ++out.compared;
+      const double gap =
+          std::abs(rg.objective - ri.objective) / std::max(1.0, std::abs(ri.objective));
+      out.max_gap = std::max(out.max_gap, gap);
+      EXPECT_LT(gap, 1e-6) << "state " << i << ": gpsqp " << rg.objective << " ipopt "
+                           << ri.objective;
+    }
+  }
+  return out;
+}
+
+void report(const Outcome& o) {
+  ::testing::Test::RecordProperty("states", o.states);
+  ::testing::Test::RecordProperty("compared", o.compared);
+  ::testing::Test::RecordProperty("max_relative_gap", std::to_string(o.max_gap));
+  std::printf(
+      "states %d, compared %d, converged %d, max rel. gap %.2e, mean time gpsqp %.1f us, "
+      "ipopt %.1f us\n",
+      o.states, o.compared, o.converged, o.max_gap, 1e6 * o.gpsqp_time / o.states,
+      1e6 * o.ipopt_time / o.states);
+}
+
+TEST(GpsqpOcp, CondensedMatchesIpoptAlongThePath) {
+  const auto o = run(problems::Formulation::kCondensed, "auto", 60);
+  report(o);
+  EXPECT_GE(o.compared, 50);
+}
+
+TEST(GpsqpOcp, SparseFormulationWithCholmodMatchesIpopt) {
+  // 24 states (the condensed tests cover 60): Ipopt on this formulation takes seconds
+  // per solve under the sanitizers.
+  // gpsqp at tol 1e-8 here: at 1e-10 its l1-merit line search stalls near the optimum
+  // of this formulation (a 2e-10 violation of the model rows times a large penalty
+  // swamps the predicted decrease; open point in docs/gpsqp.md).
+  const auto o = run(problems::Formulation::kSparse, "sparse", 24, 1e-8);
+  report(o);
+  EXPECT_GE(o.compared, 20);
+}
+
+// Receding horizon along the raster: 60 periods, the state follows u_1 through the
+// prediction model, each period is warm-started from the shifted previous solution (and
+// the OCP's kept multipliers). gpsqp and Ipopt see the same states; their optima must
+// agree within 1e-6 whenever they freeze the same segments.
+TEST(GpsqpOcp, RecedingHorizonAlongThePathMatchesIpopt) {
+  problems::OcpOptions oo;
+  problems::PpfcOcp a(ppfc::testing::printing_panda(), ppfc::testing::cylinder_raster(), oo);
+  problems::PpfcOcp b(ppfc::testing::printing_panda(), ppfc::testing::cylinder_raster(), oo);
+  solvers::SolverOptions so;
+  so.tolerance = 1e-10;
+  so.hessian = solvers::HessianChoice::kGaussNewton;
+  auto gp = solvers::make_solver("gpsqp", so);
+  so.backend["bound_relax_factor"] = 0.0;
+  auto ip = solvers::make_solver("ipopt", so);
+  std::mt19937 rng(3);
+  problems::OcpState st = state_at(a, 0, rng);
+  st.qd.setZero();
+  st.u0.setZero();
+  const int n = 7, hp = oo.hp;
+  const double dt = oo.dt;
+  VectorXd guess = VectorXd::Zero(n * hp);
+  int compared = 0;
+  double max_gap = 0.0, tg = 0.0, ti = 0.0;
+  int inner = 0;
+  const int periods = 60;
+  for (int period = 0; period < periods; ++period) {
+    a.set_state(st);
+    b.set_state(st);
+    const auto rg = a.solve(*gp, guess);
+    const auto ri = b.solve(*ip, guess);
+    ASSERT_TRUE(solvers::usable(rg.status)) << "period " << period << ": " << rg.message;
+    ASSERT_TRUE(solvers::usable(ri.status)) << "period " << period << ": " << ri.message;
+    EXPECT_LE(rg.constraint_violation, 1e-9);
+    tg += rg.solve_time;
+    ti += ri.solve_time;
+    inner += rg.inner_iterations;
+    if (rg.segments == ri.segments) {
+      ++compared;
+      const double gap =
+          std::abs(rg.objective - ri.objective) / std::max(1.0, std::abs(ri.objective));
+      max_gap = std::max(max_gap, gap);
+      EXPECT_LT(gap, 1e-6) << "period " << period;
+    }
+    // Apply u_1 (the exact model of eq. 1), shift the solution for the next guess.
+    const VectorXd u1 = rg.mu.head(n);
+    st.q += dt * st.qd + 0.5 * dt * dt * u1;
+    st.qd += dt * u1;
+    st.u0 = u1;
+    st.k0 = rg.segments.front();
+    guess.head(n * (hp - 1)) = rg.mu.tail(n * (hp - 1));
+    guess.tail(n) = rg.mu.tail(n);
+  }
+  std::printf(
+      "receding horizon: %d periods, compared %d, max rel. gap %.2e, mean solve gpsqp "
+      "%.1f us (%.1f SQP iterations), ipopt %.1f us\n",
+      periods, compared, max_gap, 1e6 * tg / periods, static_cast<double>(inner) / periods,
+      1e6 * ti / periods);
+  RecordProperty("gpsqp_mean_us", std::to_string(1e6 * tg / periods));
+  RecordProperty("ipopt_mean_us", std::to_string(1e6 * ti / periods));
+  EXPECT_GE(compared, 50);
+}
+
+}  // namespace
