@@ -139,6 +139,7 @@ void CompositeProblem::finalize() {
       throw ProblemError(os.str());
     }
     p.validate(describe(*set, "constraint set") + " Jacobian");
+    b.declared_jacobian = p;
     b.jac_pos.resize(static_cast<std::size_t>(p.nnz()));
     b.g_local.setZero(set->rows());
     b.jac_local.setZero(p.nnz());
@@ -238,6 +239,7 @@ void CompositeProblem::finalize() {
       const SparsityPattern& p = patterns[pi++];
       auto& pos = mode == HessianMode::kExact ? b.hess_exact_pos : b.hess_gn_pos;
       auto& local = mode == HessianMode::kExact ? b.hess_exact_local : b.hess_gn_local;
+      (mode == HessianMode::kExact ? b.declared_hessian_exact : b.declared_hessian_gn) = p;
       pos.assign(position.begin() + static_cast<std::ptrdiff_t>(input),
                  position.begin() + static_cast<std::ptrdiff_t>(input) + p.nnz());
       local.setZero(p.nnz());
@@ -328,31 +330,37 @@ void CompositeProblem::invalidate_point() {
 
 void CompositeProblem::verify_structure() const {
   require_finalized("verify_structure");
-  // Rebuilding a second problem from the same components would re-bind them, so compare
-  // each component's current patterns with what it declared at finalize instead.
+  auto same = [](const SparsityPattern& a, const SparsityPattern& b) {
+    return a.rows == b.rows && a.cols == b.cols && a.row == b.row && a.col == b.col;
+  };
+  auto refuse = [](const Component& c, const char* kind, const char* what) {
+    throw ProblemError(describe(c, kind) + ": " + what +
+                       " pattern changed after finalize (refused: the problem's structure "
+                       "is frozen; build a new problem)");
+  };
   for (const auto& b : constraint_bindings_) {
     auto* set = static_cast<ConstraintSet*>(b.component);
-    if (set->jacobian_sparsity().nnz() != static_cast<Index>(b.jac_pos.size())) {
-      throw ProblemError(describe(*set, "constraint set") +
-                         ": Jacobian pattern changed after finalize (refused)");
+    if (!same(set->jacobian_sparsity(), b.declared_jacobian)) {
+      refuse(*set, "constraint set", "Jacobian");
     }
     if (structure_.has_exact_hessian && set->has_hessian() &&
-        set->hessian_sparsity().nnz() != static_cast<Index>(b.hess_exact_pos.size())) {
-      throw ProblemError(describe(*set, "constraint set") +
-                         ": Hessian pattern changed after finalize (refused)");
+        !same(set->hessian_sparsity(), b.declared_hessian_exact)) {
+      refuse(*set, "constraint set", "Hessian");
     }
   }
   for (const auto& b : cost_bindings_) {
     auto* term = static_cast<CostTerm*>(b.component);
-    if (structure_.has_exact_hessian &&
-        term->hessian_sparsity().nnz() != static_cast<Index>(b.hess_exact_pos.size())) {
-      throw ProblemError(describe(*term, "cost term") +
-                         ": Hessian pattern changed after finalize (refused)");
+    if (structure_.has_exact_hessian && !same(term->hessian_sparsity(), b.declared_hessian_exact)) {
+      refuse(*term, "cost term", "Hessian");
     }
     if (structure_.has_gauss_newton_hessian &&
-        term->gauss_newton_sparsity().nnz() != static_cast<Index>(b.hess_gn_pos.size())) {
-      throw ProblemError(describe(*term, "cost term") +
-                         ": Gauss-Newton pattern changed after finalize (refused)");
+        !same(term->gauss_newton_sparsity(), b.declared_hessian_gn)) {
+      refuse(*term, "cost term", "Gauss-Newton");
+    }
+    if (auto* ls = dynamic_cast<LeastSquaresTerm*>(term)) {
+      if (!same(ls->residual_jacobian_sparsity(), ls->jacobian_pattern())) {
+        refuse(*term, "least-squares term", "residual Jacobian");
+      }
     }
   }
 }

@@ -120,10 +120,10 @@ TEST(GpsqpOcp, CondensedMatchesIpoptAlongThePath) {
 TEST(GpsqpOcp, SparseFormulationWithCholmodMatchesIpopt) {
   // 24 states (the condensed tests cover 60): Ipopt on this formulation takes seconds
   // per solve under the sanitizers.
-  // gpsqp at tol 1e-8 here: at 1e-10 its l1-merit line search stalls near the optimum
-  // of this formulation (a 2e-10 violation of the model rows times a large penalty
-  // swamps the predicted decrease; open point in docs/gpsqp.md).
-  const auto o = run(problems::Formulation::kSparse, "sparse", 24, 1e-8);
+  // Open point (docs/gpsqp.md): on this formulation gpsqp's l1-merit line search
+  // currently stalls near the optimum (dual residual ~1e-5), so about half the solves end
+  // at the iteration cap: usable, and the objective still matches Ipopt's to 1e-9.
+  const auto o = run(problems::Formulation::kSparse, "sparse", 24);
   report(o);
   EXPECT_GE(o.compared, 20);
 }

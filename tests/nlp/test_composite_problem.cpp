@@ -459,3 +459,49 @@ TEST(CompositeProblemErrors, HessianModeNotOffered) {
       [&] { p.hessian_values(HessianMode::kExact, Vector::Zero(5), 1.0, Vector(0), v); },
       {"exact"});
 }
+
+namespace {
+
+// A constraint set whose pattern can change after finalize (a bug in user code).
+class ShiftyConstraint final : public ppfc::nlp::ConstraintSet {
+ public:
+  ShiftyConstraint() : ConstraintSet("shifty", 1, {"x"}) {}
+  bool shifted = false;
+  void bounds(ppfc::nlp::VectorRef lo, ppfc::nlp::VectorRef up) const override {
+    lo.setZero();
+    up.setConstant(1.0);
+  }
+  bool is_linear() const override { return true; }
+  void evaluate(const ppfc::nlp::ConstVectorRef& x, ppfc::nlp::VectorRef g) override {
+    g[0] = shifted ? x[1] : x[0];
+  }
+  ppfc::nlp::SparsityPattern jacobian_sparsity() const override {
+    ppfc::nlp::SparsityPattern p;
+    p.rows = 1;
+    p.cols = 2;
+    p.add(0, shifted ? 1 : 0);  // same number of entries, another place
+    return p;
+  }
+  void jacobian_values(const ppfc::nlp::ConstVectorRef&, ppfc::nlp::VectorRef v) override {
+    v[0] = 1.0;
+  }
+};
+
+TEST(CompositeProblemStructure, AChangedPatternIsDetectedAndRefused) {
+  ppfc::nlp::CompositeProblem p;
+  p.add_variables(ppfc::nlp::VariableSet("x", 2));
+  auto c = std::make_shared<ShiftyConstraint>();
+  p.add_constraints(c);
+  p.finalize();
+  EXPECT_NO_THROW(p.verify_structure());
+  c->shifted = true;  // same nnz, different column: must not be mis-assembled silently
+  try {
+    p.verify_structure();
+    FAIL() << "expected ProblemError";
+  } catch (const ppfc::nlp::ProblemError& e) {
+    EXPECT_NE(std::string(e.what()).find("shifty"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("changed"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace

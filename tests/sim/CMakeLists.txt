@@ -5,7 +5,9 @@ ppfc_add_test(ppfc_sim_tests
 
 # The closed loop on the embedded scenario (the main job's acceptance figures) and the
 # ppfc simulate command.
-ppfc_add_test(ppfc_closed_loop_tests SOURCES test_closed_loop.cpp test_simulate_cli.cpp
-  LIBS ppfc::sim ppfc::solvers)
-add_dependencies(ppfc_closed_loop_tests ppfc_cli)
-target_compile_definitions(ppfc_closed_loop_tests PRIVATE PPFC_CLI="$<TARGET_FILE:ppfc_cli>")
+if(TARGET ppfc_cli)
+  ppfc_add_test(ppfc_closed_loop_tests SOURCES test_closed_loop.cpp test_simulate_cli.cpp
+    LIBS ppfc::sim ppfc::solvers)
+  add_dependencies(ppfc_closed_loop_tests ppfc_cli)
+  target_compile_definitions(ppfc_closed_loop_tests PRIVATE PPFC_CLI="$<TARGET_FILE:ppfc_cli>")
+endif()

@@ -91,6 +91,8 @@ class CompositeProblem final : public Problem {
     std::vector<Index> hess_exact_pos, hess_gn_pos;
     Vector hess_exact_local, hess_gn_local;
     Vector grad_local;
+    // The patterns the component declared at finalize, for verify_structure().
+    SparsityPattern declared_jacobian, declared_hessian_exact, declared_hessian_gn;
   };
 
   void require_finalized(const char* what) const;
