@@ -1,0 +1,522 @@
+// The solver comparison benchmark (issue 7; bench/README.md documents every family):
+//
+//   OcpSolve/<solver>/<formulation>/hp:<hp>/<start>
+//       Algorithm 2 (PpfcOcp::solve) on the states of a RECORDED closed-loop run of the
+//       default scenario (gpsqp, the first PPFC_BENCH_RECORD_S = 6 s simulated). Each
+//       benchmark iteration solves the next recorded state, once each (Iterations = the
+//       number of states): "warm" from the previous solution shifted by one step with its
+//       multipliers (as the controller does), "cold" from mu = 0 without multipliers.
+//       The manual time of an iteration is one solve (set_state + Algorithm 2). States
+//       per benchmark: see states_for() (fewer for the expensive combinations).
+//       Solvers: gpsqp, ipopt (Gauss-Newton Hessian), ipopt-lbfgs (quasi-Newton), and
+//       gpsqp-dense / gpsqp-cholmod (gpsqp with its linear algebra forced, sparse
+//       formulation: the dense/sparse crossover). Counters: t_median_ms / t_p95_ms /
+//       t_max_ms over the solves of the run, inner and outer iterations, cost,
+//       violation, mu_error (median and max of |mu - mu_ref|_inf against Ipopt at
+//       tolerance 1e-10, warm-started along the same trajectory), failures (unusable
+//       results), unconverged (usable but not converged/acceptable, e.g. iteration cap).
+//   Derivatives/<analytic|forward_fd|tool_ad>/<formulation>/hp:<hp>
+//       cost + gradient at a recorded state (tool_ad: the path terms through
+//       problems/tool_residual.hpp instead of the hand-derived ones).
+//   GaussNewton/<formulation>/hp:<hp>   Gauss-Newton Hessian values.
+//   HS/<solver>/<problem>   each Hock-Schittkowski problem from its standard start.
+//
+// By default the heavy combinations are left out (ipopt-lbfgs beyond hp 16 and on the
+// sparse formulation, ipopt at hp 64, gpsqp-dense at hp 64); --ppfc_full registers them.
+// Environment: PPFC_BENCH_STATES (default 100) states per OCP benchmark, PPFC_BENCH_RECORD_S
+// (default 6) simulated seconds.
+//
+//   build/bench/solve/bench_solve --benchmark_format=json --benchmark_out=solve.json
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <iostream>
+#include <limits>
+#include <map>
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "ppfc/problems/hs.hpp"
+#include "ppfc/problems/ocp.hpp"
+#include "ppfc/problems/residuals.hpp"
+#include "ppfc/problems/tool_residual.hpp"
+#include "ppfc/sim/closed_loop.hpp"
+#include "ppfc/sim/scenario.hpp"
+#include "ppfc/solvers/solver.hpp"
+
+namespace {
+
+using namespace ppfc;
+using Eigen::VectorXd;
+using problems::Formulation;
+
+int env_int(const char* name, int fallback) {
+  const char* v = std::getenv(name);
+  return v != nullptr && *v != '\0' ? std::atoi(v) : fallback;
+}
+double env_double(const char* name, double fallback) {
+  const char* v = std::getenv(name);
+  return v != nullptr && *v != '\0' ? std::atof(v) : fallback;
+}
+
+// ---- the recorded closed-loop trajectory -------------------------------------------
+
+struct Trajectory {
+  sim::Scenario scenario;
+  kinematics::Chain chain;
+  problems::Path path;
+  std::vector<problems::OcpState> states;
+};
+
+const Trajectory& trajectory() {
+  static const Trajectory t = [] {
+    const auto clock = std::chrono::steady_clock::now();
+    sim::Scenario sc = sim::default_scenario();
+    sc.solver.name = "gpsqp";
+    sc.controller.kind = "ppfc";
+    sc.simulation.duration = env_double("PPFC_BENCH_RECORD_S", 6.0);
+    sc.simulation.settling_time =
+        std::min(sc.simulation.settling_time, 0.5 * sc.simulation.duration);
+    sim::ClosedLoop loop(sc);
+    loop.run();
+    const auto& rec = loop.records();
+    const sim::World& world = loop.world();
+    Trajectory out{sc, world.chain, world.path, {}};
+    const double dt = sc.ocp.dt;
+    const std::size_t wanted =
+        static_cast<std::size_t>(std::max(2, env_int("PPFC_BENCH_STATES", 100)));
+    // Skip the first 0.5 s (start transient), then keep `wanted` consecutive periods.
+    const std::size_t first = std::min<std::size_t>(50, rec.empty() ? 0 : rec.size() - 1);
+    for (std::size_t k = std::max<std::size_t>(first, 1);
+         k < rec.size() && out.states.size() < wanted; ++k) {
+      problems::OcpState s;
+      s.q = rec[k].q;
+      s.qd = rec[k].qd;
+      s.u0 = (rec[k].qd - rec[k - 1].qd) / dt;  // the acceleration applied before period k
+      s.k0 = rec[k].segment;
+      out.states.push_back(s);
+    }
+    std::cerr << "bench_solve: recorded " << rec.size() << " periods (" << sc.simulation.duration
+              << " s simulated, gpsqp), using " << out.states.size() << " states; "
+              << std::chrono::duration<double>(std::chrono::steady_clock::now() - clock).count()
+              << " s\n";
+    if (out.states.size() < 2) {
+      std::cerr << "bench_solve: the recorded run is too short\n";
+      std::exit(1);
+    }
+    return out;
+  }();
+  return t;
+}
+
+problems::OcpOptions ocp_options(int hp, Formulation f) {
+  problems::OcpOptions o = trajectory().scenario.ocp;
+  o.hp = hp;
+  o.formulation = f;
+  return o;
+}
+
+void shift(const VectorXd& mu, int n, VectorXd& guess) {
+  const auto m = mu.size();
+  guess.resize(m);
+  guess.head(m - n) = mu.tail(m - n);
+  guess.tail(n) = mu.tail(n);
+}
+
+// ---- solvers ---------------------------------------------------------------------
+
+solvers::SolverOptions solver_config(const std::string& kind) {
+  // The closed loop's settings (scenario solver section), Hessian per kind.
+  solvers::SolverOptions o = sim::solver_options(trajectory().scenario.solver);
+  o.hessian = solvers::HessianChoice::kGaussNewton;
+  if (kind == "ipopt-lbfgs") o.hessian = solvers::HessianChoice::kQuasiNewton;
+  if (kind == "gpsqp-dense") o.backend["linear_solver"] = std::string("dense");
+  if (kind == "gpsqp-cholmod") o.backend["linear_solver"] = std::string("sparse");
+  return o;
+}
+
+std::unique_ptr<solvers::Solver> make(const std::string& kind) {
+  const std::string backend = kind.rfind("gpsqp", 0) == 0 ? "gpsqp" : "ipopt";
+  return solvers::make_solver(backend, solver_config(kind));
+}
+
+// Solves per OCP benchmark (N = PPFC_BENCH_STATES, default 100), so that the default
+// set stays within a few minutes on 2 cores: N up to hp 12, 50 at hp 16, 20 at hp 24-32,
+// 8 at hp 64; gpsqp on the sparse formulation (10-50x slower than condensed) N up to
+// hp 8, 20 at hp 12-16, 6 at hp 24, 4 at hp 32 and beyond; ipopt-lbfgs at most 20.
+std::size_t states_for(int hp, bool gpsqp_sparse = false) {
+  const int n = std::max(2, env_int("PPFC_BENCH_STATES", 100));
+  int m = hp <= 12 ? n : hp <= 16 ? 50 : hp <= 32 ? 20 : 8;
+  if (gpsqp_sparse) m = hp <= 8 ? n : hp <= 16 ? 20 : hp <= 24 ? 6 : 4;
+  return static_cast<std::size_t>(std::clamp(m, 2, n));
+}
+
+// ---- the tight reference, per hp (the optimum does not depend on the formulation) --
+
+const std::vector<VectorXd>& reference(int hp) {
+  static std::map<int, std::vector<VectorXd>> cache;
+  auto it = cache.find(hp);
+  if (it != cache.end()) return it->second;
+  const auto clock = std::chrono::steady_clock::now();
+  const Trajectory& t = trajectory();
+  // Condensed up to hp 16; beyond, the sparse formulation (the same optimum, and Ipopt's
+  // sparse factorisation is much cheaper there). Capped: a state the reference cannot
+  // solve to 1e-10 (converged or acceptable) in 150 iterations / 1 s is left out of the error
+  // statistics.
+  problems::PpfcOcp ocp(t.chain, t.path,
+                        ocp_options(hp, hp <= 16 ? Formulation::kCondensed : Formulation::kSparse));
+  solvers::SolverOptions so;
+  so.tolerance = 1e-10;
+  so.max_iterations = 150;
+  so.time_budget = 1.0;
+  so.hessian = solvers::HessianChoice::kGaussNewton;
+  auto solver = solvers::make_solver("ipopt", so);
+  std::vector<VectorXd> ref;
+  VectorXd guess = VectorXd::Zero(ocp.num_inputs()), prev = guess;
+  int failed = 0;
+  const std::size_t count = std::min(t.states.size(), states_for(hp) + 1);
+  for (std::size_t i = 0; i < count; ++i) {
+    ocp.set_state(t.states[i]);
+    const problems::OcpSolution sol = ocp.solve(*solver, guess);
+    if (solvers::succeeded(sol.status)) {
+      ref.push_back(sol.mu);
+      prev = sol.mu;
+    } else {
+      ref.push_back(VectorXd::Constant(ocp.num_inputs(), std::numeric_limits<double>::quiet_NaN()));
+      ++failed;
+    }
+    shift(prev, ocp.num_joints(), guess);
+  }
+  std::cerr << "bench_solve: reference hp " << hp << " (ipopt, tol 1e-10): " << failed
+            << " failures, "
+            << std::chrono::duration<double>(std::chrono::steady_clock::now() - clock).count()
+            << " s\n";
+  return cache.emplace(hp, std::move(ref)).first->second;
+}
+
+double quantile(std::vector<double> v, double p) {
+  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
+  std::sort(v.begin(), v.end());
+  const double pos = p * static_cast<double>(v.size() - 1);
+  const auto lo = static_cast<std::size_t>(std::floor(pos));
+  const auto hi = std::min(lo + 1, v.size() - 1);
+  return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
+}
+
+// ---- OcpSolve family ---------------------------------------------------------------
+
+bool gpsqp_sparse(const std::string& kind, Formulation f) {
+  return kind.rfind("gpsqp", 0) == 0 && f == Formulation::kSparse;
+}
+
+void BM_OcpSolve(benchmark::State& state, std::string kind, Formulation f, int hp, bool warm) {
+  const Trajectory& t = trajectory();
+  const std::vector<VectorXd>& ref = reference(hp);
+  problems::PpfcOcp ocp(t.chain, t.path, ocp_options(hp, f));
+  auto solver = make(kind);
+  const int n = ocp.num_joints();
+  // One pass: states 1..max_iterations (state 0 primes the warm chain).
+  const std::size_t count =
+      std::min(t.states.size(), static_cast<std::size_t>(state.max_iterations) + 1);
+  VectorXd guess = VectorXd::Zero(ocp.num_inputs()), prev = guess;
+
+  // Untimed: solve state 0 so that the warm chain starts from a solution (states 1..).
+  auto prime = [&] {
+    ocp.last_inner_result().lambda.resize(0);
+    ocp.set_state(t.states[0]);
+    const auto sol = ocp.solve(*solver, VectorXd::Zero(ocp.num_inputs()));
+    prev = solvers::usable(sol.status) ? sol.mu : VectorXd::Zero(ocp.num_inputs());
+  };
+  if (warm) prime();
+
+  std::vector<double> times, errors;
+  times.reserve(static_cast<std::size_t>(state.max_iterations));
+  double inner = 0.0, outer = 0.0, cost = 0.0, violation = 0.0;
+  long failures = 0, solves = 0, unconverged = 0;
+  std::size_t k = 1;
+  for (auto _ : state) {
+    if (k == count) {  // one pass is the default; a longer run restarts the chain
+      k = 1;
+      if (warm) prime();
+    }
+    const auto& s = t.states[k];
+    const auto start = std::chrono::steady_clock::now();
+    ocp.set_state(s);
+    if (warm) {
+      shift(prev, n, guess);
+    } else {
+      guess.setZero();
+      ocp.last_inner_result().lambda.resize(0);  // no multipliers: a fresh start
+      ocp.last_inner_result().z_lower.resize(0);
+      ocp.last_inner_result().z_upper.resize(0);
+    }
+    const problems::OcpSolution sol = ocp.solve(*solver, guess);
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    state.SetIterationTime(seconds);
+    times.push_back(seconds);
+    ++solves;
+    inner += sol.inner_iterations;
+    if (!solvers::succeeded(sol.status)) ++unconverged;
+    outer += sol.outer_iterations;
+    if (solvers::usable(sol.status) && sol.mu.allFinite()) {
+      cost += sol.objective;
+      violation = std::max(violation, sol.constraint_violation);
+      if (k < ref.size() && ref[k].allFinite())
+        errors.push_back((sol.mu - ref[k]).lpNorm<Eigen::Infinity>());
+      prev = sol.mu;
+    } else {
+      ++failures;
+      shift(prev, n, guess);  // the controller's degraded mode: the previous plan, shifted
+      prev = guess;
+    }
+    ++k;
+  }
+  const double good = static_cast<double>(std::max<long>(1, solves - failures));
+  state.counters["t_median_ms"] = 1e3 * quantile(times, 0.5);
+  state.counters["t_p95_ms"] = 1e3 * quantile(times, 0.95);
+  state.counters["t_max_ms"] = 1e3 * quantile(times, 1.0);
+  state.counters["inner_iterations"] = inner / static_cast<double>(std::max<long>(1, solves));
+  state.counters["outer_iterations"] = outer / static_cast<double>(std::max<long>(1, solves));
+  state.counters["cost"] = cost / good;
+  state.counters["violation"] = violation;
+  state.counters["mu_error"] = quantile(errors, 0.5);
+  state.counters["mu_error_max"] = quantile(errors, 1.0);
+  state.counters["ref_states"] = static_cast<double>(errors.size());
+  state.counters["failures"] = static_cast<double>(failures);
+  state.counters["unconverged"] = static_cast<double>(unconverged);
+  state.counters["solves"] = static_cast<double>(solves);
+  state.counters["variables"] = static_cast<double>(ocp.problem().num_variables());
+}
+
+// ---- derivative evaluation -------------------------------------------------------
+
+struct Lateral {
+  static constexpr int kDimension = 1;
+  template <class T>
+  void operator()(const problems::ToolQuantities<T>& x, const problems::SegmentFrame& s,
+                  Eigen::Matrix<T, 1, 1>& r) const {
+    r[0] = (x.p - s.segment->p.cast<T>()).dot(s.w.cast<T>());
+  }
+};
+struct Axis {
+  static constexpr int kDimension = 1;
+  template <class T>
+  void operator()(const problems::ToolQuantities<T>& x, const problems::SegmentFrame& s,
+                  Eigen::Matrix<T, 1, 1>& r) const {
+    r[0] = T(1) - x.n.dot(s.desired_axis(x.p));
+  }
+};
+struct Speed {
+  static constexpr int kDimension = 1;
+  template <class T>
+  void operator()(const problems::ToolQuantities<T>& x, const problems::SegmentFrame& s,
+                  Eigen::Matrix<T, 1, 1>& r) const {
+    r[0] = x.v.dot(s.e.cast<T>()) - s.v_d;
+  }
+};
+
+std::vector<problems::WeightedResidual> ad_terms(const problems::OcpWeights& w) {
+  auto terms = problems::paper_cost_terms(w);
+  for (auto& term : terms) {
+    const std::string name = term.residual->name();
+    if (name == "lateral_error") {
+      term.residual =
+          std::make_shared<problems::ToolSpaceResidual<Lateral>>(name, Lateral{}, false);
+    } else if (name == "axis_alignment") {
+      term.residual = std::make_shared<problems::ToolSpaceResidual<Axis>>(name, Axis{}, false);
+    } else if (name == "tangential_speed") {
+      term.residual = std::make_shared<problems::ToolSpaceResidual<Speed>>(name);
+    }
+  }
+  return terms;
+}
+
+struct EvalFixture {
+  std::unique_ptr<problems::PpfcOcp> ocp;
+  VectorXd x0, x1, grad;
+  EvalFixture(int hp, Formulation f, bool tool_ad) {
+    const Trajectory& t = trajectory();
+    const auto o = ocp_options(hp, f);
+    ocp = std::make_unique<problems::PpfcOcp>(
+        t.chain, t.path, o,
+        tool_ad ? ad_terms(o.weights) : std::vector<problems::WeightedResidual>{});
+    ocp->set_state(t.states[t.states.size() / 2]);
+    std::mt19937 rng(1);
+    std::normal_distribution<double> g(0.0, 0.2);
+    VectorXd mu = VectorXd::NullaryExpr(ocp->num_inputs(), [&] { return g(rng); });
+    std::vector<std::size_t> K;
+    ocp->track(mu, K);
+    ocp->freeze_segments(K);
+    ocp->variables_from_mu(mu, x0);
+    x1 = x0;
+    x1[0] += 1e-3;  // alternate two points so nothing is served from a cache
+    grad.setZero(x0.size());
+  }
+};
+
+void BM_Gradient(benchmark::State& state, Formulation f, int hp, bool tool_ad) {
+  EvalFixture fx(hp, f, tool_ad);
+  auto& p = fx.ocp->problem();
+  bool flip = false;
+  for (auto _ : state) {
+    const VectorXd& x = flip ? fx.x1 : fx.x0;
+    flip = !flip;
+    benchmark::DoNotOptimize(p.objective(x));
+    p.gradient(x, fx.grad);
+    benchmark::DoNotOptimize(fx.grad.data());
+  }
+  state.counters["variables"] = static_cast<double>(p.num_variables());
+}
+
+void BM_GradientFd(benchmark::State& state, Formulation f, int hp) {
+  EvalFixture fx(hp, f, false);
+  auto& p = fx.ocp->problem();
+  VectorXd xp = fx.x0;
+  for (auto _ : state) {
+    const double f0 = p.objective(fx.x0);
+    for (Eigen::Index j = 0; j < xp.size(); ++j) {
+      const double h = 1.5e-8 * std::max(1.0, std::abs(fx.x0[j]));
+      xp[j] = fx.x0[j] + h;
+      fx.grad[j] = (p.objective(xp) - f0) / h;
+      xp[j] = fx.x0[j];
+    }
+    benchmark::DoNotOptimize(fx.grad.data());
+  }
+  state.counters["variables"] = static_cast<double>(p.num_variables());
+}
+
+void BM_GaussNewton(benchmark::State& state, Formulation f, int hp) {
+  EvalFixture fx(hp, f, false);
+  auto& p = fx.ocp->problem();
+  VectorXd values(p.structure().hessian_gauss_newton.nnz());
+  const VectorXd lambda = VectorXd::Zero(p.num_constraints());
+  bool flip = false;
+  for (auto _ : state) {
+    const VectorXd& x = flip ? fx.x1 : fx.x0;
+    flip = !flip;
+    p.hessian_values(nlp::HessianMode::kGaussNewton, x, 1.0, lambda, values);
+    benchmark::DoNotOptimize(values.data());
+  }
+  state.counters["variables"] = static_cast<double>(p.num_variables());
+  state.counters["nnz"] = static_cast<double>(values.size());
+}
+
+// ---- Hock-Schittkowski -----------------------------------------------------------
+
+void BM_Hs(benchmark::State& state, std::string solver_name, const problems::hs::HsProblem* hs) {
+  auto problem = hs->build();
+  auto solver = solvers::make_solver(solver_name, solvers::SolverOptions{});
+  solvers::SolveResult r;
+  double iterations = 0.0, error = 0.0;
+  long failures = 0, solves = 0;
+  for (auto _ : state) {
+    solver->solve(*problem, r, solvers::StartPoint::kProblemInitial);
+    ++solves;
+    iterations += r.iterations;
+    if (!solvers::succeeded(r.status)) ++failures;
+    error =
+        std::max(error, std::abs(r.objective - hs->f_star) / std::max(1.0, std::abs(hs->f_star)));
+  }
+  state.counters["solver_iterations"] = iterations / static_cast<double>(std::max<long>(1, solves));
+  state.counters["failures"] = static_cast<double>(failures);
+  state.counters["solves"] = static_cast<double>(solves);
+  state.counters["objective_error"] = error;
+  state.SetLabel(solvers::to_string(r.status));
+}
+
+// ---- registration ----------------------------------------------------------------
+
+const char* fname(Formulation f) {
+  return f == Formulation::kCondensed ? "condensed" : "sparse";
+}
+
+void register_all(bool full) {
+  const std::vector<int> hps{4, 8, 12, 16, 24, 32, 64};
+  for (const std::string kind : {"gpsqp", "ipopt", "ipopt-lbfgs"}) {
+    for (const Formulation f : {Formulation::kCondensed, Formulation::kSparse}) {
+      for (const int hp : hps) {
+        if (!full && kind == "ipopt" && hp > 32) continue;
+        if (!full && kind == "gpsqp" && f == Formulation::kSparse && hp > 32) continue;
+        auto iterations =
+            static_cast<benchmark::IterationCount>(states_for(hp, gpsqp_sparse(kind, f)));
+        if (kind == "ipopt-lbfgs") iterations = std::min<benchmark::IterationCount>(iterations, 20);
+        if (!full && kind == "ipopt-lbfgs" && (hp > 16 || f == Formulation::kSparse)) continue;
+        for (const bool warm : {true, false}) {
+          const std::string name = "OcpSolve/" + kind + "/" + fname(f) +
+                                   "/hp:" + std::to_string(hp) + "/" + (warm ? "warm" : "cold");
+          benchmark::RegisterBenchmark(name.c_str(), BM_OcpSolve, kind, f, hp, warm)
+              ->UseManualTime()
+              ->Iterations(iterations)
+              ->Unit(benchmark::kMillisecond);
+        }
+      }
+    }
+  }
+  // The dense / CHOLMOD crossover of gpsqp's linear algebra (sparse formulation, warm).
+  for (const std::string kind : {"gpsqp-dense", "gpsqp-cholmod"}) {
+    for (const int hp : hps) {
+      if (!full && hp > 24) continue;  // ~1 s and more per solve
+      const auto iterations = static_cast<benchmark::IterationCount>(states_for(hp, true));
+      const std::string name = "OcpSolve/" + kind + "/sparse/hp:" + std::to_string(hp) + "/warm";
+      benchmark::RegisterBenchmark(name.c_str(), BM_OcpSolve, kind, Formulation::kSparse, hp, true)
+          ->UseManualTime()
+          ->Iterations(iterations)
+          ->Unit(benchmark::kMillisecond);
+    }
+  }
+  for (const Formulation f : {Formulation::kCondensed, Formulation::kSparse}) {
+    for (const int hp : hps) {
+      const std::string suffix = std::string("/") + fname(f) + "/hp:" + std::to_string(hp);
+      benchmark::RegisterBenchmark(("Derivatives/analytic" + suffix).c_str(), BM_Gradient, f, hp,
+                                   false)
+          ->MinTime(0.05)
+          ->Unit(benchmark::kMicrosecond);
+      benchmark::RegisterBenchmark(("Derivatives/tool_ad" + suffix).c_str(), BM_Gradient, f, hp,
+                                   true)
+          ->MinTime(0.05)
+          ->Unit(benchmark::kMicrosecond);
+      benchmark::RegisterBenchmark(("Derivatives/forward_fd" + suffix).c_str(), BM_GradientFd, f,
+                                   hp)
+          ->MinTime(0.05)
+          ->Unit(benchmark::kMicrosecond);
+      benchmark::RegisterBenchmark(("GaussNewton" + suffix).c_str(), BM_GaussNewton, f, hp)
+          ->MinTime(0.05)
+          ->Unit(benchmark::kMicrosecond);
+    }
+  }
+  for (const std::string solver : {"ipopt", "gpsqp"}) {
+    for (const auto& hs : problems::hs::hs_problems()) {
+      benchmark::RegisterBenchmark(("HS/" + solver + "/" + hs.name).c_str(), BM_Hs, solver, &hs)
+          ->MinTime(0.05)
+          ->Unit(benchmark::kMicrosecond);
+    }
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  bool full = false;
+  int kept = 1;
+  for (int i = 1; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--ppfc_full") == 0) {
+      full = true;
+    } else {
+      argv[kept++] = argv[i];
+    }
+  }
+  argc = kept;
+  register_all(full);
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
