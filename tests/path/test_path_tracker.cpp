@@ -20,6 +20,13 @@ std::atomic<bool> g_count_allocations{false};
 std::atomic<long> g_allocations{0};
 }  // namespace
 
+// GCC at -O1 (the sanitizer build) inlines these replacements into gtest's `new
+// TestClass` and then flags free() as mismatched with operator new: a false positive,
+// since operator new here is malloc.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+#endif
+
 void* operator new(std::size_t size) {
   if (g_count_allocations.load(std::memory_order_relaxed)) {
     g_allocations.fetch_add(1, std::memory_order_relaxed);
