@@ -1,5 +1,6 @@
 #include "ppfc/nlp/components.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <utility>
 
@@ -9,9 +10,9 @@ namespace ppfc::nlp {
 
 VariableSet::VariableSet(std::string name, Index size)
     : name_(std::move(name)),
-      lower_(Vector::Constant(size, -kInfinity)),
-      upper_(Vector::Constant(size, kInfinity)),
-      initial_(Vector::Zero(size)) {
+      lower_(Vector::Constant(std::max<Index>(size, 0), -kInfinity)),
+      upper_(Vector::Constant(std::max<Index>(size, 0), kInfinity)),
+      initial_(Vector::Zero(std::max<Index>(size, 0))) {
   if (size < 0) throw ProblemError("variable set '" + name_ + "' has a negative size");
 }
 

@@ -1,11 +1,17 @@
 # Installs the freshly built ppfc into a scratch prefix and builds examples/ against it
-# as an outside project would (find_package(ppfc)), then runs every example.
+# as an outside project would (find_package(ppfc)), then runs every example. An
+# instrumented build compiles the examples instrumented too (Eigen's allocator differs
+# with and without -fsanitize, so mixing them would mismatch malloc and free).
+set(_example_flags "${CMAKE_CXX_FLAGS}")
+if(PPFC_SANITIZE)
+  set(_example_flags "${_example_flags} -fsanitize=address,undefined -fno-omit-frame-pointer")
+endif()
 add_test(NAME install.examples_build_against_installed_package
   COMMAND ${CMAKE_COMMAND}
     -DBUILD_DIR=${PROJECT_BINARY_DIR}
     -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
     -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/work
     -DGENERATOR=${CMAKE_GENERATOR}
-    -DCXX_FLAGS=${CMAKE_CXX_FLAGS}
+    "-DCXX_FLAGS=${_example_flags}"
     -P ${CMAKE_CURRENT_SOURCE_DIR}/install_and_build_examples.cmake)
 set_tests_properties(install.examples_build_against_installed_package PROPERTIES TIMEOUT 900)
