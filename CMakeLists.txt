@@ -19,6 +19,18 @@ option(PPFC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer
 option(PPFC_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(PPFC_BUILD_BENCH "Build the Google Benchmark harness" ON)
 option(PPFC_BUILD_APPS "Build the ppfc command-line program" ON)
+# libFuzzer targets (fuzz/, docs/fuzzing.md): Clang only, on by default in the Clang
+# sanitizer build (scripts/build.sh asan).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang" AND PPFC_SANITIZE)
+  set(_ppfc_fuzz_default ON)
+else()
+  set(_ppfc_fuzz_default OFF)
+endif()
+option(PPFC_FUZZ "Build the libFuzzer targets in fuzz/ (needs Clang and PPFC_SANITIZE)"
+  ${_ppfc_fuzz_default})
+if(PPFC_FUZZ AND NOT (CMAKE_CXX_COMPILER_ID STREQUAL "Clang" AND PPFC_SANITIZE))
+  message(FATAL_ERROR "PPFC_FUZZ needs Clang and PPFC_SANITIZE=ON")
+endif()
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(GNUInstallDirs)
@@ -41,6 +53,10 @@ if(PPFC_BUILD_TESTS)
 endif()
 if(PPFC_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(PPFC_FUZZ)
+  enable_testing()
+  add_subdirectory(fuzz)
 endif()
 
 # --- installation and the exported CMake package (find_package(ppfc)) -------------

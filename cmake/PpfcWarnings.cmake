@@ -18,6 +18,12 @@ if(PPFC_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
+if(PPFC_FUZZ)
+  # libFuzzer's coverage instrumentation in every object, so that the fuzz targets (linked
+  # with -fsanitize=fuzzer, fuzz/) see the libraries' edges; elsewhere the sanitizer
+  # runtime supplies the coverage callbacks.
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 
 # ppfc_add_library(<area> SOURCES ... DEPS ...): the library ppfc_<area>, alias
 # ppfc::<area>, public headers in <area>/include, installed and exported.

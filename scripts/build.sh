@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Configures and builds ppfc. Usage: scripts/build.sh [release|asan] [extra cmake args]
 #   release (default): build/       Release, -O3, warnings as errors
-#   asan:              build-asan/  ASan+UBSan, -O1 -g, warnings as errors, no benchmarks
+#   asan:              build-asan/  ASan+UBSan, -O1 -g, warnings as errors, no benchmarks;
+#                      with clang++ when installed (then the libFuzzer targets in fuzz/
+#                      are built and run by ctest too, docs/fuzzing.md)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 kind=${1:-release}
@@ -14,7 +16,11 @@ case "$kind" in
   asan)
     dir=build-asan
     args=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g"
-          -DPPFC_SANITIZE=ON -DPPFC_BUILD_BENCH=OFF) ;;
+          -DPPFC_SANITIZE=ON -DPPFC_BUILD_BENCH=OFF)
+    # The compiler is fixed at the first configure (CMake refuses to switch it later).
+    if [ ! -f "$dir/CMakeCache.txt" ] && [ -z "${CXX:-}" ] && command -v clang++ >/dev/null 2>&1; then
+      args+=(-DCMAKE_CXX_COMPILER=clang++)
+    fi ;;
   *)
     echo "usage: $0 [release|asan] [cmake args...]" >&2; exit 2 ;;
 esac

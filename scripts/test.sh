@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Builds ppfc and runs the whole test suite twice: a Release build and an ASan+UBSan
 # build, both with warnings as errors; then checks formatting. Installs dependencies
-# first (Debian packages, idempotent). Exit status non-zero on any failure.
+# first (Debian packages, idempotent). Exit status non-zero on any failure. The ASan build
+# uses clang++ (scripts/build.sh), so its ctest run includes the bad-input corpus under
+# ASan and a 30 s run of each libFuzzer target (docs/fuzzing.md).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 start=$(date +%s)

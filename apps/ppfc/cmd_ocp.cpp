@@ -109,7 +109,8 @@ const ppfc::app::CommandRegistration kOcp{ppfc::app::Command{
       check->add_option("--problem", *problem, "Problem file (JSON, docs/ocp-eval.md)")
           ->required()
           ->check(CLI::ExistingFile);
-      check->add_option("--tolerance", *tolerance, "Normwise relative tolerance (1e-6)");
+      check->add_option("--tolerance", *tolerance, "Normwise relative tolerance (1e-6)")
+          ->check(ppfc::app::positive_finite());
       check->callback([mode] { *mode = "check"; });
       return [problem, tolerance, mode] {
         return *mode == "eval" ? run_eval(*problem) : run_check(*problem, *tolerance);

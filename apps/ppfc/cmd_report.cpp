@@ -377,7 +377,8 @@ bool plot(const fs::path& out, const std::string& stem, const std::string& title
   fs::create_directories(data);
   std::ostringstream gp;
   gp << "set terminal svg size 800,500 dynamic font 'sans,11'\n"
-     << "set output '" << (out / (stem + ".svg")).string() << "'\n"
+     // Paths relative to OUT (gnuplot runs there): the folder can be moved or committed.
+     << "set output '" << stem << ".svg'\n"
      << "set title '" << title << "'\nset xlabel 'prediction horizon hp'\n"
      << "set ylabel '" << ylabel << "'\nset logscale x 2\n"
      << (logy ? "set logscale y\n" : "") << "set key left top\nset grid\n"
@@ -391,14 +392,19 @@ bool plot(const fs::path& out, const std::string& stem, const std::string& title
       if (std::isfinite(y)) d << x << ' ' << y << '\n';
     }
     write_text(file, d.str());
-    gp << (used++ ? ", " : "") << "'" << file.string() << "' using 1:2 with linespoints title '"
-       << series[i].title << "'";
+    gp << (used++ ? ", " : "") << "'plot-data/" << file.filename().string()
+       << "' using 1:2 with linespoints title '" << series[i].title << "'";
   }
   if (used == 0) return false;
   gp << "\n";
   const fs::path script = data / (stem + ".gp");
   write_text(script, gp.str());
-  return std::system(("gnuplot '" + script.string() + "' 2>/dev/null").c_str()) == 0;
+  std::string dir = out.string();  // single-quoted for the shell
+  for (std::size_t at = 0; (at = dir.find('\'', at)) != std::string::npos; at += 4) {
+    dir.replace(at, 1, "'\\''");
+  }
+  return std::system(
+             ("cd '" + dir + "' && gnuplot 'plot-data/" + stem + ".gp' 2>/dev/null").c_str()) == 0;
 }
 
 // ---- the report --------------------------------------------------------------------
@@ -408,11 +414,28 @@ int run_report(const ReportOptions& o) {
     throw ppfc::app::UsageError(
         "give benchmark JSON files (--bench) and/or simulation folders (--sim)");
   }
-  const fs::path out = o.out;
-  fs::create_directories(out);
+  // Every input is read (and its JSON parsed) before the output folder is created, so
+  // that a bad input leaves nothing behind; errors name the file.
   std::vector<Bench> benches;
   std::vector<BenchFile> files;
-  for (const auto& f : o.bench) load_benchmarks(f, benches, files);
+  for (const auto& f : o.bench) {
+    try {
+      load_benchmarks(f, benches, files);
+    } catch (const json::exception& e) {
+      throw std::runtime_error(f + ": invalid benchmark JSON: " + e.what());
+    }
+  }
+  for (const auto& dir : o.sims) {
+    const fs::path file = fs::path(dir) / "summary.json";
+    try {
+      const json summary = json::parse(read_text(file));
+      (void)summary;
+    } catch (const json::exception& e) {
+      throw std::runtime_error(file.string() + ": invalid summary JSON: " + e.what());
+    }
+  }
+  const fs::path out = o.out;
+  fs::create_directories(out);
 
   std::ostringstream md;
   std::vector<std::string> written;

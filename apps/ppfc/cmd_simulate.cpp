@@ -21,6 +21,7 @@ struct SimulateOptions {
   std::string out;
   bool no_external = false;
   bool quiet = false;
+  bool no_timing = false;
   double duration = 0.0;
 };
 
@@ -37,19 +38,11 @@ int run_simulate(const SimulateOptions& o) {
   ro.solver = o.solver;
   ro.controller = o.controller;
   ro.external_off = o.no_external;
+  ro.record_timing = !o.no_timing;
   if (!ro.solver.empty()) scenario.solver.name = ro.solver;
   if (!ro.controller.empty()) scenario.controller.kind = ro.controller;
   if (ro.external_off) scenario.external_controller.kind = "none";
 
-  std::filesystem::path out;
-  if (!o.out.empty()) {
-    out = o.out;
-    std::error_code ec;
-    std::filesystem::create_directories(out, ec);
-    if (ec || !std::filesystem::is_directory(out)) {
-      throw std::runtime_error("--out " + o.out + ": cannot create the folder");
-    }
-  }
   const auto start = std::chrono::steady_clock::now();
   const bool tty = !o.quiet;
   ro.progress = [&](double fraction, const ppfc::sim::PeriodRecord& r) {
@@ -61,7 +54,19 @@ int run_simulate(const SimulateOptions& o) {
               << static_cast<int>(100 * fraction) << "%  t = " << static_cast<int>(r.time)
               << " s  lateral " << 1e3 * r.lateral_error << " mm      " << std::flush;
   };
-  ppfc::sim::ClosedLoop loop(scenario, ro);
+  // Building the world (path file, start IK) may still refuse the scenario: name its file.
+  ppfc::sim::ClosedLoop loop = [&] {
+    try {
+      return ppfc::sim::ClosedLoop(scenario, ro);
+    } catch (const ppfc::sim::ScenarioError& e) {
+      if (o.scenario.empty()) throw;
+      throw ppfc::sim::ScenarioError(o.scenario + ": " + e.what());
+    }
+  }();
+  // The output folder is created only once the inputs are known to be good, so that a
+  // refused scenario leaves nothing behind.
+  const std::filesystem::path out =
+      o.out.empty() ? std::filesystem::path() : ppfc::app::make_output_folder(o.out);
   std::cerr << "ppfc simulate: " << scenario.name << ", " << scenario.controller.kind
             << " controller, solver " << scenario.solver.name << ", path "
             << 1e3 * loop.world().path.length() << " mm, " << loop.world().path.num_points()
@@ -108,8 +113,10 @@ const ppfc::app::CommandRegistration kSimulate{ppfc::app::Command{
       sub.add_flag("--no-external", o->no_external,
                    "Switch the external (layer-height) controller off");
       sub.add_option("--duration", o->duration, "Limit the simulated time [s]")
-          ->check(CLI::PositiveNumber);
+          ->check(ppfc::app::positive_finite());
       sub.add_flag("--quiet", o->quiet, "No progress bar");
+      sub.add_flag("--no-timing", o->no_timing,
+                   "Write solve times as 0: the same scenario then gives bit-identical outputs");
       return [o] { return run_simulate(*o); };
     }}};
 

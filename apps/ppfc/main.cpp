@@ -3,6 +3,7 @@
 #include <exception>
 #include <iostream>
 #include <memory>
+#include <string>
 
 #include "command.hpp"
 
@@ -28,16 +29,31 @@ int main(int argc, char** argv) {
 
   try {
     app.parse(argc, argv);
+  } catch (const CLI::RequiredError& e) {
+    // CLI11 checks requirements before unexpected arguments: `ppfc frobnicate` or
+    // `ppfc fk --bogus` would report the missing subcommand / option rather than the
+    // argument that is wrong. Report the unexpected arguments first.
+    if (const auto extras = app.remaining(true); !extras.empty()) {
+      return app.exit(CLI::ExtrasError(extras));
+    }
+    return app.exit(e);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   }
+  // "ocp eval" rather than "ocp" in messages: the chain of parsed subcommands.
+  std::string full_name;
+  for (const CLI::App* a = &app; !a->get_subcommands().empty();) {
+    a = a->get_subcommands().front();
+    full_name += (full_name.empty() ? "" : " ") + a->get_name();
+  }
+  if (full_name.empty()) full_name = chosen_name;
   try {
     return chosen();
   } catch (const ppfc::app::UsageError& e) {
-    std::cerr << "ppfc " << chosen_name << ": error: " << e.what() << "\n";
+    std::cerr << "ppfc " << full_name << ": error: " << e.what() << "\n";
     return 2;
   } catch (const std::exception& e) {
-    std::cerr << "ppfc " << chosen_name << ": error: " << e.what() << "\n";
+    std::cerr << "ppfc " << full_name << ": error: " << e.what() << "\n";
     return 1;
   }
 }

@@ -102,6 +102,43 @@ void BM_GaussNewtonHessian(benchmark::State& state) {
   report_allocations(state, before);
 }
 
+// The dense assembly gpsqp's dense path reads (n x n, both triangles, in place).
+void BM_GaussNewtonHessianDense(benchmark::State& state) {
+  OcpFixture fx(static_cast<int>(state.range(0)));
+  auto& p = fx.ocp->problem();
+  nlp::Matrix h(p.num_variables(), p.num_variables());
+  const VectorXd lambda = VectorXd::Zero(p.num_constraints());
+  bool flip = false;
+  const long before = ppfc::testing::malloc_calls();
+  for (auto _ : state) {
+    const VectorXd& x = flip ? fx.x1 : fx.x0;
+    flip = !flip;
+    p.hessian_dense(nlp::HessianMode::kGaussNewton, x, 1.0, lambda, h);
+    benchmark::DoNotOptimize(h.data());
+  }
+  report_allocations(state, before);
+}
+
+// Both at the same point, as in one SQP iteration: gradient, then the Hessian from the
+// residual Jacobians cached for it.
+void BM_GradientThenDenseHessian(benchmark::State& state) {
+  OcpFixture fx(static_cast<int>(state.range(0)));
+  auto& p = fx.ocp->problem();
+  nlp::Matrix h(p.num_variables(), p.num_variables());
+  const VectorXd lambda = VectorXd::Zero(p.num_constraints());
+  bool flip = false;
+  const long before = ppfc::testing::malloc_calls();
+  for (auto _ : state) {
+    const VectorXd& x = flip ? fx.x1 : fx.x0;
+    flip = !flip;
+    benchmark::DoNotOptimize(p.objective(x));
+    p.gradient(x, fx.grad);
+    p.hessian_dense(nlp::HessianMode::kGaussNewton, x, 1.0, lambda, h);
+    benchmark::DoNotOptimize(h.data());
+  }
+  report_allocations(state, before);
+}
+
 BENCHMARK(BM_CostGradient_Analytic)->Arg(8)->Arg(16)->Arg(32)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_CostGradient_ForwardDifferences)
     ->Arg(8)
@@ -109,6 +146,8 @@ BENCHMARK(BM_CostGradient_ForwardDifferences)
     ->Arg(32)
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_GaussNewtonHessian)->Arg(8)->Arg(16)->Arg(32)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_GaussNewtonHessianDense)->Arg(8)->Arg(16)->Arg(32)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_GradientThenDenseHessian)->Arg(8)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

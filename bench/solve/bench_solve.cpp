@@ -138,6 +138,9 @@ solvers::SolverOptions solver_config(const std::string& kind) {
   if (kind == "ipopt-lbfgs") o.hessian = solvers::HessianChoice::kQuasiNewton;
   if (kind == "gpsqp-dense") o.backend["linear_solver"] = std::string("dense");
   if (kind == "gpsqp-cholmod") o.backend["linear_solver"] = std::string("sparse");
+  // PPFC_BENCH_PRINT=1: one line per gpsqp iteration (diagnostics, not for timing).
+  if (kind.rfind("gpsqp", 0) == 0 && env_int("PPFC_BENCH_PRINT", 0) > 0)
+    o.print_level = env_int("PPFC_BENCH_PRINT", 0);
   return o;
 }
 

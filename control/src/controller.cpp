@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 namespace ppfc::control {
@@ -120,7 +121,9 @@ const VectorXd& PpfcController::update(const Measurement& m) {
   status_.tracked = tracker_.update(kin_.position);
   const auto& path = ocp_->path();
   const double remaining = path.length() - status_.tracked.arc_length;
-  if (status_.tracked.past_end || remaining <= 0.0) end_reached_ = true;
+  // The speed ramp v = remaining / stop_time approaches the end exponentially: without
+  // a tolerance the path end would be reached only in the limit (found by the campaigns).
+  if (status_.tracked.past_end || remaining <= options_.end_tolerance) end_reached_ = true;
 
   if (end_reached_) {
     decelerate(m, u1_);
@@ -145,30 +148,43 @@ const VectorXd& PpfcController::update(const Measurement& m) {
     status_.solve_time = solution_.solve_time;
     status_.iterations = solution_.inner_iterations;
     status_.outer_iterations = solution_.outer_iterations;
-    if (solvers::usable(solution_.status) && solution_.mu.size() == n_ * hp_ &&
-        solution_.mu.allFinite()) {
+    status_.solve_late =
+        options_.solve_deadline > 0.0 && !(solution_.solve_time <= options_.solve_deadline);
+    if (solvers::usable(solution_.status) && !status_.solve_late &&
+        solution_.mu.size() == n_ * hp_ && solution_.mu.allFinite() &&
+        std::isfinite(solution_.objective)) {
       mu_prev_ = solution_.mu;
       have_solution_ = true;
       reuse_ = 0;
       u1_ = mu_prev_.head(n_);
       status_.mode = ControlMode::kNormal;
+      if (!solvers::succeeded(solution_.status)) {
+        status_.message = std::string("solve stopped early (") +
+                          solvers::to_string(solution_.status) + "): using its best iterate";
+      }
     } else {
       status_.solve_failed = true;
+      char late[96];
+      std::snprintf(late, sizeof late, "solve late (%.3g ms > deadline %.3g ms)",
+                    1e3 * solution_.solve_time, 1e3 * options_.solve_deadline);
+      const std::string why =
+          status_.solve_late ? std::string(late)
+          : solvers::usable(solution_.status)
+              ? std::string("solve returned a non-finite solution")
+              : std::string("solve failed (") + solvers::to_string(solution_.status) + ")";
       if (have_solution_ && reuse_ < hp_ - 1) {
         // Degrade 1: the previous plan, one more period along.
         ++reuse_;
         mu_prev_.head((hp_ - 1) * n_) = mu_prev_.tail((hp_ - 1) * n_).eval();
         u1_ = mu_prev_.head(n_);
         status_.mode = ControlMode::kReuse;
-        status_.message = std::string("solve failed (") + solvers::to_string(solution_.status) +
-                          "): reusing the shifted previous solution";
+        status_.message = why + ": reusing the shifted previous solution";
       } else {
         // Degrade 2: brake to rest.
         have_solution_ = false;
         decelerate(m, u1_);
         status_.mode = ControlMode::kDecelerate;
-        status_.message = std::string("solve failed (") + solvers::to_string(solution_.status) +
-                          "), no previous solution left: decelerating";
+        status_.message = why + ", no previous solution left: decelerating";
       }
     }
   }
@@ -194,6 +210,7 @@ const VectorXd& PpfcController::update(const Measurement& m) {
   double vn = external_->normal_velocity(in);
   if (!std::isfinite(vn)) vn = 0.0;
   status_.normal_velocity = vn;
+  status_.external_event = external_->event();
   twist_.head<3>() = vn * kin_.axis;
   twist_.tail<3>().setZero();
   dls_.solve(kin_.jacobian, twist_, qd_dec_);
@@ -259,6 +276,7 @@ const VectorXd& TrackingController::update(const Measurement& m) {
   double vn = external_->normal_velocity(in);
   if (!std::isfinite(vn)) vn = 0.0;
   status_.normal_velocity = vn;
+  status_.external_event = external_->event();
   v += vn * n;
   // Axis alignment: the two rotations that tilt n; the rotation about n stays free.
   const Eigen::Vector3d w = options_.orientation_gain * n.cross(n_ref);

@@ -8,8 +8,9 @@
 
 namespace ppfc::control {
 
-LayerHeightController::LayerHeightController(double gain, double desired_height, double max_speed)
-    : gain_(gain), desired_height_(desired_height), max_speed_(max_speed) {
+LayerHeightController::LayerHeightController(double gain, double desired_height, double max_speed,
+                                             ReadingGuard guard)
+    : gain_(gain), desired_height_(desired_height), max_speed_(max_speed), guard_(guard) {
   if (!std::isfinite(gain) || gain < 0.0) {
     throw std::invalid_argument("layer-height controller: gain k_h must be finite and >= 0");
   }
@@ -19,10 +20,49 @@ LayerHeightController::LayerHeightController(double gain, double desired_height,
   if (!(max_speed > 0.0)) {
     throw std::invalid_argument("layer-height controller: max_speed must be > 0");
   }
+  if (!(guard.max_reading_age > 0.0)) {
+    throw std::invalid_argument("layer-height controller: max_reading_age must be > 0");
+  }
+  if (!(guard.outlier_gate > 0.0)) {
+    throw std::invalid_argument("layer-height controller: outlier_gate must be > 0");
+  }
+  if (guard.reanchor_after < 1) {
+    throw std::invalid_argument("layer-height controller: reanchor_after must be >= 1");
+  }
+}
+
+void LayerHeightController::reset() {
+  have_accepted_ = false;
+  rejected_in_row_ = 0;
+  event_ = {};
 }
 
 double LayerHeightController::normal_velocity(const ExternalInput& in) {
-  if (!in.reading_valid || !std::isfinite(in.reading)) return 0.0;
+  event_ = {};
+  if (!in.reading_valid || !std::isfinite(in.reading)) {
+    event_ = "hold: invalid reading";
+    return 0.0;
+  }
+  // A reading that stopped updating says nothing about the surface under the tool now;
+  // integrating an old error would drive the tool along n without feedback.
+  if (in.reading_stale && !(in.reading_age <= guard_.max_reading_age)) {
+    event_ = "hold: stale reading";
+    return 0.0;
+  }
+  if (!in.reading_stale && have_accepted_ &&
+      std::abs(in.reading - last_accepted_) > guard_.outlier_gate) {
+    // One jump is an outlier; several consecutive readings at the new level are the
+    // surface (a step in the skin), which must not lock the controller out.
+    if (++rejected_in_row_ < guard_.reanchor_after) {
+      event_ = "hold: outlier reading rejected";
+      return 0.0;
+    }
+  }
+  if (!in.reading_stale) {
+    rejected_in_row_ = 0;
+    last_accepted_ = in.reading;
+    have_accepted_ = true;
+  }
   // Too far from the surface (h_m > h_d): move along n, toward it.
   const double v = gain_ * (in.reading - desired_height_);
   return std::clamp(v, -max_speed_, max_speed_);

@@ -97,6 +97,10 @@ void LeastSquaresTerm::set_residual_weights(const ConstVectorRef& weights) {
   residual_weights_ = weights;
 }
 
+bool CostTerm::add_gauss_newton_dense(const ConstVectorRef&, double, MatrixRef) {
+  return false;
+}
+
 void LeastSquaresTerm::residual_and_jacobian(const ConstVectorRef& x, VectorRef r,
                                              VectorRef values) {
   residual(x, r);
@@ -152,6 +156,23 @@ void LeastSquaresTerm::on_bind() {
     jac_dense_.setZero(residual_size_, local_size());
     gn_dense_matrix_.setZero(local_size(), local_size());
   }
+  // Column span of every row; the row-wise rank-1 updates pay when the spans cover at
+  // most half of what the full product would touch.
+  row_begin_.assign(static_cast<std::size_t>(residual_size_), local_size());
+  row_end_.assign(static_cast<std::size_t>(residual_size_), 0);
+  for (Index k = 0; k < jac_pattern_.nnz(); ++k) {
+    const auto uk = static_cast<std::size_t>(k);
+    const auto i = static_cast<std::size_t>(jac_pattern_.row[uk]);
+    row_begin_[i] = std::min(row_begin_[i], jac_pattern_.col[uk]);
+    row_end_[i] = std::max(row_end_[i], jac_pattern_.col[uk] + 1);
+  }
+  double spans = 0.0;
+  for (std::size_t i = 0; i < row_begin_.size(); ++i) {
+    const double len = std::max<Index>(0, row_end_[i] - row_begin_[i]);
+    spans += len * len;
+  }
+  gn_rowwise_ =
+      gn_dense_ && spans <= 0.5 * static_cast<double>(residual_size_) * local_size() * local_size();
   gn_cache_weight_ = -1.0;
 
   // Exact pattern: GN plus the residuals' own second derivatives.
@@ -213,10 +234,10 @@ double LeastSquaresTerm::value(const ConstVectorRef& x) {
 void LeastSquaresTerm::gradient(const ConstVectorRef& x, VectorRef grad) {
   update(x, true);
   grad.setZero();
+  coeff_.array() = 2.0 * weight_ * residual_weights_.array() * r_.array();  // per row
   for (Index k = 0; k < jac_pattern_.nnz(); ++k) {
     const auto uk = static_cast<std::size_t>(k);
-    const Index i = jac_pattern_.row[uk];
-    grad[jac_pattern_.col[uk]] += 2.0 * weight_ * residual_weights_[i] * r_[i] * jac_[k];
+    grad[jac_pattern_.col[uk]] += coeff_[jac_pattern_.row[uk]] * jac_[k];
   }
 }
 
@@ -254,6 +275,62 @@ void LeastSquaresTerm::gauss_newton_values(const ConstVectorRef& x, double facto
     gn_cache_weight_ = weight_;
     gn_cache_weights_ = residual_weights_;
   }
+}
+
+bool LeastSquaresTerm::add_gauss_newton_dense(const ConstVectorRef& x, double factor, MatrixRef H) {
+  if (is_affine()) {
+    // Constant: the cached values (computed once per weight), added at their positions.
+    if (gn_cache_weight_ != weight_ || gn_cache_weights_ != residual_weights_) {
+      gauss_newton_values(x, 1.0, gn_values_);
+    }
+    if (gn_cache_weight_ == weight_ && gn_cache_weights_ == residual_weights_) {
+      for (Index k = 0; k < gn_pattern_.nnz(); ++k) {
+        const auto uk = static_cast<std::size_t>(k);
+        H(gn_pattern_.row[uk], gn_pattern_.col[uk]) += factor * gn_cache_[k];
+      }
+      return true;
+    }
+  }
+  update(x, true);
+  const double scale = 2.0 * weight_ * factor;
+  if (gn_dense_) {
+    if (gn_rowwise_) {
+      // J scattered as is (entries outside the pattern stay zero), then per row one
+      // rank-1 update of the block of H its span covers, weighted by w_i: in place, no
+      // gather and no scatter.
+      for (Index k = 0; k < jac_pattern_.nnz(); ++k) {
+        const auto uk = static_cast<std::size_t>(k);
+        jac_dense_(jac_pattern_.row[uk], jac_pattern_.col[uk]) = jac_[k];
+      }
+      for (Index i = 0; i < residual_size_; ++i) {
+        const Index b = row_begin_[static_cast<std::size_t>(i)];
+        const Index len = row_end_[static_cast<std::size_t>(i)] - b;
+        const double wi = residual_weights_[i];
+        if (len <= 0 || wi == 0.0) continue;
+        H.block(b, b, len, len)
+            .selfadjointView<Eigen::Lower>()
+            .rankUpdate(jac_dense_.row(i).segment(b, len).transpose(), scale * wi);
+      }
+      return true;
+    }
+    // Rows scaled by sqrt(w_i), then one rank update of H's lower triangle.
+    coeff_ = residual_weights_.cwiseSqrt();
+    for (Index k = 0; k < jac_pattern_.nnz(); ++k) {
+      const auto uk = static_cast<std::size_t>(k);
+      jac_dense_(jac_pattern_.row[uk], jac_pattern_.col[uk]) =
+          coeff_[jac_pattern_.row[uk]] * jac_[k];
+    }
+    H.selfadjointView<Eigen::Lower>().rankUpdate(jac_dense_.transpose(), scale);
+    return true;
+  }
+  for (std::size_t p = 0; p < gn_pair_a_.size(); ++p) {
+    const Index a = gn_pair_a_[p], b = gn_pair_b_[p];
+    const Index i = jac_pattern_.row[static_cast<std::size_t>(a)];
+    H(jac_pattern_.col[static_cast<std::size_t>(a)],
+      jac_pattern_.col[static_cast<std::size_t>(b)]) +=
+        scale * residual_weights_[i] * jac_[a] * jac_[b];
+  }
+  return true;
 }
 
 SparsityPattern LeastSquaresTerm::hessian_sparsity() const {

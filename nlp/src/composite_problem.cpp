@@ -119,6 +119,11 @@ void CompositeProblem::finalize() {
       local += variable_sets_[idx].size();
     }
     c.local_size_ = local;
+    b.contiguous = true;
+    for (std::size_t d = 0; d + 1 < b.dep_offset.size(); ++d) {
+      if (b.dep_offset[d + 1] != b.dep_offset[d] + b.dep_size[d]) b.contiguous = false;
+    }
+    b.dense_offset = b.dep_offset.empty() ? 0 : b.dep_offset.front();
     c.on_bind();
     b.x_local.setZero(local);
     return b;
@@ -548,6 +553,71 @@ void CompositeProblem::hessian_values(HessianMode mode, const ConstVectorRef& x,
     check_finite(b, local, "Hessian");
     for (std::size_t k = 0; k < pos.size(); ++k) values[pos[k]] += local[static_cast<Index>(k)];
   }
+}
+
+bool CompositeProblem::hessian_dense(HessianMode mode, const ConstVectorRef& x, double sigma,
+                                     const ConstVectorRef& lambda, MatrixRef H) {
+  if (!structure().offers(mode) || mode == HessianMode::kNone) {
+    throw ProblemError(std::string("this problem offers no ") + to_string(mode) + " Hessian");
+  }
+  const Index n = structure_.num_variables;
+  if (H.rows() != n || H.cols() != n) {
+    throw ProblemError("hessian_dense: the matrix is " + std::to_string(H.rows()) + " x " +
+                       std::to_string(H.cols()) + ", expected " + std::to_string(n) + " x " +
+                       std::to_string(n));
+  }
+  begin_point(x);
+  const bool exact = mode == HessianMode::kExact;
+  const SparsityPattern& global = structure_.hessian(mode);
+  // Lower triangle first; a component without a dense form is scattered from its values.
+  H.setZero();
+  auto scatter = [&](const std::vector<Index>& pos, const Vector& local) {
+    for (std::size_t k = 0; k < pos.size(); ++k) {
+      const auto p = static_cast<std::size_t>(pos[k]);
+      H(global.row[p], global.col[p]) += local[static_cast<Index>(k)];
+    }
+  };
+  for (auto& b : constraint_bindings_) {
+    auto* set = static_cast<ConstraintSet*>(b.component);
+    auto& pos = exact ? b.hess_exact_pos : b.hess_gn_pos;
+    if (pos.empty()) continue;
+    auto& local = exact ? b.hess_exact_local : b.hess_gn_local;
+    gather(b, x);
+    b.lambda_local = lambda.segment(b.row_offset, set->rows());
+    set->hessian_values(b.x_local, b.lambda_local, local);
+    scatter(pos, local);
+  }
+  if (sigma != 0.0) {
+    for (auto& b : cost_bindings_) {
+      auto* term = static_cast<CostTerm*>(b.component);
+      auto& pos = exact ? b.hess_exact_pos : b.hess_gn_pos;
+      if (!term->active() || pos.empty()) continue;
+      gather(b, x);
+      const Index ls = term->local_size();
+      if (!exact && b.contiguous &&
+          term->add_gauss_newton_dense(b.x_local, sigma,
+                                       H.block(b.dense_offset, b.dense_offset, ls, ls))) {
+        continue;
+      }
+      auto& local = exact ? b.hess_exact_local : b.hess_gn_local;
+      if (exact) {
+        term->hessian_values(b.x_local, sigma, local);
+      } else {
+        term->gauss_newton_values(b.x_local, sigma, local);
+      }
+      scatter(pos, local);
+    }
+  }
+  if (!H.allFinite()) {
+    // Rare: let the sparse assembly name the component (it throws); allocating is fine here.
+    Vector values(global.nnz());
+    hessian_values(mode, x, sigma, lambda, values);
+    throw EvaluationError("the Hessian is not finite");
+  }
+  for (Index j = 1; j < n; ++j) {
+    for (Index i = 0; i < j; ++i) H(i, j) = H(j, i);
+  }
+  return true;
 }
 
 std::string CompositeProblem::variable_name(Index j) const {

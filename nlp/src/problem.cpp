@@ -35,6 +35,11 @@ bool ProblemStructure::offers(HessianMode mode) const {
   return false;
 }
 
+bool Problem::hessian_dense(HessianMode, const ConstVectorRef&, double, const ConstVectorRef&,
+                            MatrixRef) {
+  return false;
+}
+
 std::string Problem::variable_name(Index j) const {
   return "x[" + std::to_string(j) + "]";
 }

@@ -3,12 +3,14 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <numeric>
 
 #include "ppfc/control/external.hpp"
 #include "ppfc/control/force.hpp"
 #include "ppfc/kinematics/evaluate.hpp"
 #include "ppfc/problems/ocp.hpp"
+#include "ppfc/sim/faults.hpp"
 #include "ppfc/sim/variants.hpp"
 #include "ppfc/solvers/solver.hpp"
 
@@ -87,22 +89,54 @@ RunSummary ClosedLoop::run() {
                                                                sc.external_controller.desired_force,
                                                                sc.external_controller.max_speed);
     }
-    return std::make_unique<control::LayerHeightController>(sc.external_controller.k_h,
-                                                            sc.external_controller.h_d);
+    control::ReadingGuard guard;
+    guard.max_reading_age = sc.external_controller.max_reading_age;
+    guard.outlier_gate = sc.external_controller.outlier_gate;
+    return std::make_unique<control::LayerHeightController>(
+        sc.external_controller.k_h, sc.external_controller.h_d,
+        std::numeric_limits<double>::infinity(), guard);
+  };
+  // Fault injection (sim/faults.hpp): the windows active in the current period.
+  unsigned active = 0;
+  const auto nan_armed = std::make_shared<bool>(false);
+  auto fault_magnitude = [&](FaultKind fault, double fallback) {
+    for (const FaultWindow& w : sc.faults) {
+      if (w.kind == fault && has_fault(active, fault) && w.magnitude > 0.0) return w.magnitude;
+    }
+    return fallback;
   };
   std::unique_ptr<control::Controller> controller;
   if (kind == "ppfc") {
-    auto ocp = std::make_shared<problems::PpfcOcp>(chain, path, sc.ocp, make_cost_terms(sc));
+    auto terms = make_cost_terms(sc);
+    if (!terms.empty() && std::any_of(sc.faults.begin(), sc.faults.end(), [](const FaultWindow& w) {
+          return w.kind == FaultKind::kNanCost;
+        })) {
+      terms.front().residual =
+          std::make_shared<NanInjectingResidual>(terms.front().residual, nan_armed);
+    }
+    auto ocp = std::make_shared<problems::PpfcOcp>(chain, path, sc.ocp, std::move(terms));
     control::ControllerOptions co;
     co.external_damping = sc.controller.external_damping;
     co.brake_fraction = sc.controller.brake_fraction;
     co.stop_time = sc.controller.stop_time;
+    co.solve_deadline = sc.controller.solve_deadline;
     co.projection = sc.controller.projection == "task_space" ? control::NormalProjection::kTaskSpace
                     : sc.controller.projection == "none"     ? control::NormalProjection::kNone
                                                          : control::NormalProjection::kJointSpace;
     auto ppfc = std::make_unique<control::PpfcController>(
         ocp, solvers::make_solver(solver_name, solver_options(sc.solver)), make_external(), co);
-    if (options_.solution_hook) ppfc->set_solution_hook(options_.solution_hook);
+    ppfc->set_solution_hook([&, user = options_.solution_hook](problems::OcpSolution& sol) {
+      if (has_fault(active, FaultKind::kSolverFailure)) {
+        sol.status = solvers::SolveStatus::kNumericalFailure;
+        sol.message = "injected fault: solver_failure";
+      }
+      if (has_fault(active, FaultKind::kBudgetOverrun)) {
+        sol.status = solvers::SolveStatus::kTimeBudget;
+        sol.solve_time = fault_magnitude(FaultKind::kBudgetOverrun, 3.0 * dt);
+        sol.message = "injected fault: budget_overrun";
+      }
+      if (user) user(sol);
+    });
     controller = std::move(ppfc);
   } else if (kind == "tracking") {
     control::TrackingOptions to;
@@ -150,10 +184,32 @@ RunSummary ClosedLoop::run() {
   const long max_periods = static_cast<long>(std::floor(sc.simulation.duration / dt)) + 1;
   double prev_arc = 0.0;
   PeriodRecord rec;
+  SensorReading held;  // the reading a stale_measurement fault keeps returning
   for (long k = 0; k < max_periods; ++k) {
     const double t = static_cast<double>(k) * dt;
+    active = active_faults(sc.faults, t);
+    *nan_armed = has_fault(active, FaultKind::kNanCost);
+    for (int f = 0; f < kNumFaultKinds; ++f) {
+      if (has_fault(active, static_cast<FaultKind>(f)))
+        ++sum.faults[to_string(static_cast<FaultKind>(f))];
+    }
     kinematics::compute_pose(chain, kin, robot.q());
-    const SensorReading reading = sensor.measure(t, kin.position, kin.axis);
+    SensorReading reading = sensor.measure(t, kin.position, kin.axis);
+    if (has_fault(active, FaultKind::kStaleMeasurement) && held.status != ReadingStatus::kNone) {
+      reading = held;
+      reading.stale = true;
+    } else {
+      held = reading;
+    }
+    if (has_fault(active, FaultKind::kSensorOutlier) && reading.valid) {
+      reading.value += fault_magnitude(FaultKind::kSensorOutlier, 0.002);
+      reading.outlier = true;
+    }
+    if (has_fault(active, FaultKind::kSensorDropout)) {
+      reading.valid = false;
+      reading.value = std::nan("");
+      reading.status = ReadingStatus::kDropout;
+    }
     const SensorReading truth = sensor.ideal(t, kin.position, kin.axis);
     control::Measurement m;
     m.time = t;
@@ -162,14 +218,21 @@ RunSummary ClosedLoop::run() {
     m.process.reading_valid = reading.valid;
     m.process.reading_stale = reading.stale;
     m.process.reading = reading.value;
+    m.process.reading_age = std::max(0.0, t - reading.time);
     if (force_sensor) {
       contact = force_sensor->measure(t, kin.position, kin.axis);
       m.process.reading_valid = true;
       m.process.reading_stale = false;
       m.process.reading = contact.force;
     }
-    const VectorXd cmd = controller->update(m);
+    VectorXd cmd = controller->update(m);
     const control::ControlStatus& st = controller->status();
+    if (!cmd.allFinite()) {
+      // Never reached by the controllers (they sanitise their commands); counted so that
+      // the campaigns can prove it.
+      ++sum.nonfinite_commands;
+      cmd.setZero();
+    }
 
     rec.time = t;
     rec.q = m.q;
@@ -191,7 +254,7 @@ RunSummary ClosedLoop::run() {
     rec.height_error = rec.height_true - sc.external_controller.h_d;
     rec.speed = k == 0 ? 0.0 : (rec.arc_length - prev_arc) / dt;
     prev_arc = rec.arc_length;
-    rec.solve_time = st.solve_time;
+    rec.solve_time = options_.record_timing ? st.solve_time : 0.0;
     rec.iterations = st.iterations;
     rec.outer_iterations = st.outer_iterations;
     rec.solve_status = kind == "ppfc" ? solvers::to_string(st.solve_status) : "-";
@@ -199,10 +262,17 @@ RunSummary ClosedLoop::run() {
     rec.limited_joints = st.limited_joints;
     rec.normal_velocity = st.normal_velocity;
     rec.event = st.message;
+    if (!st.external_event.empty()) {
+      if (!rec.event.empty()) rec.event += "; ";
+      rec.event += st.external_event;
+      ++sum.external_holds;
+    }
+    rec.fault = fault_names(active);
     rec.contact_force = force_sensor ? contact.force : std::nan("");
 
     ++sum.modes[control::to_string(st.mode)];
     if (st.solve_failed) ++sum.solver_failures;
+    if (st.solve_late) ++sum.late_solves;
     if (st.limited_joints > 0) ++sum.limited_commands;
     if (!reading.valid) ++sum.invalid_readings;
     const bool moving =
@@ -218,7 +288,7 @@ RunSummary ClosedLoop::run() {
     }
     if (kind == "ppfc" && st.mode != control::ControlMode::kFinishing &&
         st.mode != control::ControlMode::kStopped) {
-      solve_ms.push_back(1e3 * st.solve_time);
+      solve_ms.push_back(options_.record_timing ? 1e3 * st.solve_time : 0.0);
       iters.push_back(st.iterations);
       outers.push_back(st.outer_iterations);
     }

@@ -24,7 +24,26 @@ nlohmann::ordered_json stat_json(const Statistic& s) {
           {"max", s.max_abs}, {"p99", s.p99},   {"count", s.count}};
 }
 
+// For a single-quoted shell word: ' becomes '\''.
+std::string shell_quoted(std::string text) {
+  for (std::size_t at = 0; (at = text.find('\'', at)) != std::string::npos; at += 4) {
+    text.replace(at, 1, "'\\''");
+  }
+  return text;
+}
+
 }  // namespace
+
+// RFC 4180 field: quoted when it holds a separator, a quote or a line break.
+std::string csv_field(const std::string& text) {
+  if (text.find_first_of(",\"\n\r") == std::string::npos) return text;
+  std::string out = "\"";
+  for (char c : text) {
+    if (c == '"') out += '"';
+    out += c;
+  }
+  return out + '"';
+}
 
 void write_text_file(const std::filesystem::path& file, const std::string& text) {
   const auto tmp = temporary_name(file);
@@ -57,7 +76,8 @@ void write_records_csv(const std::vector<PeriodRecord>& records,
   for (int a = 1; a <= n; ++a) os << ",qd" << a;
   os << ",px,py,pz,nx,ny,nz,pdx,pdy,pdz,ndx,ndy,ndz,segment,lambda,arc_length,height_valid,"
         "height_measured,height_true,lateral_error,axis_error_deg,height_error,speed,"
-        "solve_time,iterations,outer_iterations,status,mode,limited_joints,normal_velocity\n";
+        "solve_time,iterations,outer_iterations,status,mode,limited_joints,normal_velocity,"
+        "fault,event\n";
   for (const auto& r : records) {
     os << r.time;
     for (int a = 0; a < n; ++a) os << ',' << r.q[a];
@@ -70,7 +90,7 @@ void write_records_csv(const std::vector<PeriodRecord>& records,
        << r.lateral_error << ',' << r.axis_error_deg << ',' << r.height_error << ',' << r.speed
        << ',' << r.solve_time << ',' << r.iterations << ',' << r.outer_iterations << ','
        << r.solve_status << ',' << control::to_string(r.mode) << ',' << r.limited_joints << ','
-       << r.normal_velocity << '\n';
+       << r.normal_velocity << ',' << csv_field(r.fault) << ',' << csv_field(r.event) << '\n';
   }
   write_text_file(file, os.str());
 }
@@ -103,6 +123,10 @@ std::string summary_json(const RunSummary& s) {
   j["joint_limit_violations"] = s.joint_limit_violations;
   j["robot_velocity_saturations"] = s.saturated_commands;
   j["invalid_sensor_readings"] = s.invalid_readings;
+  j["late_solves"] = s.late_solves;
+  j["external_controller_holds"] = s.external_holds;
+  j["nonfinite_commands"] = s.nonfinite_commands;
+  j["faults_injected_periods"] = s.faults;
   j["machine"] = s.machine;
   if (!s.process_metrics.empty()) j["process_metrics"] = s.process_metrics;
   return j.dump(2) + "\n";
@@ -144,7 +168,18 @@ std::string summary_table(const RunSummary& s) {
        << std::setprecision(0) << s.iterations.max_abs << "; Algorithm 2 outer iterations: mean "
        << std::setprecision(2) << s.outer_iterations.mean << ", max " << std::setprecision(0)
        << s.outer_iterations.max_abs << "\n";
-    os << "solver failures: " << s.solver_failures << "\n";
+    os << "solver failures: " << s.solver_failures;
+    if (s.late_solves > 0) os << " (late: " << s.late_solves << ")";
+    os << "\n";
+  }
+  if (!s.faults.empty()) {
+    os << "injected faults (periods):";
+    for (const auto& [k, v] : s.faults) os << " " << k << " " << v;
+    os << "\n";
+  }
+  if (s.external_holds > 0 || s.invalid_readings > 0) {
+    os << "external controller held " << s.external_holds << " periods (invalid readings "
+       << s.invalid_readings << ")\n";
   }
   os << "modes:";
   for (const auto& [k, v] : s.modes) os << " " << k << " " << v;
@@ -206,40 +241,54 @@ std::vector<std::filesystem::path> write_plots(const std::vector<PeriodRecord>& 
 
   std::ostringstream gp;
   gp << "set terminal svg size 1000,700 dynamic background rgb 'white' font 'sans,12'\n"
-     << "set datafile missing 'nan'\n"
-     << "set output '" << (dir / "path.svg").string() << "'\n"
-     << "set title 'Desired and executed tool path (top view, mm) - " << summary.controller
-     << "'\nset xlabel 'x [mm]'\nset ylabel 'y [mm]'\nset size ratio -1\nset grid\n"
-     << "plot '" << path_file.string()
-     << "' using ($1*1e3):($2*1e3) with lines lw 2 lc rgb '#999999' title 'desired path', '"
-     << data_file.string()
-     << "' using ($2*1e3):($3*1e3) with lines lw 1 lc rgb '#d62728' title 'executed'\n"
-     << "set size noratio\nunset title\n"
-     << "set output '" << (dir / "errors.svg").string() << "'\n"
-     << "set multiplot layout 3,1 title 'Errors over time (" << summary.controller << ", "
-     << summary.solver << ")'\nset xlabel 'time [s]'\n"
-     << "set ylabel 'lateral error [mm]'\nplot '" << data_file.string()
-     << "' using 1:8 with lines lc rgb '#1f77b4' notitle\n"
-     << "set ylabel 'axis misalignment [deg]'\nplot '" << data_file.string()
-     << "' using 1:9 with lines lc rgb '#2ca02c' notitle\n"
-     << "set ylabel 'layer height [mm]'\nplot '" << data_file.string()
-     << "' using 1:11 with lines lc rgb '#bbbbbb' title 'measured', '' using 1:10 with lines lw 2 "
-        "lc rgb '#d62728' title 'true', "
-     << summary.desired_height_mm << " with lines dt 2 lc rgb 'black' title 'h_d'\n"
-     << "unset multiplot\n";
+        "set datafile missing 'nan'\n"
+        "set output 'path.svg'\n"
+        "set title 'Desired and executed tool path (top view, mm) - "
+     << summary.controller
+     << "'\n"
+        "set xlabel 'x [mm]'\n"
+        "set ylabel 'y [mm]'\n"
+        "set size ratio -1\n"
+        "set grid\n"
+        "plot 'plot_path.txt' using ($1*1e3):($2*1e3) with lines lw 2 lc rgb '#999999' title "
+        "'desired path', 'plot_data.txt' using ($2*1e3):($3*1e3) with lines lw 1 lc rgb '#d62728' "
+        "title 'executed'\n"
+        "set size noratio\n"
+        "unset title\n"
+        "set output 'errors.svg'\n"
+        "set multiplot layout 3,1 title 'Errors over time ("
+     << summary.controller << ", " << summary.solver
+     << ")'\n"
+        "set xlabel 'time [s]'\n"
+        "set ylabel 'lateral error [mm]'\n"
+        "plot 'plot_data.txt' using 1:8 with lines lc rgb '#1f77b4' notitle\n"
+        "set ylabel 'axis misalignment [deg]'\n"
+        "plot 'plot_data.txt' using 1:9 with lines lc rgb '#2ca02c' notitle\n"
+        "set ylabel 'layer height [mm]'\n"
+        "plot 'plot_data.txt' using 1:11 with lines lc rgb '#bbbbbb' title 'measured', '' using "
+        "1:10 with lines lw 2 lc rgb '#d62728' title 'true', "
+     << summary.desired_height_mm
+     << " with lines dt 2 lc rgb 'black' title 'h_d'\n"
+        "unset multiplot\n";
   if (summary.controller == "ppfc") {
-    gp << "set output '" << (dir / "solve_time.svg").string() << "'\n"
-       << "set title 'OCP solve time per period (" << summary.solver << ")'\n"
-       << "set xlabel 'solve time [ms]'\nset ylabel 'periods'\nset style fill solid 0.6\n"
-       << "binwidth = " << std::max(1e-3, summary.solve_time_ms.max_abs / 60.0) << "\n"
-       << "bin(x) = binwidth * floor(x / binwidth) + binwidth / 2\n"
-       << "plot '" << data_file.string()
-       << "' using (bin($12)):(1.0) smooth frequency with boxes lc rgb '#1f77b4' notitle\n";
+    gp << "set output 'solve_time.svg'\n"
+          "set title 'OCP solve time per period ("
+       << summary.solver
+       << ")'\n"
+          "set xlabel 'solve time [ms]'\n"
+          "set ylabel 'periods'\n"
+          "set style fill solid 0.6\n"
+          "binwidth = "
+       << std::max(1e-3, summary.solve_time_ms.max_abs / 60.0)
+       << "\n"
+          "bin(x) = binwidth * floor(x / binwidth) + binwidth / 2\n"
+          "plot 'plot_data.txt' using (bin($12)):(1.0) smooth frequency with boxes lc rgb "
+          "'#1f77b4' notitle\n";
   }
   const auto script = dir / "plots.gp";
   write_text_file(script, gp.str());
   const std::string cmd =
-      "gnuplot '" + script.string() + "' 2>'" + (dir / "gnuplot.log").string() + "'";
+      "cd '" + shell_quoted(dir.string()) + "' && gnuplot plots.gp 2>gnuplot.log";
   if (std::system(cmd.c_str()) != 0) {
     message = "gnuplot failed; see " + (dir / "gnuplot.log").string();
     return written;

@@ -2,6 +2,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -15,6 +16,7 @@
 #include "ppfc/kinematics/panda.hpp"
 #include "ppfc/problems/residuals.hpp"
 #include "ppfc/problems/variants.hpp"
+#include "ppfc/solvers/solver.hpp"
 
 namespace ppfc::sim {
 
@@ -72,6 +74,28 @@ const char* type_name(const json& j) {
   return j.type_name();
 }
 
+// The message of a JSON syntax error. nlohmann's parse errors carry the line and column;
+// a number too large for a double (out_of_range.406, "number overflow parsing '1e999'")
+// does not, so the token is looked up in the text to name its line.
+std::string json_error(const json::exception& e, std::string_view text) {
+  std::string what = e.what();
+  const std::size_t open = what.find('\'');
+  const std::size_t close = what.rfind('\'');
+  if (e.id == 406 && open != std::string::npos && close > open + 1) {
+    const std::string token = what.substr(open + 1, close - open - 1);
+    const std::size_t at = text.find(token);
+    if (at != std::string_view::npos) {
+      const auto line =
+          1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(at), '\n');
+      const std::size_t line_start = text.rfind('\n', at);
+      const std::size_t column = line_start == std::string_view::npos ? at + 1 : at - line_start;
+      what += " at line " + std::to_string(line) + ", column " + std::to_string(column) +
+              " (not representable as a double)";
+    }
+  }
+  return what;
+}
+
 class Reader {
  public:
   Reader(std::string source, const json& j, std::string path)
@@ -123,8 +147,10 @@ class Reader {
         fail_at(child(key), "expected an integer, got " + std::string(type_name(*v)));
       }
       const auto x = v->get<long long>();
-      if (x < std::numeric_limits<int>::min() || x > std::numeric_limits<int>::max()) {
-        fail_at(child(key), "integer out of range");
+      if ((v->is_number_unsigned() &&
+           v->get<std::uint64_t>() > static_cast<std::uint64_t>(std::numeric_limits<int>::max())) ||
+          x < std::numeric_limits<int>::min() || x > std::numeric_limits<int>::max()) {
+        fail_at(child(key), "integer out of range, got " + v->dump());
       }
       out = static_cast<int>(x);
     }
@@ -221,6 +247,8 @@ class Reader {
   std::set<std::string> used_;
 };
 
+// The most points a generated path (raster or fillet) may have.
+constexpr double kMaxPathPoints = 1e6;
 constexpr auto kPositive = [](double x) { return x > 0.0; };
 constexpr auto kNonNegative = [](double x) { return x >= 0.0; };
 constexpr auto kProbability = [](double x) { return x >= 0.0 && x <= 1.0; };
@@ -352,8 +380,15 @@ void read_calibration(Reader r, CalibrationConfig& c, const SurfaceConfig& surfa
     c.translation_direction = d.translation_direction;
     c.rotation_axis = d.rotation_axis;
   } else {
-    if (c.translation_direction.norm() > 0) c.translation_direction.normalize();
-    if (c.rotation_axis.norm() > 0) c.rotation_axis.normalize();
+    // Normalised, but a vector already of unit length to rounding is kept as it is: the
+    // normalised vector written by to_json must read back to the same digits (normalising
+    // twice can change the last bit).
+    const auto unit = [](Eigen::Vector3d& v) {
+      const double n2 = v.squaredNorm();
+      if (n2 > 0 && std::abs(n2 - 1.0) > 1e-15) v /= std::sqrt(n2);
+    };
+    unit(c.translation_direction);
+    unit(c.rotation_axis);
   }
   if (const json* t = r.get("transform")) {
     check_transform = true;
@@ -377,10 +412,20 @@ void read_raster(Reader r, RasterOptions& o) {
   r.choice("lines_along", along, {"u", "v"});
   o.lines_along = line_direction_from_string(along);
   r.finish();
+  // Tiny spacings would make the generator allocate without bound (and overflow its
+  // counts): the raster is limited to kMaxPathPoints.
+  const double lines = std::ceil(o.area_length / o.line_spacing) + 1.0;
+  const double per_line = std::ceil(o.area_width / o.point_spacing) + 1.0;
+  if (!(lines * per_line <= kMaxPathPoints)) {
+    r.fail("about " + Reader::repr(lines) + " lines of " + Reader::repr(per_line) +
+           " points, more than the limit of " + Reader::repr(kMaxPathPoints) +
+           " points: increase line_spacing or point_spacing");
+  }
 }
 
 void read_path(Reader r, PathConfig& c, const std::filesystem::path& base) {
   r.choice("source", c.source, {"raster", "csv", "fillet"});
+  r.choice("segment_switching", c.segment_switching, {"end_plane", "bisector"});
   r.string("csv_file", c.csv_file);
   c.csv_file = resolve_file(c.csv_file, base);
   if (c.source == "csv" && c.csv_file.empty()) {
@@ -394,6 +439,10 @@ void read_path(Reader r, PathConfig& c, const std::filesystem::path& base) {
     f.number("point_spacing", c.fillet.point_spacing, kPositive, "must be > 0");
     f.number("height", c.fillet.height, kNonNegative, "must be >= 0");
     f.finish();
+    if (!(c.fillet.length / c.fillet.point_spacing <= kMaxPathPoints)) {
+      f.fail_at(f.child("point_spacing"),
+                "gives more than the limit of " + Reader::repr(kMaxPathPoints) + " points");
+    }
   }
   r.finish();
 }
@@ -488,6 +537,12 @@ void read_ocp(Reader r, problems::OcpOptions& o, std::vector<CostTermConfig>& co
 void read_solver(Reader r, SolverConfig& c) {
   r.string("name", c.name);
   if (c.name.empty()) r.fail_at(r.child("name"), "must not be empty");
+  if (const auto names = solvers::solver_names();
+      std::find(names.begin(), names.end(), c.name) == names.end()) {
+    std::string known;
+    for (const auto& n : names) known += (known.empty() ? "" : ", ") + n;
+    r.fail_at(r.child("name"), "unknown solver \"" + c.name + "\" (known: " + known + ")");
+  }
   r.number("tolerance", c.tolerance, kPositive, "must be > 0");
   r.integer(
       "max_iterations", c.max_iterations, [](int x) { return x >= 1; }, "must be >= 1");
@@ -502,6 +557,12 @@ void read_solver(Reader r, SolverConfig& c) {
     for (auto it = b->begin(); it != b->end(); ++it) {
       const json& v = it.value();
       if (v.is_number_integer()) {
+        const bool fits = v.is_number_unsigned()
+                              ? v.get<std::uint64_t>() <=
+                                    static_cast<std::uint64_t>(std::numeric_limits<int>::max())
+                              : v.get<long long>() >= std::numeric_limits<int>::min() &&
+                                    v.get<long long>() <= std::numeric_limits<int>::max();
+        if (!fits) r.fail_at(p + "." + it.key(), "integer out of range, got " + v.dump());
         c.backend[it.key()] = static_cast<int>(v.get<long long>());
       } else if (v.is_number_float()) {
         c.backend[it.key()] = v.get<double>();
@@ -525,6 +586,8 @@ void read_external(Reader r, ExternalControllerConfig& c) {
   r.number("gain", c.gain, kNonNegative, "must be >= 0");
   r.number("noise", c.noise, kNonNegative, "must be >= 0");
   r.number("max_speed", c.max_speed, kPositive, "must be > 0");
+  r.number("max_reading_age", c.max_reading_age, kPositive, "must be > 0");
+  r.number("outlier_gate", c.outlier_gate, kPositive, "must be > 0");
   r.finish();
 }
 
@@ -539,7 +602,42 @@ void read_controller(Reader r, ControllerConfig& c) {
   r.number("position_gain", c.position_gain, kNonNegative, "must be >= 0");
   r.number("orientation_gain", c.orientation_gain, kNonNegative, "must be >= 0");
   r.number("tracking_damping", c.tracking_damping, kNonNegative, "must be >= 0");
+  r.number("solve_deadline", c.solve_deadline, kNonNegative, "must be >= 0 (0: no deadline)");
   r.finish();
+}
+
+// faults: [{"kind": name, "start": t0, "end": t1, "magnitude": m}, ...]
+void read_faults(Reader& r, const json& v, std::vector<FaultWindow>& out) {
+  const std::string p = r.child("faults");
+  if (!v.is_array()) r.fail_at(p, "expected an array of {kind, start, end, magnitude}");
+  out.clear();
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    const std::string pi = p + "[" + std::to_string(i) + "]";
+    if (!v[i].is_object()) {
+      r.fail_at(pi, "expected an object, got " + std::string(type_name(v[i])));
+    }
+    Reader e(r.source(), v[i], pi);
+    FaultWindow w;
+    std::string kind;
+    if (!e.has("kind")) e.fail_at(e.child("kind"), "required");
+    e.string("kind", kind);
+    try {
+      w.kind = fault_kind_from_string(kind);
+    } catch (const std::exception& ex) {
+      e.fail_at(e.child("kind"), ex.what());
+    }
+    if (!e.has("start")) e.fail_at(e.child("start"), "required");
+    if (!e.has("end")) e.fail_at(e.child("end"), "required");
+    e.number("start", w.start, kNonNegative, "must be >= 0");
+    e.number("end", w.end);
+    if (!(w.end >= w.start)) {
+      e.fail_at(e.child("end"),
+                "must be >= start (" + Reader::repr(w.start) + "), got " + Reader::repr(w.end));
+    }
+    e.number("magnitude", w.magnitude, kNonNegative, "must be >= 0 (0: the default)");
+    e.finish();
+    out.push_back(w);
+  }
 }
 
 void read_sensor(Reader r, SensorOptions& o) {
@@ -678,6 +776,17 @@ void check_transform_json(const Reader& r, const std::string& path, const json& 
   }
 }
 
+// A "csv" path is read while the file is parsed, so that a missing or invalid path file
+// is reported against path.csv_file (the path error names the CSV file and line).
+void check_csv_path(const Reader& r, const PathConfig& c) {
+  if (c.source != "csv") return;
+  try {
+    (void)problems::load_path_csv(c.csv_file);
+  } catch (const std::exception& e) {
+    r.fail_at("path.csv_file", e.what());
+  }
+}
+
 // Cross-section checks that need the chain.
 void check_with_chain(const std::string& source, Scenario& s) {
   auto fail = [&](const std::string& path, const std::string& what) {
@@ -738,8 +847,8 @@ Scenario parse_scenario(std::string_view text, std::string_view source_view,
   json root;
   try {
     root = json::parse(text.begin(), text.end());
-  } catch (const json::parse_error& e) {
-    throw ScenarioError(source + ": (top level): invalid JSON: " + e.what());
+  } catch (const json::exception& e) {
+    throw ScenarioError(source + ": (top level): invalid JSON: " + json_error(e, text));
   }
   Scenario s = default_scenario();
   Reader r(source, root, "");
@@ -761,6 +870,7 @@ Scenario parse_scenario(std::string_view text, std::string_view source_view,
   read_controller(r.object("controller"), s.controller);
   read_sensor(r.object("sensor"), s.sensor);
   read_simulation(r.object("simulation"), s.simulation);
+  if (const json* f = r.get("faults")) read_faults(r, *f, s.faults);
   r.finish();
 
   // Consistency between sections.
@@ -810,6 +920,7 @@ Scenario parse_scenario(std::string_view text, std::string_view source_view,
   } catch (const std::exception& e) {
     r.fail_at("surface", e.what());
   }
+  check_csv_path(r, s.path);
   check_with_chain(source, s);
   return s;
 }
@@ -820,8 +931,8 @@ OcpProblemFile parse_ocp_problem(std::string_view text, std::string_view source_
   json root;
   try {
     root = json::parse(text.begin(), text.end());
-  } catch (const json::parse_error& e) {
-    throw ScenarioError(source + ": (top level): invalid JSON: " + e.what());
+  } catch (const json::exception& e) {
+    throw ScenarioError(source + ": (top level): invalid JSON: " + json_error(e, text));
   }
   OcpProblemFile f;
   f.scenario = default_scenario();
@@ -851,6 +962,7 @@ OcpProblemFile parse_ocp_problem(std::string_view text, std::string_view source_
   }
   r.vector("mu", f.mu);
   r.finish();
+  check_csv_path(r, s.path);
   check_with_chain(source, s);
   const int n = make_chain(s).num_joints();
   auto size_check = [&](const Eigen::VectorXd& v, const char* key, Eigen::Index expected) {
@@ -867,20 +979,36 @@ OcpProblemFile parse_ocp_problem(std::string_view text, std::string_view source_
   return f;
 }
 
-OcpProblemFile load_ocp_problem(const std::filesystem::path& file) {
+namespace {
+// The whole file, read in blocks up to a limit: /dev/zero or a wrong multi-GB file is
+// refused, not read without end (scenarios are a few kB).
+std::string read_json_file(const std::filesystem::path& file) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(file, ec)) {
+    throw ScenarioError(file.string() + ": (top level): is a folder");
+  }
   std::ifstream in(file, std::ios::binary);
-  if (!in) throw ScenarioError(file.string() + ": cannot be read");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_ocp_problem(text.str(), file.string(), file.parent_path());
+  if (!in) throw ScenarioError(file.string() + ": (top level): cannot open the file");
+  constexpr std::size_t kMaxBytes = std::size_t{64} << 20;
+  std::string text;
+  std::vector<char> block(std::size_t{1} << 16);
+  while (in.read(block.data(), static_cast<std::streamsize>(block.size())) || in.gcount() > 0) {
+    text.append(block.data(), static_cast<std::size_t>(in.gcount()));
+    if (text.size() > kMaxBytes) {
+      throw ScenarioError(file.string() + ": (top level): larger than 64 MiB: not read");
+    }
+  }
+  if (in.bad()) throw ScenarioError(file.string() + ": (top level): cannot read the file");
+  return text;
+}
+}  // namespace
+
+OcpProblemFile load_ocp_problem(const std::filesystem::path& file) {
+  return parse_ocp_problem(read_json_file(file), file.string(), file.parent_path());
 }
 
 Scenario load_scenario(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw ScenarioError(file.string() + ": (top level): cannot open the file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return parse_scenario(ss.str(), file.string(), file.parent_path());
+  return parse_scenario(read_json_file(file), file.string(), file.parent_path());
 }
 
 // ============================================================================ writing
@@ -945,6 +1073,7 @@ std::string to_json(const Scenario& s) {
     ojson r;
     r["source"] = s.path.source;
     r["csv_file"] = s.path.csv_file;
+    r["segment_switching"] = s.path.segment_switching;
     r["raster"] = ojson{{"area_width", o.area_width},
                         {"area_length", o.area_length},
                         {"line_spacing", o.line_spacing},
@@ -1008,14 +1137,17 @@ std::string to_json(const Scenario& s) {
     r["print_level"] = c.print_level;
     ojson b = ojson::object();
     for (const auto& [k, v] : c.backend) {
-      std::visit([&](const auto& x) { b[k] = x; }, v);
+      const std::string& key = k;  // a structured binding cannot be captured before clang 16
+      std::visit([&](const auto& x) { b[key] = x; }, v);
     }
     r["backend"] = b;
     j["solver"] = r;
   }
   j["external_controller"] = ojson{{"kind", s.external_controller.kind},
                                    {"k_h", s.external_controller.k_h},
-                                   {"h_d", s.external_controller.h_d}};
+                                   {"h_d", s.external_controller.h_d},
+                                   {"max_reading_age", s.external_controller.max_reading_age},
+                                   {"outlier_gate", s.external_controller.outlier_gate}};
   if (s.external_controller.kind == "contact_force") {
     const ExternalControllerConfig& c = s.external_controller;
     j["external_controller"]["stiffness"] = c.stiffness;
@@ -1033,7 +1165,8 @@ std::string to_json(const Scenario& s) {
                             {"stop_time", c.stop_time},
                             {"position_gain", c.position_gain},
                             {"orientation_gain", c.orientation_gain},
-                            {"tracking_damping", c.tracking_damping}};
+                            {"tracking_damping", c.tracking_damping},
+                            {"solve_deadline", c.solve_deadline}};
   }
   {
     const SensorOptions& o = s.sensor;
@@ -1066,6 +1199,16 @@ std::string to_json(const Scenario& s) {
                        {"nominal", vec_json(c.start.nominal)},
                        {"limit_margin", c.start.limit_margin}};
     j["simulation"] = r;
+  }
+  if (!s.faults.empty()) {
+    ojson f = ojson::array();
+    for (const FaultWindow& w : s.faults) {
+      f.push_back(ojson{{"kind", to_string(w.kind)},
+                        {"start", w.start},
+                        {"end", w.end},
+                        {"magnitude", w.magnitude}});
+    }
+    j["faults"] = f;
   }
   std::string out;
   dump_pretty(j, out, 0);
@@ -1128,7 +1271,9 @@ std::shared_ptr<const Surface> make_true_surface(const Scenario& s) {
   return std::make_shared<TransformedSurface>(make_nominal_surface(s), s.calibration.transform());
 }
 
-problems::Path make_path(const Scenario& s) {
+namespace {
+
+problems::Path make_path_points(const Scenario& s) {
   if (s.path.source == "csv") return problems::load_path_csv(s.path.csv_file);
   if (s.path.source == "fillet") {
     const auto surface = make_nominal_surface(s);
@@ -1137,6 +1282,18 @@ problems::Path make_path(const Scenario& s) {
     return generate_fillet_path(*fillet, s.path.fillet);
   }
   return generate_raster_path(*make_nominal_surface(s), s.path.raster);
+}
+
+}  // namespace
+
+problems::Path make_path(const Scenario& s) {
+  problems::Path path = make_path_points(s);
+  try {
+    path.set_segment_switching(problems::segment_switching_from_string(s.path.segment_switching));
+  } catch (const std::invalid_argument& e) {
+    throw ScenarioError(std::string("path.segment_switching: ") + e.what());
+  }
+  return path;
 }
 
 std::vector<problems::WeightedResidual> make_cost_terms(const Scenario& s) {

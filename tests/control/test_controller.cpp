@@ -175,3 +175,50 @@ TEST(JointLimits, CommandNeverCrossesALimitWithinOnePeriod) {
 }
 
 }  // namespace
+
+namespace {
+
+control::ExternalInput reading(double h, bool stale = false, double age = 0.0) {
+  control::ExternalInput in;
+  in.reading_valid = true;
+  in.reading = h;
+  in.reading_stale = stale;
+  in.reading_age = age;
+  return in;
+}
+
+}  // namespace
+
+TEST(ReadingGuard, StaleReadingsAreUsedUntilTooOldThenHold) {
+  control::ReadingGuard guard;
+  guard.max_reading_age = 0.05;
+  control::LayerHeightController ext(4.0, 0.0008, 1.0, guard);
+  EXPECT_NEAR(ext.normal_velocity(reading(0.0010)), 4.0 * 0.0002, 1e-15);
+  EXPECT_TRUE(ext.event().empty());
+  EXPECT_NEAR(ext.normal_velocity(reading(0.0010, true, 0.04)), 4.0 * 0.0002, 1e-15);
+  EXPECT_EQ(ext.normal_velocity(reading(0.0010, true, 0.06)), 0.0);
+  EXPECT_EQ(ext.event(), "hold: stale reading");
+  EXPECT_EQ(ext.normal_velocity(reading(std::nan(""), false)), 0.0);
+  EXPECT_EQ(ext.event(), "hold: invalid reading");
+}
+
+TEST(ReadingGuard, AnIsolatedJumpIsRejectedAPersistentOneAccepted) {
+  control::ReadingGuard guard;
+  guard.outlier_gate = 0.001;
+  guard.reanchor_after = 3;
+  control::LayerHeightController ext(4.0, 0.0008, 1.0, guard);
+  EXPECT_GT(ext.normal_velocity(reading(0.0009)), 0.0);
+  // One outlier: rejected, the next normal reading is used.
+  EXPECT_EQ(ext.normal_velocity(reading(0.0035)), 0.0);
+  EXPECT_EQ(ext.event(), "hold: outlier reading rejected");
+  EXPECT_NEAR(ext.normal_velocity(reading(0.0009)), 4.0 * 0.0001, 1e-15);
+  // A step of the surface: the third consecutive reading at the new level is accepted.
+  EXPECT_EQ(ext.normal_velocity(reading(0.0030)), 0.0);
+  EXPECT_EQ(ext.normal_velocity(reading(0.0030)), 0.0);
+  EXPECT_NEAR(ext.normal_velocity(reading(0.0030)), 4.0 * 0.0022, 1e-15);
+  EXPECT_TRUE(ext.event().empty());
+  EXPECT_NEAR(ext.normal_velocity(reading(0.0029)), 4.0 * 0.0021, 1e-15);
+  // Bad guard values are refused by name.
+  guard.max_reading_age = 0.0;
+  EXPECT_THROW(control::LayerHeightController(4.0, 0.0008, 1.0, guard), std::invalid_argument);
+}

@@ -42,8 +42,9 @@ problems::OcpState state_at(const problems::PpfcOcp& ocp, std::size_t k, std::mt
 }
 
 struct Outcome {
-  int states = 0, compared = 0, converged = 0;
-  double max_gap = 0.0;
+  int states = 0, compared = 0, converged = 0, capped = 0, matched = 0;
+  double max_gap = 0.0, max_mu = 0.0;
+  double inner = 0.0;
   double gpsqp_time = 0.0, ipopt_time = 0.0;
 };
 
@@ -80,6 +81,8 @@ Outcome run(problems::Formulation formulation, const char* linear_solver, int st
     EXPECT_TRUE(solvers::usable(rg.status)) << "state " << i << ": " << rg.message;
     EXPECT_TRUE(solvers::usable(ri.status)) << "state " << i << ": " << ri.message;
     out.converged += solvers::succeeded(rg.status) ? 1 : 0;
+    out.capped += rg.status == solvers::SolveStatus::kMaxIterations ? 1 : 0;
+    out.inner += rg.inner_iterations;
     if (!solvers::succeeded(rg.status) && std::getenv("GPSQP_OCP_VERBOSE") != nullptr) {
       std::printf("state %d: %s (%s), %d inner iterations, %d outer\n", i,
                   solvers::to_string(rg.status), rg.message.c_str(), rg.inner_iterations,
@@ -93,8 +96,18 @@ Outcome run(problems::Formulation formulation, const char* linear_solver, int st
       const double gap =
           std::abs(rg.objective - ri.objective) / std::max(1.0, std::abs(ri.objective));
       out.max_gap = std::max(out.max_gap, gap);
-      EXPECT_LT(gap, 1e-6) << "state " << i << ": gpsqp " << rg.objective << " ipopt "
-                           << ri.objective;
+      // gpsqp may not end above Ipopt's optimum (a lower objective is Ipopt's loss).
+      EXPECT_LT((rg.objective - ri.objective) / std::max(1.0, std::abs(ri.objective)), 1e-6)
+          << "state " << i << ": gpsqp " << rg.objective << " ipopt " << ri.objective;
+      const double mu_err = (rg.mu - ri.mu).lpNorm<Eigen::Infinity>();
+      out.max_mu = std::max(out.max_mu, mu_err);
+      const bool match = gap < 1e-6 && mu_err < 1e-4;
+      out.matched += match ? 1 : 0;
+      if (!match) {
+        std::printf("state %d: objective gpsqp %.12g (%s) ipopt %.12g (%s), |mu - mu_ipopt| %.2e\n",
+                    i, rg.objective, solvers::to_string(rg.status), ri.objective,
+                    solvers::to_string(ri.status), mu_err);
+      }
     }
   }
   return out;
@@ -105,27 +118,40 @@ void report(const Outcome& o) {
   ::testing::Test::RecordProperty("compared", o.compared);
   ::testing::Test::RecordProperty("max_relative_gap", std::to_string(o.max_gap));
   std::printf(
-      "states %d, compared %d, converged %d, max rel. gap %.2e, mean time gpsqp %.1f us, "
-      "ipopt %.1f us\n",
-      o.states, o.compared, o.converged, o.max_gap, 1e6 * o.gpsqp_time / o.states,
-      1e6 * o.ipopt_time / o.states);
+      "states %d, compared %d, matched (objective 1e-6, mu 1e-4) %d, converged %d, capped %d, "
+      "max rel. gap %.2e, max |mu - "
+      "mu_ipopt| %.2e, %.1f SQP iterations per solve, mean time gpsqp %.1f us, ipopt %.1f us\n",
+      o.states, o.compared, o.matched, o.converged, o.capped, o.max_gap, o.max_mu,
+      o.inner / o.states, 1e6 * o.gpsqp_time / o.states, 1e6 * o.ipopt_time / o.states);
 }
 
 TEST(GpsqpOcp, CondensedMatchesIpoptAlongThePath) {
   const auto o = run(problems::Formulation::kCondensed, "auto", 60);
   report(o);
   EXPECT_GE(o.compared, 50);
+  EXPECT_GE(o.matched, 50);
+  EXPECT_EQ(o.capped, 0);
+}
+
+TEST(GpsqpOcp, SparseFormulationMatchesIpopt) {
+  // Multiple shooting: the 112 dynamics equalities are eliminated by the null-space
+  // reduction (docs/gpsqp.md section 4); every solve must converge (none at the cap).
+  const auto o = run(problems::Formulation::kSparse, "auto", 60);
+  report(o);
+  EXPECT_GE(o.compared, 50);
+  EXPECT_GE(o.matched, 50);
+  EXPECT_EQ(o.capped, 0);
+  EXPECT_EQ(o.converged, o.states);
 }
 
 TEST(GpsqpOcp, SparseFormulationWithCholmodMatchesIpopt) {
-  // 24 states (the condensed tests cover 60): Ipopt on this formulation takes seconds
-  // per solve under the sanitizers.
-  // Open point (docs/gpsqp.md): on this formulation gpsqp's l1-merit line search
-  // currently stalls near the optimum (dual residual ~1e-5), so about half the solves end
-  // at the iteration cap: usable, and the objective still matches Ipopt's to 1e-9.
+  // The same with the CHOLMOD path forced (the reduction then runs on the sparse
+  // Hessian values as well). 24 states: Ipopt on this formulation is slow under the
+  // sanitizers.
   const auto o = run(problems::Formulation::kSparse, "sparse", 24);
   report(o);
   EXPECT_GE(o.compared, 20);
+  EXPECT_EQ(o.capped, 0);
 }
 
 // Receding horizon along the raster: 60 periods, the state follows u_1 through the

@@ -141,3 +141,127 @@ TEST(LeastSquaresTerm, RejectsBadWeights) {
     EXPECT_THAT(e.what(), ::testing::HasSubstr("'ls'"));
   }
 }
+
+namespace {
+
+// r = A x_local - c on {"a", "b"} (contiguous in x): affine, so its Gauss-Newton
+// Hessian is cached once per weight.
+class AffineResidual final : public LeastSquaresTerm {
+ public:
+  AffineResidual() : LeastSquaresTerm("affine", 2, {"a", "b"}) {}
+  bool is_affine() const override { return true; }
+  void residual(const ConstVectorRef& x, VectorRef r) override {
+    r[0] = x[0] - 2.0 * x[3] + 0.5;
+    r[1] = 3.0 * x[1] + x[4];
+  }
+  SparsityPattern residual_jacobian_sparsity() const override {
+    SparsityPattern p;
+    p.rows = 2;
+    p.cols = 5;
+    p.add(0, 0);
+    p.add(0, 3);
+    p.add(1, 1);
+    p.add(1, 4);
+    return p;
+  }
+  void residual_jacobian_values(const ConstVectorRef&, VectorRef v) override {
+    v << 1.0, -2.0, 3.0, 1.0;
+  }
+};
+
+// r = (a0 b1 - 1, sin(b0) + a1^2, b2 a0) on {"a", "b"}: dense enough for the dense
+// Gauss-Newton product, and contiguous, so it is added in place.
+class DenseResidual final : public LeastSquaresTerm {
+ public:
+  DenseResidual() : LeastSquaresTerm("dense", 3, {"a", "b"}) {}
+  void residual(const ConstVectorRef& x, VectorRef r) override {
+    r[0] = x[0] * x[3] - 1.0;
+    r[1] = std::sin(x[2]) + x[1] * x[1];
+    r[2] = x[4] * x[0];
+  }
+  SparsityPattern residual_jacobian_sparsity() const override {
+    SparsityPattern p;
+    p.rows = 3;
+    p.cols = 5;
+    for (Index i = 0; i < 3; ++i) {
+      for (Index j = 0; j < 5; ++j) p.add(i, j);
+    }
+    return p;
+  }
+  void residual_jacobian_values(const ConstVectorRef& x, VectorRef v) override {
+    Matrix j = Matrix::Zero(3, 5);
+    j(0, 0) = x[3];
+    j(0, 3) = x[0];
+    j(1, 2) = std::cos(x[2]);
+    j(1, 1) = 2.0 * x[1];
+    j(2, 4) = x[0];
+    j(2, 0) = x[4];
+    Index k = 0;
+    for (Index i = 0; i < 3; ++i) {
+      for (Index c = 0; c < 5; ++c) v[k++] = j(i, c);
+    }
+  }
+};
+
+}  // namespace
+
+TEST(LeastSquaresTerm, DenseHessianMatchesTheSparseAssembly) {
+  CompositeProblem p;
+  add_ab_variables(p);
+  auto sample = std::make_shared<SampleResidual>();  // {"b", "a"}: scattered
+  Vector w(3);
+  w << 2.0, 0.0, 0.5;
+  sample->set_residual_weights(w);
+  sample->set_weight(1.7);
+  auto affine = std::make_shared<AffineResidual>();  // in place, cached
+  affine->set_weight(0.8);
+  auto dense = std::make_shared<DenseResidual>();  // in place, rank update
+  dense->set_weight(1.3);
+  p.add_cost(sample);
+  p.add_cost(affine);
+  p.add_cost(dense);
+  p.add_cost(std::make_shared<CrossCost>());  // no dense form: scattered
+  p.add_constraints(std::make_shared<CrossConstraint>());
+  p.finalize();
+  const Vector x = point();
+  Vector lambda(2);
+  lambda << 0.7, -0.4;
+  Matrix h(5, 5);
+  // DenseResidual has no second derivatives: this problem offers Gauss-Newton only.
+  EXPECT_FALSE(p.structure().offers(HessianMode::kExact));
+  for (const HessianMode mode : {HessianMode::kGaussNewton}) {
+    for (const double sigma : {1.0, 0.3}) {
+      for (int round = 0; round < 2; ++round) {  // the second round reuses the caches
+        h.setConstant(std::numeric_limits<double>::quiet_NaN());
+        ASSERT_TRUE(p.hessian_dense(mode, x, sigma, lambda, h));
+        const Matrix ref = dense_hessian(p, mode, x, sigma, lambda);
+        EXPECT_TRUE(h.isApprox(ref, 1e-14)) << to_string(mode) << " sigma " << sigma << "\n"
+                                            << h << "\n\n"
+                                            << ref;
+        EXPECT_TRUE(h.isApprox(h.transpose(), 0.0));
+      }
+    }
+  }
+  // A weight change is seen by the cached affine term.
+  affine->set_weight(2.5);
+  ASSERT_TRUE(p.hessian_dense(HessianMode::kGaussNewton, x, 1.0, lambda, h));
+  EXPECT_TRUE(h.isApprox(dense_hessian(p, HessianMode::kGaussNewton, x, 1.0, lambda), 1e-14));
+  // Wrong size refused.
+  Matrix wrong(4, 4);
+  EXPECT_THROW(p.hessian_dense(HessianMode::kGaussNewton, x, 1.0, lambda, wrong), ProblemError);
+
+  // Exact mode (every component scattered from its values), on a problem offering it.
+  CompositeProblem q;
+  add_ab_variables(q);
+  q.add_cost(std::make_shared<SampleResidual>());
+  q.add_cost(std::make_shared<AffineResidual>());
+  q.add_cost(std::make_shared<CrossCost>());
+  q.add_constraints(std::make_shared<CrossConstraint>());
+  q.finalize();
+  ASSERT_TRUE(q.structure().offers(HessianMode::kExact));
+  for (const HessianMode mode : {HessianMode::kExact, HessianMode::kGaussNewton}) {
+    h.setConstant(std::numeric_limits<double>::quiet_NaN());
+    ASSERT_TRUE(q.hessian_dense(mode, x, 0.3, lambda, h));
+    EXPECT_TRUE(h.isApprox(dense_hessian(q, mode, x, 0.3, lambda), 1e-14)) << to_string(mode);
+  }
+}

@@ -227,6 +227,7 @@ TEST(NoAllocation, EvaluationAfterFinalizeAllocatesNothing) {
          hex(s.hessian_exact.nnz()), hgn(s.hessian_gauss_newton.nnz()), lambda(s.num_constraints),
          costs(static_cast<Index>(p.costs().size()));
   lambda.setConstant(0.5);
+  Matrix hdense(s.num_variables, s.num_variables);
   double sink = 0.0;
 
   const long n = allocations_during([&] {
@@ -239,6 +240,8 @@ TEST(NoAllocation, EvaluationAfterFinalizeAllocatesNothing) {
         p.jacobian_values(x, jac);
         p.hessian_values(HessianMode::kExact, x, 1.0, lambda, hex);
         p.hessian_values(HessianMode::kGaussNewton, x, 0.5, lambda, hgn);
+        p.hessian_dense(HessianMode::kGaussNewton, x, 0.5, lambda, hdense);
+        p.hessian_dense(HessianMode::kExact, x, 1.0, lambda, hdense);
         p.cost_values(x, costs);
       }
     }

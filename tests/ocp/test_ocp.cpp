@@ -139,6 +139,15 @@ TEST_P(OcpFormulation, GaussNewtonHessianIsTwiceJTransposeWJOfTheStackedResidual
     nlp::scatter_to_dense(pat, {values.data(), static_cast<std::size_t>(values.size())}, Hgn, true);
     const double scale = std::max(1.0, H.cwiseAbs().maxCoeff());
     EXPECT_LT((Hgn - H).cwiseAbs().maxCoeff() / scale, 1e-6) << "trial " << trial;
+    // The dense assembly (what gpsqp's dense path reads) is the same matrix, at a new
+    // point and again at the same point (cached residuals and Jacobians).
+    Eigen::MatrixXd Hd(nx, nx);
+    for (int round = 0; round < 2; ++round) {
+      if (round == 0) problem.invalidate_point();
+      ASSERT_TRUE(problem.hessian_dense(nlp::HessianMode::kGaussNewton, x, 1.0,
+                                        VectorXd::Zero(problem.num_constraints()), Hd));
+      EXPECT_LT((Hd - Hgn).cwiseAbs().maxCoeff() / scale, 1e-13) << "trial " << trial;
+    }
   }
 }
 

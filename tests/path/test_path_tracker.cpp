@@ -46,7 +46,10 @@ namespace {
 using Eigen::Vector3d;
 using ppfc::problems::Path;
 using ppfc::problems::Segment;
+using ppfc::problems::segment_switching_from_string;
+using ppfc::problems::SegmentSwitching;
 using ppfc::problems::SegmentTracker;
+using ppfc::problems::to_string;
 using ppfc::problems::track_segment;
 using ppfc::problems::TrackedPoint;
 
@@ -223,6 +226,47 @@ TEST(SegmentTracker, ClampsLambdaToZeroAfterAMoveOntoABackwardSegment) {
   EXPECT_EQ(t.lambda, 0.0);
   EXPECT_FALSE(t.past_end);
   EXPECT_FALSE(t.before_start);
+}
+
+TEST(SegmentSwitching, BisectorLetsATurnAtASharpCornerSwitch) {
+  // A corner turning by 120 degrees at (1, 0, 0): e_0 = x, e_1 = (cos 120, sin 120, 0).
+  const Vector3d z = Vector3d::UnitZ();
+  const double c = std::cos(2.0 * std::numbers::pi / 3.0),
+               s = std::sin(2.0 * std::numbers::pi / 3.0);
+  Path path = Path::from_points({{0, 0, 0}, {1, 0, 0}, {1 + c, s, 0}}, {z, z, z});
+  // A tool that turned 1 mm before the corner and went 0.2 along e_1: still before the
+  // letter's end plane (lambda_0 = 0.999 - 0.1 < 1), past the bisecting plane.
+  const Vector3d p = Vector3d(0.999, 0, 0) + 0.2 * Vector3d(c, s, 0);
+  EXPECT_EQ(path.segment_switching(), SegmentSwitching::kEndPlane);  // the letter's default
+  EXPECT_EQ(track_segment(path, p, 0).k, 0u);
+  path.set_segment_switching(SegmentSwitching::kBisector);
+  const TrackedPoint t = track_segment(path, p, 0);
+  EXPECT_EQ(t.k, 1u);
+  EXPECT_NEAR(t.lambda, 0.2 - 0.001 * c, 1e-12);
+  // Just before the bisecting plane: stays.
+  EXPECT_EQ(track_segment(path, Vector3d(0.9, 0, 0), 0).k, 0u);
+  EXPECT_EQ(to_string(SegmentSwitching::kBisector), std::string("bisector"));
+  EXPECT_EQ(segment_switching_from_string("end_plane"), SegmentSwitching::kEndPlane);
+  EXPECT_THROW((void)segment_switching_from_string("diagonal"), std::invalid_argument);
+}
+
+TEST(SegmentSwitching, BisectorEqualsTheLettersRuleOnStraightPathsAndUTurns) {
+  const Vector3d z = Vector3d::UnitZ();
+  Path straight_path = straight();
+  Path u_turn = Path::from_points({{0, 0, 0}, {1, 0, 0}, {0, 1e-3, 0}}, {z, z, z});
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> x(-1.0, 4.0), y(-1.0, 1.0);
+  for (int i = 0; i < 200; ++i) {
+    const Vector3d p(x(rng), y(rng), 0.0);
+    for (Path* path : {&straight_path, &u_turn}) {
+      path->set_segment_switching(SegmentSwitching::kEndPlane);
+      const TrackedPoint a = track_segment(*path, p, 0);
+      path->set_segment_switching(SegmentSwitching::kBisector);
+      const TrackedPoint b = track_segment(*path, p, 0);
+      EXPECT_EQ(a.k, b.k) << p.transpose();
+      EXPECT_NEAR(a.lambda, b.lambda, 1e-12);
+    }
+  }
 }
 
 TEST(SegmentTracker, PeekDoesNotMoveTheIndex) {

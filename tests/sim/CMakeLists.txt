@@ -11,3 +11,14 @@ if(TARGET ppfc_cli)
   add_dependencies(ppfc_closed_loop_tests ppfc_cli)
   target_compile_definitions(ppfc_closed_loop_tests PRIVATE PPFC_CLI="$<TARGET_FILE:ppfc_cli>")
 endif()
+
+# Faults in the loop and reproducibility (docs/simulation.md "Faults").
+ppfc_add_test(ppfc_fault_tests SOURCES test_faults.cpp test_campaign.cpp LIBS ppfc::sim ppfc::solvers)
+
+# A small randomised campaign (docs/simulation.md "Campaigns"): exit status 0 means no
+# joint-limit violation, no non-finite command and no exception in any run.
+if(TARGET ppfc_cli)
+  add_test(NAME campaign.small_campaign_is_safe
+    COMMAND ppfc_cli campaign --runs 3 --seed 11 --quiet)
+  set_tests_properties(campaign.small_campaign_is_safe PROPERTIES TIMEOUT 900)
+endif()

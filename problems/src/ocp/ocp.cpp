@@ -169,7 +169,6 @@ class StageCost final : public nlp::LeastSquaresTerm {
       }
     }
     partials_.resize(dim_, n);
-    block_.setZero(dim_, n);
   }
 
   bool is_affine() const override { return residual_->is_affine(); }
@@ -204,43 +203,53 @@ class StageCost final : public nlp::LeastSquaresTerm {
     residual_and_jacobian(x, scratch_r_, values);
   }
 
-  void residual_and_jacobian(const ConstVectorRef&, VectorRef r, VectorRef values) override {
+  void residual_and_jacobian(const ConstVectorRef& x, VectorRef r, VectorRef values) override {
+    if (affine_jacobian_ready_) {
+      // Affine residual: the partials are constant, so is the Jacobian through the
+      // (constant) prediction; only the residual is new.
+      residual(x, r);
+      values = affine_jacobian_;
+      return;
+    }
     Index k = 0;
     for (int i = 0; i < hp_; ++i) {
       const StageData& d = shared_.stages[static_cast<std::size_t>(i)];
       residual_->calc(shared_.context, d, r.segment(i * dim_, dim_));
       residual_->calc_diff(shared_.context, d, partials_);
+      const double* source[4] = {partials_.dq.data(), partials_.dqd.data(), partials_.du.data(),
+                                 partials_.du_prev.data()};
       for (const auto& b : blocks_[static_cast<std::size_t>(i)]) {
-        block_.setZero();
-        for (const auto& [source, coef] : b.terms) {
-          switch (source) {
-            case 0:
-              block_ += coef * partials_.dq;
-              break;
-            case 1:
-              block_ += coef * partials_.dqd;
-              break;
-            case 2:
-              block_ += coef * partials_.du;
-              break;
-            default:
-              block_ += coef * partials_.du_prev;
-          }
+        // Entry (rr, c) of the block: sum_t coef_t * partial_t(rr, c) (column-major
+        // dim x n partials), written in pattern order without a temporary block.
+        const std::size_t nt = std::min<std::size_t>(b.terms.size(), 4);
+        const double* p[4] = {nullptr, nullptr, nullptr, nullptr};
+        double cf[4] = {0.0, 0.0, 0.0, 0.0};
+        for (std::size_t t = 0; t < nt; ++t) {
+          p[t] = source[b.terms[t].first];
+          cf[t] = b.terms[t].second;
         }
         for (int c = 0; c < n_; ++c) {
-          if (diagonal_) {
-            values[k++] = block_(c, c);
-            continue;
+          const int r0 = diagonal_ ? c : 0, r1 = diagonal_ ? c + 1 : dim_;
+          for (int rr = r0; rr < r1; ++rr) {
+            const Index off = rr + static_cast<Index>(dim_) * c;
+            double v = 0.0;
+            for (std::size_t t = 0; t < nt; ++t) v += cf[t] * p[t][off];
+            values[k++] = v;
           }
-          for (int rr = 0; rr < dim_; ++rr) values[k++] = block_(rr, c);
         }
       }
+    }
+    if (residual_->is_affine() && affine_jacobian_.size() == values.size()) {
+      affine_jacobian_ = values;
+      affine_jacobian_ready_ = true;
     }
   }
 
   void on_bind() override {
     scratch_r_.setZero(hp_ * dim_);
     LeastSquaresTerm::on_bind();
+    affine_jacobian_.setZero(jacobian_pattern().nnz());
+    affine_jacobian_ready_ = false;
   }
 
  private:
@@ -250,8 +259,10 @@ class StageCost final : public nlp::LeastSquaresTerm {
   bool diagonal_;
   std::vector<std::vector<ColumnBlock>> blocks_;
   StagePartials partials_;
-  MatrixXd block_;
   VectorXd scratch_r_;
+  // Affine residuals: the Jacobian, computed once.
+  VectorXd affine_jacobian_;
+  bool affine_jacobian_ready_ = false;
 };
 
 // Condensed formulation: joint position and velocity limits over the horizon as linear
@@ -538,6 +549,9 @@ void PpfcOcp::set_state(const OcpState& state) {
   }
   state_ = state;
   problem_->refresh_bounds();
+  // The cost at a given x depends on the state: a solve started from the same x as the
+  // last evaluation (e.g. a cold start from zero) must not get the previous state's values.
+  problem_->invalidate_point();
 }
 
 void PpfcOcp::track(const VectorXd& mu, std::vector<std::size_t>& segments) const {

@@ -161,6 +161,7 @@ Path build_path(std::vector<Eigen::Vector3d> points, std::vector<Eigen::Vector3d
     }
     seg.n_mid = proj / proj_len;
     seg.w = seg.e.cross(seg.n_mid);
+    seg.switch_normal = seg.e;
     seg.arc_start = arc;
     arc += seg.length;
   }
@@ -172,6 +173,31 @@ Path build_path(std::vector<Eigen::Vector3d> points, std::vector<Eigen::Vector3d
 }
 
 }  // namespace detail
+
+const char* to_string(SegmentSwitching switching) {
+  return switching == SegmentSwitching::kBisector ? "bisector" : "end_plane";
+}
+
+SegmentSwitching segment_switching_from_string(const std::string& name) {
+  if (name == "end_plane") return SegmentSwitching::kEndPlane;
+  if (name == "bisector") return SegmentSwitching::kBisector;
+  throw std::invalid_argument("unknown segment switching \"" + name +
+                              "\" (known: end_plane, bisector)");
+}
+
+void Path::set_segment_switching(SegmentSwitching switching) {
+  switching_ = switching;
+  for (std::size_t k = 0; k < segments_.size(); ++k) {
+    Segment& seg = segments_[k];
+    seg.switch_normal = seg.e;
+    if (switching == SegmentSwitching::kBisector && k + 1 < segments_.size()) {
+      const Eigen::Vector3d b = seg.e + segments_[k + 1].e;
+      // |e_k + e_k+1| = 2 cos(turn / 2): below 0.1 the path turns back by > ~174 degrees
+      // and the bisecting plane would be almost along the segment.
+      if (b.norm() > 0.1) seg.switch_normal = b.normalized();
+    }
+  }
+}
 
 Path Path::from_points(std::vector<Eigen::Vector3d> points, std::vector<Eigen::Vector3d> axes,
                        const PathOptions& options) {

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <sstream>
 #include <system_error>
+#include <vector>
 
 #include "ppfc/problems/path.hpp"
 
@@ -35,8 +36,10 @@ NumberStatus parse_number(std::string_view field, double& value) {
   const char* first = field.data();
   const char* end = field.data() + field.size();
   const auto [ptr, ec] = std::from_chars(first, end, value);
+  // Trailing characters first: "1e999x" is not a number, "1e999" out of range.
+  if (ptr != end) return NumberStatus::kNotANumber;
   if (ec == std::errc::result_out_of_range) return NumberStatus::kOutOfRange;
-  if (ec != std::errc() || ptr != end) return NumberStatus::kNotANumber;
+  if (ec != std::errc()) return NumberStatus::kNotANumber;
   return NumberStatus::kOk;
 }
 
@@ -53,6 +56,31 @@ std::size_t split(std::string_view line, std::array<std::string_view, kColumns>&
     line.remove_prefix(comma + 1);
   }
   return count;
+}
+
+// A field quoted for an error message: control and non-ASCII bytes escaped as \xNN (a
+// NUL or an escape sequence in a hostile file must not reach the terminal raw), and
+// long fields cut, so that the message stays one readable line.
+std::string quoted(std::string_view field) {
+  constexpr std::size_t kMaxShown = 40;
+  constexpr char kHex[] = "0123456789abcdef";
+  std::string out = "'";
+  for (std::size_t i = 0; i < field.size() && i < kMaxShown; ++i) {
+    const auto c = static_cast<unsigned char>(field[i]);
+    if (c < 0x20 || c >= 0x7f || c == '\\') {
+      out += "\\x";
+      out += kHex[c >> 4];
+      out += kHex[c & 0xf];
+    } else {
+      out += static_cast<char>(c);
+    }
+  }
+  out += '\'';
+  if (field.size() > kMaxShown) {
+    out += " (" + std::to_string(field.size()) + " characters, first " + std::to_string(kMaxShown) +
+           " shown)";
+  }
+  return out;
 }
 
 [[noreturn]] void fail_at(std::string_view source, std::size_t line, const std::string& what) {
@@ -117,13 +145,13 @@ Path parse_path_csv(std::string_view text, std::string_view source_name,
         case NumberStatus::kEmpty:
           fail_at(source_name, line_no, col + "empty value");
         case NumberStatus::kNotANumber:
-          fail_at(source_name, line_no, col + "'" + std::string(fields[c]) + "' is not a number");
+          fail_at(source_name, line_no, col + quoted(fields[c]) + " is not a number");
         case NumberStatus::kOutOfRange:
           fail_at(source_name, line_no,
-                  col + "'" + std::string(fields[c]) + "' is out of the range of a double");
+                  col + quoted(fields[c]) + " is out of the range of a double");
       }
       if (!std::isfinite(values[c])) {
-        fail_at(source_name, line_no, col + "non-finite value '" + std::string(fields[c]) + "'");
+        fail_at(source_name, line_no, col + "non-finite value " + quoted(fields[c]));
       }
     }
     points.emplace_back(values[0], values[1], values[2]);
@@ -140,12 +168,24 @@ Path parse_path_csv(std::string_view text, std::string_view source_name,
 }
 
 Path load_path_csv(const std::filesystem::path& file, const PathOptions& options) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(file, ec)) {
+    throw PathError(file.string() + ": is a folder, not a path file");
+  }
   std::ifstream in(file, std::ios::binary);
   if (!in) throw PathError(file.string() + ": cannot open path file for reading");
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
+  // Read in blocks up to a limit: /dev/zero or a wrong multi-GB file is refused, not read
+  // without end (a million-point path is about 60 MB).
+  constexpr std::size_t kMaxBytes = std::size_t{512} << 20;
+  std::string text;
+  std::vector<char> block(std::size_t{1} << 16);
+  while (in.read(block.data(), static_cast<std::streamsize>(block.size())) || in.gcount() > 0) {
+    text.append(block.data(), static_cast<std::size_t>(in.gcount()));
+    if (text.size() > kMaxBytes) {
+      throw PathError(file.string() + ": larger than 512 MiB: not read as a path file");
+    }
+  }
   if (in.bad()) throw PathError(file.string() + ": error while reading path file");
-  const std::string text = std::move(buffer).str();
   return parse_path_csv(text, file.string(), options);
 }
 

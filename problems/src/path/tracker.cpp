@@ -13,8 +13,15 @@ TrackedPoint track_segment(const Path& path, const Eigen::Vector3d& p, std::size
   const std::size_t last = segs.size() - 1;
   std::size_t k = k0;
   double lambda = segs[k].e.dot(p - segs[k].p);
+  const bool end_plane = path.segment_switching() == SegmentSwitching::kEndPlane;
+  // Past the switching plane through the end point p_d,k+1 = p_d,k + dp_k e_k.
+  auto past = [&](std::size_t j, double lam) {
+    return end_plane ? lam > segs[j].length
+                     : segs[j].switch_normal.dot(p - segs[j].p) >
+                           segs[j].length * segs[j].switch_normal.dot(segs[j].e);
+  };
   // Each pass increments k, which is bounded by `last`: at most last - k0 passes.
-  while (lambda > segs[k].length && k < last) {
+  while (k < last && past(k, lambda)) {
     ++k;
     lambda = segs[k].e.dot(p - segs[k].p);
     if (lambda < 0.0) {

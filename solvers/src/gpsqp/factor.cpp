@@ -14,6 +14,8 @@ namespace {
 // Smallest accepted ratio of squared pivots: a factor closer to singular than this is
 // treated as not positive definite (and regularised by the caller).
 constexpr double kPivotRatio = 1e-14;
+// Largest dense size factored by the unblocked algorithm.
+constexpr Index kUnblockedMax = 128;
 }  // namespace
 
 SpdFactor::~SpdFactor() {
@@ -29,7 +31,6 @@ void SpdFactor::setup_dense(Index n) {
   h_.setZero(n, n);
   hs_.setZero(n, n);
   h_factored_.setZero(n, n);
-  llt_.compute(Matrix::Identity(n, n));  // sizes its storage
   tmp_.setZero(n);
   factor_ok_ = false;
 }
@@ -101,10 +102,13 @@ bool SpdFactor::factor(double shift) {
     h_factored_ = h_;
     hs_ = h_;
     hs_.diagonal().array() += shift;
-    llt_.compute(hs_);
-    factor_ok_ = llt_.info() == Eigen::Success;
+    // In place, L in the lower triangle of hs_. Small matrices use the unblocked column
+    // algorithm (gemv updates): at n = 56 Eigen's blocked LLT spent most of its time in
+    // the overhead of small matrix products. Larger ones use the blocked algorithm.
+    using Llt = Eigen::internal::llt_inplace<double, Eigen::Lower>;
+    factor_ok_ = (n_ <= kUnblockedMax ? Llt::unblocked(hs_) : Llt::blocked(hs_)) < 0;
     if (factor_ok_ && n_ > 0) {
-      const auto dg = llt_.matrixLLT().diagonal().cwiseAbs2();
+      const auto dg = hs_.diagonal().cwiseAbs2();
       factor_ok_ = dg.minCoeff() > kPivotRatio * dg.maxCoeff();
     }
     return factor_ok_;
@@ -145,7 +149,7 @@ bool SpdFactor::factor(double shift) {
 void SpdFactor::lsolve(double* v) const {
   if (!sparse_) {
     Eigen::Map<Vector> m(v, n_);
-    llt_.matrixL().solveInPlace(m);
+    hs_.triangularView<Eigen::Lower>().solveInPlace(m);
     return;
   }
   const auto* perm = static_cast<const int*>(factor_->Perm);
@@ -174,7 +178,7 @@ void SpdFactor::lsolve(double* v) const {
 void SpdFactor::ltsolve(double* v) const {
   if (!sparse_) {
     Eigen::Map<Vector> m(v, n_);
-    llt_.matrixU().solveInPlace(m);
+    hs_.triangularView<Eigen::Lower>().transpose().solveInPlace(m);
     return;
   }
   const auto* perm = static_cast<const int*>(factor_->Perm);

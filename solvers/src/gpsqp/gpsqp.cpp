@@ -11,6 +11,8 @@
 #include <stdexcept>
 #include <string>
 
+#include <Eigen/LU>
+
 #include "gpsqp_internal.hpp"
 
 namespace ppfc::solvers {
@@ -42,9 +44,12 @@ const std::string& key(int i) {
                                      "sparse",
                                      "constraint_blocks",
                                      "second_order_corrections",
-                                     "convexifications"};
+                                     "convexifications",
+                                     "eliminated_equalities"};
   return keys[i];
 }
+
+constexpr int kCounters = 13;
 
 struct Failure {
   SolveStatus status;
@@ -81,7 +86,37 @@ struct GpsqpSolver::Impl {
   std::vector<Index> diag_pos, jtj_ptr, jtj_pos, jtj_a, jtj_b;
   Vector bs, sv, yv, rv;
   bool bfgs_scaled = false;
+  // Gauss-Newton secant correction (dense path): H_GN + S, S by SR1 updates.
+  bool secant = false;          // enabled for this structure
+  bool secant_pair = false;     // sv, yv hold the last step and gradient change
+  bool secant_applied = false;  // S was added to the matrix being factored
+  Matrix sr1;
+  Vector sr1_r, svr, yvr;  // (reduced QP: S, s and y live in the null space)
+  double last_alpha = 1.0;
   double last_shift = 0.0;
+
+  // --- null-space elimination of the linear equalities (feasible path) ----------------
+  // d = Z y + dp with Z = P [-B^{-1} N; I] (variable reduction): the QP runs on y with
+  // the reduced Hessian Z'HZ; the bounds of the basic variables and the other rows
+  // become rows in y. Rebuilt (allocating) only when the equality rows or the Jacobian
+  // values change.
+  bool reduce = false;        // this solve runs on the reduced QP
+  bool reduce_built = false;  // red_eq / red_jac describe the current reduction
+  bool reduce_ok = false;     // the current reduction is usable
+  Index nr = 0, mb = 0, mi = 0;
+  std::vector<char> red_eq;
+  Vector red_jac;
+  std::vector<Index> eq_rows, basic, kept_rows;  // eq_rows[p] pairs with basic[p]
+  std::vector<Index> red_of, orig_of;            // ids: original (n + m) <-> reduced
+  std::vector<Index> zptr, zidx;                 // Z by variable (CSR)
+  Vector zval;
+  Matrix binv;  // B^{-1} (mb x mb)
+  SpdFactor rfactor;
+  QpData rqp;
+  WorkingSet rws;
+  QpSolver rqs;
+  BlockProjector rproj;
+  Vector dr, rdc, rgq, rzero, dp, re, rvb, rv1, hdv, cf;
   QpData qp, qpe;
   std::vector<Index> jac_to_row, jac_to_row_e;
   WorkingSet ws, wse;
@@ -95,7 +130,7 @@ struct GpsqpSolver::Impl {
   bool elastic_used = false;
 
   // --- per-solve state -----------------------------------------------------------------
-  double counters[12] = {};
+  double counters[kCounters] = {};
   const GpsqpOptions* o = nullptr;
   const SolverOptions* so = nullptr;
   Stopwatch clock;
@@ -117,6 +152,10 @@ struct GpsqpSolver::Impl {
   void stationarity(const Vector& gr, const Vector& jv, const Vector& lam, const Vector& l,
                     const Vector& u);
   void bfgs_update();
+  void build_reduction(const nlp::ProblemStructure& s);
+  void reduced_hessian();
+  void build_reduced_qp();
+  void hess_multiply(const Vector& v, Vector& out) const;
 };
 
 // --- structure ---------------------------------------------------------------------------
@@ -255,10 +294,15 @@ void GpsqpSolver::Impl::setup(const nlp::ProblemStructure& s, nlp::HessianMode m
   if (qn) {
     bfgs.setIdentity(n, n);
     bs.setZero(n);
-    sv.setZero(n);
-    yv.setZero(n);
     rv.setZero(n);
   }
+  sv.setZero(n);
+  yv.setZero(n);
+  // Dense S: on the dense path, or in the null space of the reduced QP (sized there).
+  secant = o->gauss_newton_secant && !qn && md == nlp::HessianMode::kGaussNewton;
+  sr1.setZero(secant && !sparse ? n : 0, secant && !sparse ? n : 0);
+  sr1_r.setZero(secant && !sparse ? n : 0);
+  secant_pair = false;
 
   // QP: constraint rows in CSR.
   qp.metric = Metric{&factor, n, 0, 1.0};
@@ -333,7 +377,15 @@ void GpsqpSolver::Impl::build_hessian(nlp::Problem& problem) {
     factor.dense() = bfgs;
     return;
   }
-  problem.hessian_values(mode, x, 1.0, lambda, hvals);
+  const bool dense = !reduce && !factor.is_sparse();
+  // Dense path: the problem writes the dense matrix itself when it can (no value array,
+  // no scatter); otherwise the values are scattered below.
+  const bool dense_done = dense && problem.hessian_dense(mode, x, 1.0, lambda, factor.dense());
+  if (!dense_done) problem.hessian_values(mode, x, 1.0, lambda, hvals);
+  if (reduce) {
+    reduced_hessian();
+    return;
+  }
   if (factor.is_sparse()) {
     Vector& hv = factor.sparse_values();
     hv.setZero();
@@ -341,20 +393,78 @@ void GpsqpSolver::Impl::build_hessian(nlp::Problem& problem) {
       hv[hess_pos[k]] += hvals[static_cast<Index>(k)];
   } else {
     Matrix& h = factor.dense();
-    h.setZero();
-    double* hd = h.data();
-    for (std::size_t k = 0; k < hess_pos.size(); ++k) {
-      const double v = hvals[static_cast<Index>(k)];
-      hd[hess_pos[k]] += v;
-      if (hess_row[k] != hess_col[k]) hd[hess_col[k] + n * hess_row[k]] += v;
+    if (!dense_done) {
+      h.setZero();
+      double* hd = h.data();
+      for (std::size_t k = 0; k < hess_pos.size(); ++k) {
+        const double v = hvals[static_cast<Index>(k)];
+        hd[hess_pos[k]] += v;
+        if (hess_row[k] != hess_col[k]) hd[hess_col[k] + n * hess_row[k]] += v;
+      }
+    }
+    secant_applied = false;
+    if (secant && sr1.rows() == n) {
+      // SR1 on the correction: (H_GN(x) + S+) s = y for the last step s and gradient
+      // change y, skipped when the update would be ill-defined.
+      if (secant_pair) {
+        sr1_r = yv;
+        sr1_r.noalias() -= h * sv;
+        sr1_r.noalias() -= sr1 * sv;
+        const double den = sr1_r.dot(sv);
+        if (std::abs(den) > 1e-8 * sr1_r.norm() * sv.norm() && den != 0.0) {
+          sr1.noalias() += (sr1_r / den) * sr1_r.transpose();
+        }
+        secant_pair = false;
+      }
+      h += sr1;
+      secant_applied = true;
     }
   }
 }
 
 void GpsqpSolver::Impl::factor_hessian() {
+  if (reduce) {
+    // Z'HZ: positive semidefinite for Gauss-Newton, so a failure means singular (shift);
+    // for exact Hessians a shift also repairs an indefinite reduced Hessian.
+    if (rfactor.factor(0.0)) {
+      last_shift = 0.0;
+      return;
+    }
+    if (secant_applied) {
+      rfactor.dense() -= sr1;
+      sr1.setZero();
+      secant_applied = false;
+      if (rfactor.factor(0.0)) {
+        last_shift = 0.0;
+        return;
+      }
+    }
+    const double scale = std::max(1.0, rfactor.max_abs_diagonal());
+    double shift = std::max(o->regularization_min * scale, last_shift / 4.0);
+    while (!rfactor.factor(shift)) {
+      shift *= 10.0;
+      if (shift > o->regularization_max * scale) {
+        throw Failure{SolveStatus::kNumericalFailure,
+                      "the reduced QP Hessian could not be made positive definite"};
+      }
+    }
+    last_shift = shift;
+    counters[6] += 1;
+    return;
+  }
   if (factor.factor(0.0)) {
     last_shift = 0.0;
     return;
+  }
+  if (secant_applied) {
+    // H_GN + S is not positive definite: forget S and use the Gauss-Newton matrix.
+    factor.dense() -= sr1;
+    sr1.setZero();
+    secant_applied = false;
+    if (factor.factor(0.0)) {
+      last_shift = 0.0;
+      return;
+    }
   }
   // Not positive definite. First, augmented-Lagrangian convexification on the predicted
   // active set A (equalities and the previous working set): H + rho sum_A a a', with
@@ -463,6 +573,267 @@ void GpsqpSolver::Impl::build_qp(const nlp::ProblemStructure& s) {
     qp.var_lo[j] = finite(s.x_lower[j]) ? std::min(0.0, s.x_lower[j] - x[j]) : -kInf;
     qp.var_hi[j] = finite(s.x_upper[j]) ? std::max(0.0, s.x_upper[j] - x[j]) : kInf;
   }
+  if (reduce) build_reduced_qp();
+}
+
+// --- null-space elimination ------------------------------------------------------------
+
+void GpsqpSolver::Impl::build_reduction(const nlp::ProblemStructure& s) {
+  reduce = false;
+  if (o->equality_elimination == GpsqpOptions::EqualityElimination::kNever || !all_linear ||
+      quasi_newton || m == 0) {
+    return;
+  }
+  bool same = reduce_built && red_jac.size() == jac.size() && red_jac == jac;
+  Index me = 0;
+  for (Index r = 0; r < m; ++r) {
+    const bool eq = linear[uz(r)] && s.g_lower[r] == s.g_upper[r] && finite(s.g_lower[r]);
+    me += eq ? 1 : 0;
+    if (same && (red_eq[uz(r)] != 0) != eq) same = false;
+  }
+  if (same) {
+    reduce = reduce_ok;
+    return;
+  }
+  // Rebuild (allocates: only when the equality rows or the Jacobian values changed).
+  reduce_built = true;
+  reduce_ok = false;
+  red_jac = jac;
+  red_eq.assign(uz(m), 0);
+  if (me == 0) return;
+  std::vector<Index> eq_index(uz(m), -1), eq_list;
+  for (Index r = 0; r < m; ++r) {
+    if (linear[uz(r)] && s.g_lower[r] == s.g_upper[r] && finite(s.g_lower[r])) {
+      red_eq[uz(r)] = 1;
+      eq_index[uz(r)] = static_cast<Index>(eq_list.size());
+      eq_list.push_back(r);
+    }
+  }
+  Matrix ae = Matrix::Zero(me, n);
+  for (std::size_t k = 0; k < jac_row.size(); ++k) {
+    const Index e = eq_index[uz(jac_row[k])];
+    if (e >= 0) ae(e, jac_col[k]) = jac[static_cast<Index>(k)];
+  }
+  Eigen::FullPivLU<Matrix> lu(ae);
+  const Index rank = lu.rank();
+  if (rank == 0 || rank >= n) return;
+  basic.assign(uz(rank), 0);
+  for (Index p = 0; p < rank; ++p) basic[uz(p)] = lu.permutationQ().indices()[p];
+  // The independent equality rows: all of them at full row rank, else the pivot columns
+  // of a fully pivoted LU of the basic columns' transpose.
+  eq_rows.assign(uz(rank), 0);
+  if (rank == me) {
+    for (Index p = 0; p < rank; ++p) eq_rows[uz(p)] = eq_list[uz(p)];
+  } else {
+    Matrix bt(rank, me);
+    for (Index p = 0; p < rank; ++p) bt.row(p) = ae.col(basic[uz(p)]).transpose();
+    Eigen::FullPivLU<Matrix> lr(bt);
+    for (Index p = 0; p < rank; ++p) eq_rows[uz(p)] = eq_list[uz(lr.permutationQ().indices()[p])];
+  }
+  mb = rank;
+  nr = n - rank;
+  std::vector<Index> pos_of(uz(n), -1);  // basic: p; nonbasic: -(k + 2)
+  for (Index p = 0; p < mb; ++p) pos_of[uz(basic[uz(p)])] = p;
+  std::vector<Index> nonbasic;
+  for (Index j = 0; j < n; ++j) {
+    if (pos_of[uz(j)] < 0) {
+      pos_of[uz(j)] = -(static_cast<Index>(nonbasic.size()) + 2);
+      nonbasic.push_back(j);
+    }
+  }
+  Matrix b(mb, mb), nn(mb, nr);
+  for (Index p = 0; p < mb; ++p) {
+    const Index e = eq_index[uz(eq_rows[uz(p)])];
+    for (Index q = 0; q < mb; ++q) b(p, q) = ae(e, basic[uz(q)]);
+    for (Index k = 0; k < nr; ++k) nn(p, k) = ae(e, nonbasic[uz(k)]);
+  }
+  Eigen::FullPivLU<Matrix> blu(b);
+  if (!blu.isInvertible()) return;
+  binv = blu.inverse();
+  const Matrix zb = -binv * nn;  // exact zeros where B^{-1} N is structurally zero
+  zptr.assign(uz(n) + 1, 0);
+  zidx.clear();
+  std::vector<double> zv;
+  for (Index j = 0; j < n; ++j) {
+    const Index p = pos_of[uz(j)];
+    if (p < 0) {
+      zidx.push_back(-p - 2);
+      zv.push_back(1.0);
+    } else {
+      for (Index k = 0; k < nr; ++k) {
+        if (zb(p, k) != 0.0) {
+          zidx.push_back(k);
+          zv.push_back(zb(p, k));
+        }
+      }
+    }
+    zptr[uz(j) + 1] = static_cast<Index>(zidx.size());
+  }
+  zval = Eigen::Map<const Vector>(zv.data(), static_cast<Index>(zv.size()));
+  kept_rows.clear();
+  for (Index r = 0; r < m; ++r) {
+    if (red_eq[uz(r)] == 0) kept_rows.push_back(r);
+  }
+  mi = static_cast<Index>(kept_rows.size());
+  // Reduced rows: the basic variables (rows of Z), then the kept rows (A Z).
+  rqp.metric = Metric{&rfactor, nr, 0, 1.0};
+  rqp.resize(nr, mb + mi);
+  RowMatrix& a = rqp.a;
+  a.rows = mb + mi;
+  a.cols = nr;
+  a.ptr.assign(1, 0);
+  a.idx.clear();
+  std::vector<double> av;
+  for (Index p = 0; p < mb; ++p) {
+    const Index j = basic[uz(p)];
+    for (Index k = zptr[uz(j)]; k < zptr[uz(j) + 1]; ++k) {
+      a.idx.push_back(zidx[uz(k)]);
+      av.push_back(zval[k]);
+    }
+    a.ptr.push_back(static_cast<Index>(a.idx.size()));
+  }
+  for (std::size_t k = 0; k < jac_to_row.size(); ++k) {
+    qp.a.val[jac_to_row[k]] = jac[static_cast<Index>(k)];
+  }
+  Vector acc = Vector::Zero(nr);
+  std::vector<char> touched(uz(nr), 0);
+  for (Index i : kept_rows) {
+    acc.setZero();
+    std::fill(touched.begin(), touched.end(), 0);
+    for (Index k = qp.a.ptr[uz(i)]; k < qp.a.ptr[uz(i) + 1]; ++k) {
+      const Index j = qp.a.idx[uz(k)];
+      const double v = qp.a.val[k];
+      for (Index t = zptr[uz(j)]; t < zptr[uz(j) + 1]; ++t) {
+        acc[zidx[uz(t)]] += v * zval[t];
+        touched[uz(zidx[uz(t)])] = 1;
+      }
+    }
+    for (Index k = 0; k < nr; ++k) {
+      if (touched[uz(k)] != 0 && acc[k] != 0.0) {
+        a.idx.push_back(k);
+        av.push_back(acc[k]);
+      }
+    }
+    a.ptr.push_back(static_cast<Index>(a.idx.size()));
+  }
+  a.val = Eigen::Map<const Vector>(av.data(), static_cast<Index>(av.size()));
+  red_of.assign(uz(n + m), -1);
+  orig_of.assign(uz(nr + mb + mi), -1);
+  for (Index j = 0; j < n; ++j) {
+    const Index p = pos_of[uz(j)];
+    red_of[uz(j)] = p < 0 ? -p - 2 : nr + p;
+  }
+  for (Index q = 0; q < mi; ++q) red_of[uz(n + kept_rows[uz(q)])] = nr + mb + q;
+  for (Index id = 0; id < n + m; ++id) {
+    if (red_of[uz(id)] >= 0) orig_of[uz(red_of[uz(id)])] = id;
+  }
+  rfactor.setup_dense(nr);
+  rws.setup(nr, nr + mb + mi);
+  rqs.setup(nr, mb + mi);
+  rproj.setup(rqp.a, nr);
+  dr.setZero(nr);
+  rdc.setZero(nr);
+  rgq.setZero(nr);
+  rzero.setZero(nr);
+  dp.setZero(n);
+  re.setZero(mb);
+  rvb.setZero(mb);
+  rv1.setZero(mb);
+  hdv.setZero(n);
+  cf.setZero(n);
+  reduce_ok = true;
+  reduce = true;
+}
+
+void GpsqpSolver::Impl::hess_multiply(const Vector& v, Vector& out) const {
+  out.setZero();
+  for (std::size_t k = 0; k < hess_row.size(); ++k) {
+    const Index r = hess_row[k];
+    const Index c = hess_col[k];
+    const double h = hvals[static_cast<Index>(k)];
+    out[r] += h * v[c];
+    if (r != c) out[c] += h * v[r];
+  }
+}
+
+void GpsqpSolver::Impl::reduced_hessian() {
+  // M = Z' H Z from the problem's lower-triangle entries and the rows of Z.
+  Matrix& mm = rfactor.dense();
+  mm.setZero();
+  double* md = mm.data();
+  for (std::size_t k = 0; k < hess_row.size(); ++k) {
+    const double h = hvals[static_cast<Index>(k)];
+    if (h == 0.0) continue;
+    const Index r = hess_row[k];
+    const Index c = hess_col[k];
+    for (Index a = zptr[uz(r)]; a < zptr[uz(r) + 1]; ++a) {
+      const double ha = h * zval[a];
+      const Index ia = zidx[uz(a)];
+      for (Index b = zptr[uz(c)]; b < zptr[uz(c) + 1]; ++b) {
+        const double v = ha * zval[b];
+        md[ia + nr * zidx[uz(b)]] += v;
+        if (r != c) md[zidx[uz(b)] + nr * ia] += v;
+      }
+    }
+  }
+  secant_applied = false;
+  if (!secant || sr1.rows() != nr) return;
+  if (secant_pair) {
+    // The same SR1 correction in the null space: s_r = alpha y (the last reduced step),
+    // y_r = Z' (change of the Lagrangian gradient).
+    svr = last_alpha * dr;
+    yvr.setZero();
+    for (Index j = 0; j < n; ++j) {
+      for (Index k = zptr[uz(j)]; k < zptr[uz(j) + 1]; ++k) yvr[zidx[uz(k)]] += zval[k] * yv[j];
+    }
+    sr1_r = yvr;
+    sr1_r.noalias() -= mm * svr;
+    sr1_r.noalias() -= sr1 * svr;
+    const double den = sr1_r.dot(svr);
+    if (std::abs(den) > 1e-8 * sr1_r.norm() * svr.norm() && den != 0.0) {
+      sr1.noalias() += (sr1_r / den) * sr1_r.transpose();
+    }
+    secant_pair = false;
+  }
+  mm += sr1;
+  secant_applied = true;
+}
+
+void GpsqpSolver::Impl::build_reduced_qp() {
+  // dp: basic components with B dp_B = r_E (the equality residuals), nonbasic 0.
+  dp.setZero();
+  bool any = false;
+  for (Index p = 0; p < mb; ++p) {
+    re[p] = qp.row_lo[eq_rows[uz(p)]];
+    any = any || re[p] != 0.0;
+  }
+  cf = grad;
+  if (any) {
+    rv1.noalias() = binv * re;
+    for (Index p = 0; p < mb; ++p) dp[basic[uz(p)]] = rv1[p];
+    hess_multiply(dp, hdv);
+    cf += hdv;
+  }
+  rqp.c.setZero();
+  for (Index j = 0; j < n; ++j) {
+    for (Index k = zptr[uz(j)]; k < zptr[uz(j) + 1]; ++k) rqp.c[zidx[uz(k)]] += zval[k] * cf[j];
+  }
+  for (Index j = 0; j < n; ++j) {
+    const Index id = red_of[uz(j)];
+    if (id < nr) {
+      rqp.var_lo[id] = qp.var_lo[j];
+      rqp.var_hi[id] = qp.var_hi[j];
+    } else {
+      rqp.row_lo[id - nr] = qp.var_lo[j] - dp[j];
+      rqp.row_hi[id - nr] = qp.var_hi[j] - dp[j];
+    }
+  }
+  for (Index q = 0; q < mi; ++q) {
+    const Index i = kept_rows[uz(q)];
+    const double ad = any ? qp.a.dot(i, dp.data()) : 0.0;
+    rqp.row_lo[mb + q] = qp.row_lo[i] - ad;
+    rqp.row_hi[mb + q] = qp.row_hi[i] - ad;
+  }
 }
 
 void GpsqpSolver::Impl::remember_working_set(const WorkingSet& w, Index dim) {
@@ -493,12 +864,23 @@ void GpsqpSolver::Impl::take_multipliers(const Vector& y, Index dim) {
 QpStatus GpsqpSolver::Impl::solve_qp(bool allow_cauchy) {
   counters[2] += 1;
   const double ftol = o->feasibility_tolerance;
+  // The QP in the full space, or in the null space of the equalities (reduce).
+  QpData& q = reduce ? rqp : qp;
+  WorkingSet& w = reduce ? rws : ws;
+  QpSolver& sol = reduce ? rqs : qs;
+  BlockProjector& pr = reduce ? rproj : proj;
+  Vector& dd = reduce ? dr : d;
+  Vector& dcc = reduce ? rdc : dc;
+  Vector& gg = reduce ? rgq : gq;
+  const Vector& z0 = reduce ? rzero : zero;
+  const Index nq = q.dim();
+  const Index mq = q.rows();
   // A feasible start: d = 0, or its projection onto the linearised feasible set.
-  d.setZero();
+  dd.setZero();
   bool feasible0 = true;
-  for (Index r = 0; r < m && feasible0; ++r) {
-    const double lo = qp.row_lo[r];
-    const double hi = qp.row_hi[r];
+  for (Index r = 0; r < mq && feasible0; ++r) {
+    const double lo = q.row_lo[r];
+    const double hi = q.row_hi[r];
     if (lo > ftol * std::max(1.0, std::abs(lo)) || -hi > ftol * std::max(1.0, std::abs(hi))) {
       feasible0 = false;
     }
@@ -506,37 +888,38 @@ QpStatus GpsqpSolver::Impl::solve_qp(bool allow_cauchy) {
   bool refreshed = false;
   QpCounters qc;
   if (!feasible0) {
-    proj.refresh(qp);
+    pr.refresh(q);
     refreshed = true;
     counters[5] += 1;
-    const bool ok = proj.project(zero, d, pset, qc);
+    const bool ok = pr.project(z0, dd, pset, qc);
     counters[0] += static_cast<double>(qc.iterations);
     qc = QpCounters{};
     if (!ok) return QpStatus::kInfeasible;
   }
   auto active = [&](Index id, int sig) {
-    const double v = id < n ? d[id] : qp.a.dot(id - n, d.data());
-    const double b = sig > 0 ? qp.lo(id) : qp.hi(id);
+    const double v = id < nq ? dd[id] : q.a.dot(id - nq, dd.data());
+    const double b = sig > 0 ? q.lo(id) : q.hi(id);
     return finite(b) && std::abs(v - b) <= ftol * std::max(1.0, std::abs(b));
   };
   auto add_start_set = [&](bool all_active) {
-    ws.clear();
-    for (Index id = 0; id < n + m; ++id) {
-      if (qp.lo(id) == qp.hi(id)) ws.add(qp, id, 1, o->dependency_tolerance);
+    w.clear();
+    for (Index id = 0; id < nq + mq; ++id) {
+      if (q.lo(id) == q.hi(id)) w.add(q, id, 1, o->dependency_tolerance);
     }
     for (Index c = 0; c < ncand; ++c) {
-      const Index id = cand_id[uz(c)];
-      if (ws.state(id) == 0 && active(id, cand_sig[uz(c)])) {
-        ws.add(qp, id, cand_sig[uz(c)], o->dependency_tolerance);
+      const Index id = reduce ? red_of[uz(cand_id[uz(c)])] : cand_id[uz(c)];
+      if (id < 0) continue;  // an eliminated equality
+      if (w.state(id) == 0 && active(id, cand_sig[uz(c)])) {
+        w.add(q, id, cand_sig[uz(c)], o->dependency_tolerance);
       }
     }
     if (all_active) {
-      for (Index id = 0; id < n + m; ++id) {
-        if (ws.state(id) != 0) continue;
+      for (Index id = 0; id < nq + mq; ++id) {
+        if (w.state(id) != 0) continue;
         if (active(id, 1)) {
-          ws.add(qp, id, 1, o->dependency_tolerance);
+          w.add(q, id, 1, o->dependency_tolerance);
         } else if (active(id, -1)) {
-          ws.add(qp, id, -1, o->dependency_tolerance);
+          w.add(q, id, -1, o->dependency_tolerance);
         }
       }
     }
@@ -547,23 +930,22 @@ QpStatus GpsqpSolver::Impl::solve_qp(bool allow_cauchy) {
   if (cauchy) {
     // Projected-gradient step d_c = P(d - t g), t from the curvature along g, with
     // backtracking on sufficient decrease of the QP objective.
-    qp.metric.multiply(d.data(), gq.data());
-    gq += qp.c;
-    const double gg = gq.squaredNorm();
-    if (gg > 0.0) {
-      qp.metric.multiply(gq.data(), dc.data());
-      const double ghg = gq.dot(dc);
-      double t = ghg > 0.0 ? gg / ghg : 1.0;
-      if (!refreshed) proj.refresh(qp);
-      const double q0 = qs.value(qp, d);
+    q.metric.multiply(dd.data(), gg.data());
+    gg += q.c;
+    const double g2 = gg.squaredNorm();
+    if (g2 > 0.0) {
+      q.metric.multiply(gg.data(), dcc.data());
+      const double ghg = gg.dot(dcc);
+      double t = ghg > 0.0 ? g2 / ghg : 1.0;
+      if (!refreshed) pr.refresh(q);
+      const double q0 = sol.value(q, dd);
       for (int tries = 0; tries < 4; ++tries) {
-        de.head(n) = d - t * gq;
-        Vector& y0 = qs.scratch();
-        y0 = de.head(n);
-        if (!proj.project(y0, dc, pset, qc)) break;
-        const double q1 = qs.value(qp, dc);
-        if (q1 < q0 + 1e-4 * gq.dot(dc - d)) {
-          d = dc;
+        Vector& y0 = sol.scratch();
+        y0 = dd - t * gg;
+        if (!pr.project(y0, dcc, pset, qc)) break;
+        const double q1 = sol.value(q, dcc);
+        if (q1 < q0 + 1e-4 * gg.dot(dcc - dd)) {
+          dd = dcc;
           counters[3] += 1;
           break;
         }
@@ -574,9 +956,43 @@ QpStatus GpsqpSolver::Impl::solve_qp(bool allow_cauchy) {
     }
   }
   add_start_set(cauchy || ncand == 0);
-  const QpStatus st = qs.primal(qp, d, ws, qset, qc);
+  const QpStatus st = sol.primal(q, dd, w, qset, qc);
   counters[0] += static_cast<double>(qc.iterations);
   counters[1] += static_cast<double>(qc.changes);
+  if (reduce) {
+    // d = Z y + dp, and the multipliers of the full QP.
+    d = dp;
+    for (Index j = 0; j < n; ++j) {
+      for (Index k = zptr[uz(j)]; k < zptr[uz(j) + 1]; ++k) d[j] += zval[k] * dr[zidx[uz(k)]];
+    }
+    const Vector& y = rqs.y();
+    for (Index j = 0; j < n; ++j) {
+      const double v = y[red_of[uz(j)]];
+      zl_qp[j] = std::max(0.0, v);
+      zu_qp[j] = std::max(0.0, -v);
+    }
+    lam_qp.setZero();
+    for (Index k = 0; k < mi; ++k) lam_qp[kept_rows[uz(k)]] = -y[nr + mb + k];
+    // Equality multipliers from the basic columns of H d + c + A_I' lam - z_l + z_u
+    // + A_E' lam_E = 0.
+    hess_multiply(d, hdv);
+    hdv += grad;
+    for (Index k = 0; k < mi; ++k) {
+      const Index i = kept_rows[uz(k)];
+      qp.a.axpy(i, lam_qp[i], hdv.data());
+    }
+    hdv += zu_qp - zl_qp;
+    for (Index p = 0; p < mb; ++p) rvb[p] = hdv[basic[uz(p)]];
+    rv1.noalias() = binv.transpose() * rvb;
+    for (Index p = 0; p < mb; ++p) lam_qp[eq_rows[uz(p)]] = -rv1[p];
+    ncand = 0;
+    for (Index pos = 0; pos < rws.size(); ++pos) {
+      cand_id[uz(ncand)] = orig_of[uz(rws.id(pos))];
+      cand_sig[uz(ncand)] = rws.sigma(pos);
+      ++ncand;
+    }
+    return st;
+  }
   take_multipliers(qs.y(), n);
   remember_working_set(ws, n);
   return st;
@@ -704,7 +1120,7 @@ void GpsqpSolver::solve(nlp::Problem& problem, SolveResult& result, StartPoint s
     if (result.message.capacity() < 128) result.message.reserve(128);
     result.message = msg;
     result.wall_time = im.clock.seconds();
-    for (int i = 0; i < 12; ++i) result.counters[key(i)] = im.counters[i];
+    for (int i = 0; i < kCounters; ++i) result.counters[key(i)] = im.counters[i];
   };
   if (!option_error_.empty()) {
     result.status = SolveStatus::kInvalidOption;
@@ -772,6 +1188,10 @@ void GpsqpSolver::solve(nlp::Problem& problem, SolveResult& result, StartPoint s
       im.bfgs_scaled = false;
     }
     im.ncand = 0;
+    if (im.secant) {
+      im.sr1.setZero();
+      im.secant_pair = false;
+    }
     im.lambda.setZero();
     im.zl.setZero();
     im.zu.setZero();
@@ -848,6 +1268,20 @@ void GpsqpSolver::solve(nlp::Problem& problem, SolveResult& result, StartPoint s
       problem.jacobian_values(im.x, im.jac);
     }
 
+    im.build_reduction(s);
+    im.counters[12] = im.reduce ? static_cast<double>(im.mb) : 0.0;
+    if (im.secant) {
+      const Index ns = im.reduce ? im.nr : (im.factor.is_sparse() ? 0 : n);
+      if (im.sr1.rows() != ns) {  // allocates only when the reduction appears or goes
+        im.sr1.setZero(ns, ns);
+        im.sr1_r.setZero(ns);
+        im.svr.setZero(ns);
+        im.yvr.setZero(ns);
+      }
+      im.sr1.setZero();
+      im.secant_pair = false;
+    }
+
     double penalty = feasible_path ? 0.0 : extra_.penalty_initial;
     SolveStatus status = SolveStatus::kMaxIterations;
     const char* message = "iteration limit reached";
@@ -915,7 +1349,21 @@ void GpsqpSolver::solve(nlp::Problem& problem, SolveResult& result, StartPoint s
         const double phi = im.ft + penalty * im.violation_l1(s, im.gt);
         // Armijo, relaxed by 10 eps |phi| for rounding errors (as Ipopt's line search).
         const double noise = 10.0 * std::numeric_limits<double>::epsilon() * std::abs(phi0);
+        if (options_.print_level > 1) {
+          std::printf("  ls alpha=%.3e phi-phi0=%.6e dphi=%.6e |d|=%.3e\n", alpha, phi - phi0, dphi,
+                      dnorm);
+        }
         if (phi <= phi0 + extra_.armijo * alpha * dphi + noise || dnorm == 0.0) {
+          accepted = true;
+          break;
+        }
+        // Feasible path, full step: when both the predicted and the actual change of f
+        // are below 1e-11 |f|, the test compares evaluation noise (cancellation in the
+        // residuals makes it far larger than eps |f|; seen on the multiple-shooting OCP,
+        // where the line search then stalled). The step is taken, and convergence is
+        // judged by the KKT test.
+        const double tiny = 1e-11 * std::max(1.0, std::abs(phi0));
+        if (feasible_path && alpha == 1.0 && -dphi <= tiny && phi - phi0 <= tiny) {
           accepted = true;
           break;
         }
@@ -972,7 +1420,27 @@ void GpsqpSolver::solve(nlp::Problem& problem, SolveResult& result, StartPoint s
       }
       // Accept: derivatives at the new point.
       problem.gradient(im.xt, im.gradt);
-      if (m > 0) problem.jacobian_values(im.xt, im.jact);
+      if (m > 0) {
+        // Affine constraints have a constant Jacobian: the one from the start is kept.
+        if (feasible_path) {
+          im.jact = im.jac;
+        } else {
+          problem.jacobian_values(im.xt, im.jact);
+        }
+      }
+      if (im.secant) {
+        im.sv = im.xt - im.x;
+        if (feasible_path) {
+          im.yv = im.gradt - im.grad;  // the same constant J' lambda cancels
+        } else {
+          im.stationarity(im.gradt, im.jact, im.lam_qp, im.zero, im.zero);
+          im.yv = im.stat;
+          im.stationarity(im.grad, im.jac, im.lam_qp, im.zero, im.zero);
+          im.yv -= im.stat;
+        }
+        im.secant_pair = true;
+        im.last_alpha = alpha;
+      }
       if (im.quasi_newton) {
         im.sv = im.xt - im.x;
         im.stationarity(im.gradt, im.jact, im.lam_qp, im.zero, im.zero);

@@ -80,8 +80,7 @@ class SpdFactor {
   bool sparse_ = false;
   Index n_ = 0;
   double shift_ = 0.0;
-  Matrix h_, hs_, h_factored_;
-  Eigen::LLT<Matrix> llt_;
+  Matrix h_, hs_, h_factored_;  // hs_: H + shift I, then its Cholesky factor (lower)
   std::vector<Index> cp_, ri_, diag_;
   Vector hv_, hs_values_, hv_factored_;
   long reused_ = 0;

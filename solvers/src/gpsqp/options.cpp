@@ -110,6 +110,18 @@ GpsqpOptions parse_gpsqp_options(const SolverOptions& options) {
       o.regularization_max = as_double(name, v);
     } else if (name == "bfgs_damping") {
       o.bfgs_damping = as_double(name, v);
+    } else if (name == "gauss_newton_secant") {
+      o.gauss_newton_secant = as_bool(name, v);
+    } else if (name == "equality_elimination") {
+      const std::string s = as_string(name, v);
+      if (s == "auto") {
+        o.equality_elimination = GpsqpOptions::EqualityElimination::kAuto;
+      } else if (s == "never") {
+        o.equality_elimination = GpsqpOptions::EqualityElimination::kNever;
+      } else {
+        throw std::invalid_argument("gpsqp option 'equality_elimination': unknown value '" + s +
+                                    "' (auto, never)");
+      }
     } else {
       throw std::invalid_argument("unknown gpsqp option '" + name + "'");
     }

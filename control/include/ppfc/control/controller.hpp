@@ -20,6 +20,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 
 #include "ppfc/control/external.hpp"
 #include "ppfc/kinematics/chain.hpp"
@@ -54,10 +55,12 @@ struct ControlStatus {
   double solve_time = 0.0;  // seconds (OCP solve only)
   int iterations = 0;       // inner solver iterations, summed over Algorithm 2
   int outer_iterations = 0;
-  problems::TrackedPoint tracked;  // Algorithm 1 at the measured tool position
-  double normal_velocity = 0.0;    // external controller output [m/s]
-  int limited_joints = 0;          // joints whose command was limited for safety
+  problems::TrackedPoint tracked;   // Algorithm 1 at the measured tool position
+  double normal_velocity = 0.0;     // external controller output [m/s]
+  std::string_view external_event;  // the external controller's event (empty: none)
+  int limited_joints = 0;           // joints whose command was limited for safety
   bool solve_failed = false;
+  bool solve_late = false;  // the solution came after the deadline and was discarded
 };
 
 // Block (c): how the tool velocity along n induced by the PPFC is removed.
@@ -80,6 +83,12 @@ struct ControllerOptions {
   double stop_time = 0.5;
   // The controller reports finished() when the path end is reached and |q'| < this.
   double rest_speed = 1e-4;
+  // [m] the path end counts as reached this close to it (along the path).
+  double end_tolerance = 1e-6;
+  // [s] a solution whose solve took longer is late: a real-time loop has already had
+  // to act, so it is discarded like a failed one (reuse / decelerate). <= 0: no
+  // deadline (the default: a simulation then does not depend on the machine's speed).
+  double solve_deadline = 0.0;
 };
 
 class Controller {

@@ -8,6 +8,7 @@
 #include <limits>
 #include <memory>
 #include <string>
+#include <string_view>
 
 namespace ppfc::control {
 
@@ -17,7 +18,8 @@ struct ExternalInput {
   double dt = 0.0;  // control period
   bool reading_valid = false;
   bool reading_stale = false;
-  double reading = 0.0;  // the process sensor: layer height [m], force [N], ...
+  double reading = 0.0;      // the process sensor: layer height [m], force [N], ...
+  double reading_age = 0.0;  // [s] time since the reading was sampled (0: fresh)
 };
 
 class ExternalController {
@@ -27,22 +29,46 @@ class ExternalController {
   // Desired tool translational velocity along n [m/s] (positive: along n, i.e. toward
   // the surface). Must return a finite value; 0 means "hold".
   virtual double normal_velocity(const ExternalInput& in) = 0;
+  // Why the last normal_velocity() did not act on the reading as it came (empty: it
+  // did), e.g. "hold: stale reading". Logged by the closed loop.
+  virtual std::string_view event() const { return {}; }
   virtual void reset() {}
 };
 
+// How the layer-height controller guards itself against a misbehaving sensor
+// (docs/simulation.md "Faults"): readings older than max_reading_age hold the decoupled
+// DoF, and a reading that jumps by more than outlier_gate from the last accepted one is
+// rejected (hold); the `reanchor_after`-th consecutive reading beyond the gate is taken
+// as the surface's new level (a real step must not lock the controller out).
+struct ReadingGuard {
+  double max_reading_age = 0.1;  // [s]; infinity: stale readings are always used
+  double outlier_gate = 0.001;   // [m]; infinity: no gate
+  int reanchor_after = 3;        // the n-th consecutive reading beyond the gate is accepted
+};
+
 // Eq. 22: p'_dec = k_h (h_m - h_d) n, saturated at max_speed. An invalid reading holds
-// (0); a stale one is used as is (the sensor's last value).
+// (0); a stale one is used as is (the sensor's last value) while it is younger than
+// guard.max_reading_age, then holds; outliers are gated (ReadingGuard).
 class LayerHeightController final : public ExternalController {
  public:
   LayerHeightController(double gain, double desired_height,
-                        double max_speed = std::numeric_limits<double>::infinity());
+                        double max_speed = std::numeric_limits<double>::infinity(),
+                        ReadingGuard guard = {});
   std::string name() const override { return "layer_height"; }
   double normal_velocity(const ExternalInput& in) override;
+  std::string_view event() const override { return event_; }
+  void reset() override;
   double gain() const { return gain_; }
   double desired_height() const { return desired_height_; }
+  const ReadingGuard& guard() const { return guard_; }
 
  private:
   double gain_, desired_height_, max_speed_;
+  ReadingGuard guard_;
+  bool have_accepted_ = false;
+  double last_accepted_ = 0.0;
+  int rejected_in_row_ = 0;
+  std::string_view event_;
 };
 
 // No external control: the decoupled DoF is left alone (used to show what it corrects).

@@ -112,6 +112,11 @@ class CostTerm : public Component {
   virtual void gauss_newton_values(const ConstVectorRef& x, double factor, VectorRef values) {
     hessian_values(x, factor, values);
   }
+  // Dense form of gauss_newton_values: adds factor * (the Gauss-Newton Hessian) to the
+  // lower triangle of H (local_size() x local_size(); the strict upper triangle may be
+  // touched too and is ignored) and returns true, or returns false without touching H
+  // when not offered (the default; the problem then scatters gauss_newton_values).
+  virtual bool add_gauss_newton_dense(const ConstVectorRef& x, double factor, MatrixRef H);
 
   bool active() const { return active_; }
   void set_active(bool active) { active_ = active; }
@@ -164,6 +169,7 @@ class LeastSquaresTerm : public CostTerm {
   bool has_gauss_newton() const final { return true; }
   SparsityPattern gauss_newton_sparsity() const final { return gn_pattern_; }
   void gauss_newton_values(const ConstVectorRef& x, double factor, VectorRef values) final;
+  bool add_gauss_newton_dense(const ConstVectorRef& x, double factor, MatrixRef H) final;
 
  private:
   void update(const ConstVectorRef& x, bool need_jacobian);
@@ -181,6 +187,11 @@ class LeastSquaresTerm : public CostTerm {
   // into jac_dense_, H = J^T W J formed by Eigen, and gathered at the GN positions.
   bool gn_dense_ = false;
   Matrix jac_dense_, gn_dense_matrix_;
+  // Row-wise dense path (add_gauss_newton_dense): row i of J only spans the local
+  // columns [row_begin_[i], row_end_[i]) (e.g. lower block-triangular Jacobians of a
+  // condensed OCP), so H gets one rank-1 update of that block per row.
+  bool gn_rowwise_ = false;
+  std::vector<Index> row_begin_, row_end_;
   // Affine residuals have a constant GN Hessian: computed once per weight.
   Vector gn_cache_;
   double gn_cache_weight_ = -1.0;

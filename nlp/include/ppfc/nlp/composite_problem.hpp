@@ -72,6 +72,10 @@ class CompositeProblem final : public Problem {
   void jacobian_values(const ConstVectorRef& x, VectorRef values) override;
   void hessian_values(HessianMode mode, const ConstVectorRef& x, double sigma,
                       const ConstVectorRef& lambda, VectorRef values) override;
+  // Components whose variables are contiguous in x add their dense local Hessian in
+  // place; the others are scattered from their values.
+  bool hessian_dense(HessianMode mode, const ConstVectorRef& x, double sigma,
+                     const ConstVectorRef& lambda, MatrixRef H) override;
   std::string variable_name(Index j) const override;
   std::string constraint_name(Index i) const override;
   std::string constraint_block(Index i) const override;
@@ -91,6 +95,9 @@ class CompositeProblem final : public Problem {
     std::vector<Index> hess_exact_pos, hess_gn_pos;
     Vector hess_exact_local, hess_gn_local;
     Vector grad_local;
+    // Dependencies contiguous in x (local index l is global dense_offset + l).
+    bool contiguous = false;
+    Index dense_offset = 0;
     // The patterns the component declared at finalize, for verify_structure().
     SparsityPattern declared_jacobian, declared_hessian_exact, declared_hessian_gn;
   };

@@ -59,6 +59,12 @@ class Problem {
   // structure().hessian(mode) order (for kGaussNewton: its approximation).
   virtual void hessian_values(HessianMode mode, const ConstVectorRef& x, double sigma,
                               const ConstVectorRef& lambda, VectorRef values) = 0;
+  // Optional dense form of hessian_values: writes the same matrix, both triangles, into
+  // H (n x n) and returns true. Returns false, writing nothing, when the problem does not
+  // offer it (the default); the solver then assembles H from hessian_values. Same
+  // checks as hessian_values (non-finite values throw EvaluationError), allocation-free.
+  virtual bool hessian_dense(HessianMode mode, const ConstVectorRef& x, double sigma,
+                             const ConstVectorRef& lambda, MatrixRef H);
 
   // Names for messages and derivative reports ("mu[12]", "joint_limits[3]").
   virtual std::string variable_name(Index j) const;

@@ -14,6 +14,7 @@ using Vector = Eigen::VectorXd;
 using Matrix = Eigen::MatrixXd;
 using VectorRef = Eigen::Ref<Vector>;
 using ConstVectorRef = Eigen::Ref<const Vector>;
+using MatrixRef = Eigen::Ref<Matrix>;
 
 // Infinite bound. Any bound with |value| >= kInfinity is treated as absent.
 inline constexpr double kInfinity = std::numeric_limits<double>::infinity();

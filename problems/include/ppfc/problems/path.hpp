@@ -62,7 +62,27 @@ struct Segment {
   Eigen::Vector3d n_mid{Eigen::Vector3d::Zero()};   ///< n_m,k: mid axis, unit, _|_ e_k
   Eigen::Vector3d w{Eigen::Vector3d::Zero()};       ///< w_k = e_k x n_m,k: plane normal
   double arc_start = 0.0;                           ///< arc length of the path at point k
+  /// Where Algorithm 1 leaves this segment (SegmentSwitching): past the plane through
+  /// the end point with this unit normal. e_k for the letter's rule.
+  Eigen::Vector3d switch_normal{Eigen::Vector3d::Zero()};
 };
+
+/// Where Algorithm 1 moves from segment k to k + 1.
+enum class SegmentSwitching {
+  /// The letter's: when lambda > dp_k, i.e. past the plane through the end point
+  /// perpendicular to e_k. At a corner that turns by more than 90 degrees a tool that
+  /// turns at the corner never passes that plane, and the OCP's prediction of going
+  /// straight on is penalised by segment k+1: the controller can stall at the corner
+  /// (found by the randomised campaigns, docs/path.md).
+  kEndPlane,
+  /// Past the corner's bisecting plane: normal normalize(e_k + e_k+1) through the end
+  /// point (e_k when the path turns back by more than ~170 degrees, and on the last
+  /// segment). Identical to kEndPlane on straight continuations.
+  kBisector,
+};
+const char* to_string(SegmentSwitching switching);  // "end_plane" | "bisector"
+/// Throws std::invalid_argument listing the known names.
+SegmentSwitching segment_switching_from_string(const std::string& name);
 
 /// Result of Algorithm 1.
 struct TrackedPoint {
@@ -131,6 +151,9 @@ class Path {
   [[nodiscard]] const Segment& segment(std::size_t k) const { return segments_.at(k); }
   [[nodiscard]] std::span<const Segment> segments() const { return segments_; }
   [[nodiscard]] const PathOptions& options() const { return options_; }
+  /// Algorithm 1's switching rule (default: the letter's kEndPlane).
+  [[nodiscard]] SegmentSwitching segment_switching() const { return switching_; }
+  void set_segment_switching(SegmentSwitching switching);
 
   /// Total length sum_k dp_k (polyline).
   [[nodiscard]] double length() const { return length_; }
@@ -175,9 +198,12 @@ class Path {
   std::vector<Segment> segments_;
   PathOptions options_;
   double length_ = 0.0;
+  SegmentSwitching switching_ = SegmentSwitching::kEndPlane;
 };
 
-/// Algorithm 1 (method.md section 3), exactly: starting at segment k0, moves forward
+/// Algorithm 1 (method.md section 3), exactly (with the path's default
+/// SegmentSwitching::kEndPlane; kBisector replaces the test lambda > dp_k by
+/// switch_normal . (p - p_d,k+1) > 0): starting at segment k0, moves forward
 /// while lambda > dp_k and k is not the last segment; after a move, lambda < 0 is set
 /// to 0 and the search stops. lambda < 0 on segment k0 itself is returned unchanged.
 /// Terminates after at most num_segments() - k0 steps. Throws std::out_of_range if

@@ -42,7 +42,8 @@ struct PeriodRecord {
   int limited_joints = 0;
   double normal_velocity = 0.0;  // external controller [m/s]
   double contact_force = 0.0;    // measured contact force [N] (contact_force only, else NaN)
-  std::string event;             // why the mode is not normal, if it is not
+  std::string event;             // why the mode is not normal / the reading was not used
+  std::string fault;             // injected faults active this period ("a+b"; empty: none)
 };
 
 struct Statistic {
@@ -69,7 +70,11 @@ struct RunSummary {
   long joint_limit_violations = 0;
   long saturated_commands = 0;  // robot-side velocity saturations
   long invalid_readings = 0;
-  std::string machine;  // CPU model, for solve times
+  long late_solves = 0;     // solutions discarded for missing controller.solve_deadline
+  long external_holds = 0;  // periods the external controller held (invalid/stale/outlier)
+  std::map<std::string, long> faults;  // injected: periods per fault kind (sim/faults.hpp)
+  long nonfinite_commands = 0;         // periods whose command was not finite (must stay 0)
+  std::string machine;                 // CPU model, for solve times
   // Metrics of the process variant (docs/variants.md), filled when the scenario has
   // process targets (torch angles, weave, contact force, tool cone); empty otherwise.
   std::map<std::string, double> process_metrics;
@@ -86,6 +91,10 @@ struct RunOptions {
   std::function<void(double fraction, const PeriodRecord&)> progress;
   int progress_every = 100;
   bool keep_records = true;
+  // False: wall-clock figures (solve times) are written as 0, so that the same scenario
+  // gives bit-identical outputs on any run (the behaviour itself never depends on the
+  // clock unless the scenario sets controller.solve_deadline or solver.time_budget).
+  bool record_timing = true;
 };
 
 class ClosedLoop {
@@ -112,6 +121,8 @@ solvers::SolverOptions solver_options(const SolverConfig& config);
 void write_records_csv(const std::vector<PeriodRecord>& records, const std::filesystem::path& file);
 std::string summary_json(const RunSummary& summary);
 void write_text_file(const std::filesystem::path& file, const std::string& text);
+// A CSV field (RFC 4180): quoted when it holds a separator, a quote or a line break.
+std::string csv_field(const std::string& text);
 // A table like the letter's Table II, for people.
 std::string summary_table(const RunSummary& summary);
 // SVG plots by gnuplot (desired vs executed path, errors and height over time,

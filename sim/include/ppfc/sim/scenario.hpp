@@ -25,6 +25,7 @@
 #include "ppfc/problems/cost_registry.hpp"
 #include "ppfc/problems/ocp_options.hpp"
 #include "ppfc/problems/path.hpp"
+#include "ppfc/sim/faults.hpp"
 #include "ppfc/sim/ik.hpp"
 #include "ppfc/sim/raster.hpp"
 #include "ppfc/sim/robot.hpp"
@@ -111,6 +112,10 @@ struct CalibrationConfig {
 struct PathConfig {
   std::string source = "raster";  // "raster" | "csv" | "fillet" (surface.shape "fillet")
   std::string csv_file;           // for "csv" (relative: to the scenario file)
+  // Algorithm 1's switching rule (problems::SegmentSwitching): "bisector" (ppfc's
+  // default: the letter's rule can stall at corners turning by more than 90 degrees,
+  // docs/path.md) or "end_plane" (the letter's).
+  std::string segment_switching = "bisector";
   RasterOptions raster;
   FilletPathOptions fillet;  // for "fillet" (written only then)
 };
@@ -138,6 +143,9 @@ struct ExternalControllerConfig {
   double gain = 1e-3;           // [m/(N s)]
   double noise = 0.1;           // [N] standard deviation of the force sensor
   double max_speed = 0.02;      // [m/s] saturation of v_n
+  // layer_height: the reading guard (control::ReadingGuard).
+  double max_reading_age = 0.1;  // [s] older (stale) readings hold the decoupled DoF
+  double outlier_gate = 0.001;   // [m] jumps beyond are rejected as outliers
 };
 
 /// One entry of ocp.costs: a registered cost term (problems::CostTermRegistry), its
@@ -159,6 +167,7 @@ struct ControllerConfig {
   double position_gain = 20.0;     // [1/s] tracking baseline
   double orientation_gain = 20.0;  // [1/s] tracking baseline
   double tracking_damping = 1e-3;  // tracking baseline
+  double solve_deadline = 0.0;     // [s] later solutions are discarded; 0: no deadline
 };
 
 struct StartConfig {
@@ -193,6 +202,8 @@ struct Scenario {
   ControllerConfig controller;
   SensorOptions sensor;
   SimulationConfig simulation;
+  /// Fault injection windows (sim/faults.hpp); empty: none.
+  std::vector<FaultWindow> faults;
 };
 
 /// The embedded bio-printing case on the embedded Panda (docs/scenario.md).

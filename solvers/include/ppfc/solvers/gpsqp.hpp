@@ -70,6 +70,22 @@ struct GpsqpOptions {
   double regularization_min = 1e-10;     // first shift tried if H is not pos. definite
   double regularization_max = 1e12;      // kNumericalFailure beyond
   double bfgs_damping = 0.2;             // Powell's damping threshold
+  // Gauss-Newton Hessians only (dense path): a symmetric rank-one secant correction S,
+  // updated from the steps of this solve, is added to the Gauss-Newton matrix, so that
+  // the model also sees the residuals' own curvature (Dennis-Gay-Welsch structured
+  // secant idea); dropped whenever H + S does not factor. Restarted by every solve.
+  bool gauss_newton_secant = true;
+
+  // --- linear equalities ---------------------------------------------------------------
+  // On the feasible path (all constraints linear), eliminate the linear equality rows by
+  // a variable-reduction null-space basis Z = P [-B^{-1} N; I] (B: basic columns chosen
+  // by a fully pivoted LU of the equality Jacobian): the QP runs on the reduced Hessian
+  // Z'HZ, which is positive definite whenever H is on the null space, instead of on H,
+  // which may be singular (Gauss-Newton Hessian of a multiple-shooting OCP).
+  // "auto": whenever the problem has linear equalities, is not quasi-Newton and
+  // n - rank >= 1; "never".
+  enum class EqualityElimination { kAuto, kNever };
+  EqualityElimination equality_elimination = EqualityElimination::kAuto;
 };
 
 // Parses SolverOptions::backend into GpsqpOptions; throws std::invalid_argument naming

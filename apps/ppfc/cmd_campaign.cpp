@@ -1,0 +1,87 @@
+// `ppfc campaign`: N randomised closed-loop scenarios (sim/campaign.hpp), with a
+// progress line per run, a summary table, and (with --out) campaign.csv (one row per
+// run), campaign.json (the totals) and run-<i>.json, the scenario of each failed run
+// for `ppfc simulate --scenario`. Exit status 0 when no run violated a joint
+// limit, produced a non-finite command or threw during the run; 4 otherwise.
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include "command.hpp"
+#include "ppfc/sim/campaign.hpp"
+
+namespace {
+
+struct CampaignCliOptions {
+  ppfc::sim::CampaignOptions campaign;
+  std::string out;
+  bool no_faults = false;
+  bool quiet = false;
+};
+
+int run_campaign_command(CampaignCliOptions o) {
+  o.campaign.faults = !o.no_faults;
+  // Refuse an unusable output folder before hours of simulation, not after.
+  const std::filesystem::path out =
+      o.out.empty() ? std::filesystem::path() : ppfc::app::make_output_folder(o.out);
+  const auto runs = ppfc::sim::run_campaign(
+      o.campaign, [&](const ppfc::sim::CampaignRun& r, int done, int total) {
+        if (o.quiet) return;
+        std::cerr << "[" << done << "/" << total << "] run " << r.index << " " << r.surface
+                  << ", calibration " << r.translation_mm << " mm / " << r.rotation_deg
+                  << " deg, faults " << (r.faults.empty() ? "none" : r.faults) << ": "
+                  << (r.failure.empty() ? "ok" : r.failure) << ", " << r.summary.periods
+                  << " periods, lateral max " << r.summary.lateral_error_mm.max_abs << " mm"
+                  << (r.message.empty() ? "" : " (" + r.message + ")") << "\n";
+      });
+  const auto summary = ppfc::sim::summarize(runs);
+  std::cout << ppfc::sim::campaign_table(summary, o.campaign);
+  if (!out.empty()) {
+    ppfc::sim::write_text_file(out / "campaign.csv", ppfc::sim::campaign_csv(runs));
+    ppfc::sim::write_text_file(out / "campaign.json",
+                               ppfc::sim::campaign_json(summary, o.campaign));
+    // Every failed run can be replayed alone: ppfc simulate --scenario <out>/run-<i>.json
+    int replays = 0;
+    for (const auto& r : runs) {
+      if (r.failure.empty()) continue;
+      ppfc::sim::CampaignRun drawn;
+      const auto sc = ppfc::sim::random_scenario(o.campaign, r.index, drawn);
+      ppfc::sim::write_text_file(out / ("run-" + std::to_string(r.index) + ".json"),
+                                 ppfc::sim::to_json(sc));
+      ++replays;
+    }
+    std::cout << "wrote " << (out / "campaign.csv").string() << ", campaign.json";
+    if (replays > 0) std::cout << " and the scenarios of the " << replays << " failed runs";
+    std::cout << "\n";
+  }
+  const bool unsafe = summary.joint_limit_violations > 0 || summary.nonfinite_commands > 0 ||
+                      summary.failures.count("exception") > 0;
+  return unsafe ? 4 : 0;
+}
+
+const ppfc::app::CommandRegistration kCampaign{ppfc::app::Command{
+    "campaign", "Randomised closed-loop runs (surfaces, calibration errors, starts, sensor faults)",
+    [](CLI::App& sub) -> std::function<int()> {
+      auto o = std::make_shared<CampaignCliOptions>();
+      sub.add_option("--runs", o->campaign.runs, "Number of randomised runs")
+          ->check(CLI::Range(1, 1000000));
+      sub.add_option("--seed", o->campaign.seed, "Campaign seed (run i is the same for any N)");
+      sub.add_option("--solver", o->campaign.solver, "OCP solver: gpsqp or ipopt")
+          ->check(CLI::IsMember({"gpsqp", "ipopt"}));
+      sub.add_option("--max-translation-mm", o->campaign.max_translation_mm,
+                     "Calibration translation error bound [mm]")
+          ->check(CLI::Range(0.0, 50.0));
+      sub.add_option("--max-rotation-deg", o->campaign.max_rotation_deg,
+                     "Calibration rotation error bound [deg]")
+          ->check(CLI::Range(0.0, 30.0));
+      sub.add_flag("--no-faults", o->no_faults, "Do not inject solver or sensor faults");
+      sub.add_option("--segment-switching", o->campaign.segment_switching,
+                     "Algorithm 1's switching rule (default: the scenario's)")
+          ->check(CLI::IsMember({"end_plane", "bisector"}));
+      sub.add_option("--out", o->out, "Folder for campaign.csv and campaign.json");
+      sub.add_flag("--quiet", o->quiet, "No progress lines");
+      return [o] { return run_campaign_command(*o); };
+    }}};
+
+}  // namespace

@@ -1,0 +1,75 @@
+#pragma once
+// Randomised closed-loop campaigns (docs/simulation.md "Campaigns", issue 9): N
+// scenarios drawn around the bio-printing case — surface shape and size, calibration
+// error up to 3 mm / 2 degrees in random directions, start configuration, sensor noise,
+// dropouts and outliers, raster shape and speed, and optionally injected faults — each
+// run in closed loop, with the figures a safety review asks for: completion rate, the
+// worst joint-limit margin, the worst errors and the failures by kind.
+//
+// Every draw comes from one std::mt19937_64 per run seeded from (campaign seed, run
+// index), so run i of a campaign is the same whatever N is, and a campaign is
+// reproducible from its seed.
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "ppfc/sim/closed_loop.hpp"
+#include "ppfc/sim/scenario.hpp"
+
+namespace ppfc::sim {
+
+struct CampaignOptions {
+  int runs = 10;
+  std::uint64_t seed = 1;
+  std::string solver = "gpsqp";
+  double max_translation_mm = 3.0;  // calibration error bounds
+  double max_rotation_deg = 2.0;
+  bool faults = true;             // also inject random fault windows (sim/faults.hpp)
+  std::string segment_switching;  // path.segment_switching; empty: the scenario default
+};
+
+// What was drawn for one run, and how it went.
+struct CampaignRun {
+  int index = 0;
+  std::uint64_t seed = 0;
+  std::string surface;
+  double translation_mm = 0.0, rotation_deg = 0.0;
+  double path_length_mm = 0.0;
+  std::string faults;    // the injected fault kinds, "+"-joined
+  std::string failure;   // empty: none; else the kind (see CampaignSummary::failures)
+  std::string message;   // details of the failure
+  RunSummary summary;    // valid when the run started
+  bool started = false;  // the world could be built (reachable start, valid path)
+};
+
+struct CampaignSummary {
+  int runs = 0, started = 0, completed = 0;
+  long periods = 0;
+  double worst_joint_margin = 0.0;  // [rad], over all runs (negative: a violation)
+  long joint_limit_violations = 0;
+  long nonfinite_commands = 0;
+  double worst_lateral_mm = 0.0, worst_axis_deg = 0.0, worst_height_mm = 0.0;  // max |.|
+  double worst_lateral_rms_mm = 0.0;
+  long solver_failure_periods = 0, late_solves = 0, external_holds = 0;
+  std::map<std::string, long> modes;    // periods per control mode
+  std::map<std::string, int> failures;  // runs per failure kind
+  std::map<std::string, long> faults;   // injected periods per fault kind
+};
+
+// Draws run `index` of a campaign (throws nothing; the scenario may still be unusable,
+// which build_world reports).
+Scenario random_scenario(const CampaignOptions& options, int index, CampaignRun& drawn);
+
+// Runs the campaign; `progress` (optional) is called after each run.
+std::vector<CampaignRun> run_campaign(
+    const CampaignOptions& options,
+    const std::function<void(const CampaignRun&, int done, int total)>& progress = {});
+
+CampaignSummary summarize(const std::vector<CampaignRun>& runs);
+std::string campaign_table(const CampaignSummary& summary, const CampaignOptions& options);
+std::string campaign_json(const CampaignSummary& summary, const CampaignOptions& options);
+std::string campaign_csv(const std::vector<CampaignRun>& runs);
+
+}  // namespace ppfc::sim

@@ -1,0 +1,5 @@
+<?xml version="1.0"?>
+<robot name="quote">
+  <link name="base/>
+  <link name="tip"/>
+</robot>

@@ -1,0 +1,4 @@
+<?xml version="1.0"?>
+<robt name="typo">
+  <link name="base"/>
+</robt>

@@ -1,0 +1,77 @@
+// Randomised campaigns (sim/campaign.hpp) and what the first ones found: the letter's
+// segment switching stalls at corners turning by more than 90 degrees, and the speed
+// ramp reached the path end only in the limit.
+#include <gtest/gtest.h>
+
+#include <iostream>
+
+#include "ppfc/sim/campaign.hpp"
+#include "ppfc/sim/closed_loop.hpp"
+#include "ppfc/sim/scenario.hpp"
+
+namespace {
+
+using namespace ppfc;
+
+TEST(Campaign, RunIDependsOnlyOnTheSeedAndIndex) {
+  sim::CampaignOptions o;
+  o.seed = 5;
+  sim::CampaignRun a, b, c;
+  const auto s1 = sim::to_json(sim::random_scenario(o, 3, a));
+  o.runs = 1000;  // the number of runs does not matter
+  const auto s2 = sim::to_json(sim::random_scenario(o, 3, b));
+  EXPECT_EQ(s1, s2);
+  EXPECT_EQ(a.seed, b.seed);
+  EXPECT_NE(sim::to_json(sim::random_scenario(o, 4, c)), s1);
+  // The drawn scenario is a valid scenario file.
+  EXPECT_EQ(sim::to_json(sim::parse_scenario(s1, "run-3.json")), s1);
+  EXPECT_LE(a.translation_mm, o.max_translation_mm);
+  EXPECT_LE(a.rotation_deg, o.max_rotation_deg);
+}
+
+TEST(Campaign, SummaryCountsWhatTheRunsDid) {
+  sim::CampaignOptions o;
+  o.runs = 2;
+  o.seed = 11;
+  int calls = 0;
+  const auto runs = sim::run_campaign(o, [&](const sim::CampaignRun&, int done, int total) {
+    EXPECT_EQ(done, ++calls);
+    EXPECT_EQ(total, 2);
+  });
+  ASSERT_EQ(runs.size(), 2u);
+  const auto s = sim::summarize(runs);
+  EXPECT_EQ(s.runs, 2);
+  EXPECT_EQ(s.periods, runs[0].summary.periods + runs[1].summary.periods);
+  EXPECT_EQ(s.joint_limit_violations, 0);
+  EXPECT_EQ(s.nonfinite_commands, 0);
+  EXPECT_GT(s.worst_joint_margin, 0.0);
+  EXPECT_NE(sim::campaign_table(s, o).find("joint-limit violations  0"), std::string::npos);
+  EXPECT_NE(sim::campaign_csv(runs).find("index,seed,surface"), std::string::npos);
+}
+
+TEST(Campaign, SharpCornerStallsWithTheLettersSwitchingNotWithTheBisector) {
+  // Run 11 of seed 7: an ellipsoid rotated about z, whose raster turns by ~100 degrees.
+  sim::CampaignOptions o;
+  o.seed = 7;
+  o.faults = false;
+  sim::CampaignRun drawn;
+  auto sc = sim::random_scenario(o, 11, drawn);
+  sc.simulation.duration = 40.0;
+  sim::RunOptions ro;
+  ro.keep_records = false;
+  sc.path.segment_switching = "bisector";
+  const auto good = sim::ClosedLoop(sc, ro).run();
+  EXPECT_TRUE(good.completed) << good.progress << " of " << good.path_length;
+  EXPECT_LE(good.lateral_error_mm.max_abs, 0.05);
+  // With the letter's rule this Release/GCC build stalls at 15.5 of 74 mm; the stall is
+  // a fixed point of the closed loop whose existence depends on the last bits of the
+  // arithmetic (a Clang sanitizer build passes the corner), so only safety is asserted.
+  // The mechanism itself is tested exactly in tests/path (SegmentSwitching.*).
+  sc.path.segment_switching = "end_plane";
+  const auto letter = sim::ClosedLoop(sc, ro).run();
+  EXPECT_EQ(letter.joint_limit_violations, 0);
+  std::cout << "letter's switching: " << (letter.completed ? "completed" : "stalled at ")
+            << 1e3 * letter.progress << " of " << 1e3 * letter.path_length << " mm\n";
+}
+
+}  // namespace
