@@ -1,5 +1,5 @@
 set terminal svg size 800,500 dynamic font 'sans,11'
-set output 'docs/report/iterations_sparse.svg'
+set output 'iterations_sparse.svg'
 set title 'inner iterations per solve, sparse formulation'
 set xlabel 'prediction horizon hp'
 set ylabel 'inner iterations (mean)'
@@ -8,4 +8,4 @@ set logscale y
 set key left top
 set grid
 set xtics (4, 8, 12, 16, 24, 32, 64)
-plot 'docs/report/plot-data/iterations_sparse-0.dat' using 1:2 with linespoints title 'gpsqp warm', 'docs/report/plot-data/iterations_sparse-1.dat' using 1:2 with linespoints title 'gpsqp cold', 'docs/report/plot-data/iterations_sparse-2.dat' using 1:2 with linespoints title 'ipopt warm', 'docs/report/plot-data/iterations_sparse-3.dat' using 1:2 with linespoints title 'ipopt cold', 'docs/report/plot-data/iterations_sparse-6.dat' using 1:2 with linespoints title 'gpsqp-dense warm', 'docs/report/plot-data/iterations_sparse-8.dat' using 1:2 with linespoints title 'gpsqp-cholmod warm'
+plot 'plot-data/iterations_sparse-0.dat' using 1:2 with linespoints title 'gpsqp warm', 'plot-data/iterations_sparse-1.dat' using 1:2 with linespoints title 'gpsqp cold', 'plot-data/iterations_sparse-2.dat' using 1:2 with linespoints title 'ipopt warm', 'plot-data/iterations_sparse-3.dat' using 1:2 with linespoints title 'ipopt cold', 'plot-data/iterations_sparse-6.dat' using 1:2 with linespoints title 'gpsqp-dense warm', 'plot-data/iterations_sparse-8.dat' using 1:2 with linespoints title 'gpsqp-cholmod warm'

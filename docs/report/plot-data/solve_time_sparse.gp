@@ -1,5 +1,5 @@
 set terminal svg size 800,500 dynamic font 'sans,11'
-set output 'docs/report/solve_time_sparse.svg'
+set output 'solve_time_sparse.svg'
 set title 'OCP solve time, sparse formulation (median)'
 set xlabel 'prediction horizon hp'
 set ylabel 'solve time [ms]'
@@ -8,4 +8,4 @@ set logscale y
 set key left top
 set grid
 set xtics (4, 8, 12, 16, 24, 32, 64)
-plot 'docs/report/plot-data/solve_time_sparse-0.dat' using 1:2 with linespoints title 'gpsqp warm', 'docs/report/plot-data/solve_time_sparse-1.dat' using 1:2 with linespoints title 'gpsqp cold', 'docs/report/plot-data/solve_time_sparse-2.dat' using 1:2 with linespoints title 'ipopt warm', 'docs/report/plot-data/solve_time_sparse-3.dat' using 1:2 with linespoints title 'ipopt cold', 'docs/report/plot-data/solve_time_sparse-6.dat' using 1:2 with linespoints title 'gpsqp-dense warm', 'docs/report/plot-data/solve_time_sparse-8.dat' using 1:2 with linespoints title 'gpsqp-cholmod warm'
+plot 'plot-data/solve_time_sparse-0.dat' using 1:2 with linespoints title 'gpsqp warm', 'plot-data/solve_time_sparse-1.dat' using 1:2 with linespoints title 'gpsqp cold', 'plot-data/solve_time_sparse-2.dat' using 1:2 with linespoints title 'ipopt warm', 'plot-data/solve_time_sparse-3.dat' using 1:2 with linespoints title 'ipopt cold', 'plot-data/solve_time_sparse-6.dat' using 1:2 with linespoints title 'gpsqp-dense warm', 'plot-data/solve_time_sparse-8.dat' using 1:2 with linespoints title 'gpsqp-cholmod warm'

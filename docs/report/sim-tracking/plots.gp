@@ -1,21 +1,21 @@
 set terminal svg size 1000,700 dynamic background rgb 'white' font 'sans,12'
 set datafile missing 'nan'
-set output 'docs/report/sim-tracking/path.svg'
+set output 'path.svg'
 set title 'Desired and executed tool path (top view, mm) - tracking'
 set xlabel 'x [mm]'
 set ylabel 'y [mm]'
 set size ratio -1
 set grid
-plot 'docs/report/sim-tracking/plot_path.txt' using ($1*1e3):($2*1e3) with lines lw 2 lc rgb '#999999' title 'desired path', 'docs/report/sim-tracking/plot_data.txt' using ($2*1e3):($3*1e3) with lines lw 1 lc rgb '#d62728' title 'executed'
+plot 'plot_path.txt' using ($1*1e3):($2*1e3) with lines lw 2 lc rgb '#999999' title 'desired path', 'plot_data.txt' using ($2*1e3):($3*1e3) with lines lw 1 lc rgb '#d62728' title 'executed'
 set size noratio
 unset title
-set output 'docs/report/sim-tracking/errors.svg'
+set output 'errors.svg'
 set multiplot layout 3,1 title 'Errors over time (tracking, none)'
 set xlabel 'time [s]'
 set ylabel 'lateral error [mm]'
-plot 'docs/report/sim-tracking/plot_data.txt' using 1:8 with lines lc rgb '#1f77b4' notitle
+plot 'plot_data.txt' using 1:8 with lines lc rgb '#1f77b4' notitle
 set ylabel 'axis misalignment [deg]'
-plot 'docs/report/sim-tracking/plot_data.txt' using 1:9 with lines lc rgb '#2ca02c' notitle
+plot 'plot_data.txt' using 1:9 with lines lc rgb '#2ca02c' notitle
 set ylabel 'layer height [mm]'
-plot 'docs/report/sim-tracking/plot_data.txt' using 1:11 with lines lc rgb '#bbbbbb' title 'measured', '' using 1:10 with lines lw 2 lc rgb '#d62728' title 'true', 0.8 with lines dt 2 lc rgb 'black' title 'h_d'
+plot 'plot_data.txt' using 1:11 with lines lc rgb '#bbbbbb' title 'measured', '' using 1:10 with lines lw 2 lc rgb '#d62728' title 'true', 0.8 with lines dt 2 lc rgb 'black' title 'h_d'
 unset multiplot
