@@ -1,9 +1,10 @@
-# ppfc::nlp — the solver-independent sparse NLP formulation layer (needs only Eigen).
+# ppfc::nlp — the sparse NLP formulation layer and the solver contract (needs only Eigen).
 ppfc_add_library(nlp
   SOURCES
     src/components.cpp
     src/composite_problem.cpp
     src/derivative_checker.cpp
     src/problem.cpp
+    src/solver.cpp
     src/sparsity.cpp
   PUBLIC_DEPS Eigen3::Eigen)

@@ -5,4 +5,5 @@
 file(GLOB_RECURSE PPFC_SIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 ppfc_add_library(sim
   SOURCES ${PPFC_SIM_SOURCES}
-  PUBLIC_DEPS ppfc::control ppfc::problems ppfc::kinematics nlohmann_json::nlohmann_json)
+  PUBLIC_DEPS ppfc::control ppfc::problems ppfc::kinematics ppfc::solvers
+    nlohmann_json::nlohmann_json)

@@ -10,8 +10,8 @@
 #include <random>
 #include <vector>
 
+#include "ppfc/nlp/solver.hpp"
 #include "ppfc/solvers/gpsqp.hpp"
-#include "ppfc/solvers/solver.hpp"
 #include "ppfc_qp.hpp"
 
 namespace {
@@ -22,11 +22,11 @@ using nlp::Vector;
 
 struct Fixture {
   test::QpProblem qp = test::ppfc_qp();
-  solvers::SolveResult optimum;
+  nlp::SolveResult optimum;
   std::vector<Vector> starts;  // perturbed optima
   Fixture() {
     solvers::GpsqpSolver s;
-    s.solve(qp, optimum, solvers::StartPoint::kProblemInitial);
+    s.solve(qp, optimum, nlp::StartPoint::kProblemInitial);
     std::mt19937 rng(7);
     std::normal_distribution<double> normal;
     for (int k = 0; k < 64; ++k) {
@@ -42,18 +42,18 @@ Fixture& fixture() {
   return f;
 }
 
-std::unique_ptr<solvers::Solver> make(const char* name, const char* linear_solver = "auto",
-                                      const char* cauchy = "auto") {
-  solvers::SolverOptions o;
+std::unique_ptr<nlp::Solver> make(const char* name, const char* linear_solver = "auto",
+                                  const char* cauchy = "auto") {
+  nlp::SolverOptions o;
   if (std::string(name) == "gpsqp") {
     o.backend["linear_solver"] = std::string(linear_solver);
     o.backend["cauchy_step"] = std::string(cauchy);
   }
-  return solvers::make_solver(name, o);
+  return nlp::make_solver(name, o);
 }
 
 // One solve; warm: from starts[k] with the optimum's multipliers.
-double run_once(solvers::Solver& solver, solvers::SolveResult& r, bool warm, std::size_t k) {
+double run_once(nlp::Solver& solver, nlp::SolveResult& r, bool warm, std::size_t k) {
   Fixture& f = fixture();
   if (warm) {
     r.x = f.starts[k % f.starts.size()];
@@ -61,16 +61,15 @@ double run_once(solvers::Solver& solver, solvers::SolveResult& r, bool warm, std
     r.z_lower = f.optimum.z_lower;
     r.z_upper = f.optimum.z_upper;
   }
-  solvers::Stopwatch sw;
-  solver.solve(f.qp, r,
-               warm ? solvers::StartPoint::kPrimalDual : solvers::StartPoint::kProblemInitial);
+  nlp::Stopwatch sw;
+  solver.solve(f.qp, r, warm ? nlp::StartPoint::kPrimalDual : nlp::StartPoint::kProblemInitial);
   return sw.seconds();
 }
 
 void bench(benchmark::State& state, const char* name, bool warm, const char* ls = "auto",
            const char* cauchy = "auto", bool new_hessian = false) {
   auto solver = make(name, ls, cauchy);
-  solvers::SolveResult r;
+  nlp::SolveResult r;
   run_once(*solver, r, false, 0);  // sizes the workspaces
   std::size_t k = 0;
   double qp_it = 0.0, it = 0.0;
@@ -82,9 +81,9 @@ void bench(benchmark::State& state, const char* name, bool warm, const char* ls 
     if (new_hessian) h.diagonal().array() *= (k % 2 == 0 ? 1.0 + 1e-12 : 1.0 / (1.0 + 1e-12));
     run_once(*solver, r, warm, k++);
     benchmark::DoNotOptimize(r.objective);
-    if (!solvers::succeeded(r.status)) state.SkipWithError("solve failed");
+    if (!nlp::succeeded(r.status)) state.SkipWithError("solve failed");
     it += r.iterations;
-    if (r.counters.count("qp_iterations") != 0) qp_it += r.counters.at("qp_iterations");
+    qp_it += r.counters.qp_iterations;
   }
   h = h0;
   state.counters["iterations"] = benchmark::Counter(it, benchmark::Counter::kAvgIterations);
@@ -107,7 +106,7 @@ BENCHMARK_CAPTURE(bench, ipopt_warm, "ipopt", true)->Unit(benchmark::kMicrosecon
 
 double median_us(const char* name, bool warm, int runs) {
   auto solver = make(name);
-  solvers::SolveResult r;
+  nlp::SolveResult r;
   run_once(*solver, r, false, 0);
   std::vector<double> t;
   for (int k = 0; k < runs; ++k)

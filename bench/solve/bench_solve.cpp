@@ -42,13 +42,14 @@
 #include <string>
 #include <vector>
 
+#include "ppfc/control/ocp_driver.hpp"
+#include "ppfc/nlp/solver.hpp"
 #include "ppfc/problems/hs.hpp"
 #include "ppfc/problems/ocp.hpp"
 #include "ppfc/problems/residuals.hpp"
 #include "ppfc/problems/tool_residual.hpp"
 #include "ppfc/sim/closed_loop.hpp"
 #include "ppfc/sim/scenario.hpp"
-#include "ppfc/solvers/solver.hpp"
 
 namespace {
 
@@ -131,11 +132,11 @@ void shift(const VectorXd& mu, int n, VectorXd& guess) {
 
 // ---- solvers ---------------------------------------------------------------------
 
-solvers::SolverOptions solver_config(const std::string& kind) {
+nlp::SolverOptions solver_config(const std::string& kind) {
   // The closed loop's settings (scenario solver section), Hessian per kind.
-  solvers::SolverOptions o = sim::solver_options(trajectory().scenario.solver);
-  o.hessian = solvers::HessianChoice::kGaussNewton;
-  if (kind == "ipopt-lbfgs") o.hessian = solvers::HessianChoice::kQuasiNewton;
+  nlp::SolverOptions o = sim::solver_options(trajectory().scenario.solver);
+  o.hessian = nlp::HessianChoice::kGaussNewton;
+  if (kind == "ipopt-lbfgs") o.hessian = nlp::HessianChoice::kQuasiNewton;
   if (kind == "gpsqp-dense") o.backend["linear_solver"] = std::string("dense");
   if (kind == "gpsqp-cholmod") o.backend["linear_solver"] = std::string("sparse");
   // PPFC_BENCH_PRINT=1: one line per gpsqp iteration (diagnostics, not for timing).
@@ -144,9 +145,9 @@ solvers::SolverOptions solver_config(const std::string& kind) {
   return o;
 }
 
-std::unique_ptr<solvers::Solver> make(const std::string& kind) {
+std::unique_ptr<nlp::Solver> make(const std::string& kind) {
   const std::string backend = kind.rfind("gpsqp", 0) == 0 ? "gpsqp" : "ipopt";
-  return solvers::make_solver(backend, solver_config(kind));
+  return nlp::make_solver(backend, solver_config(kind));
 }
 
 // Solves per OCP benchmark (N = PPFC_BENCH_STATES, default 100), so that the default
@@ -174,20 +175,21 @@ const std::vector<VectorXd>& reference(int hp) {
   // statistics.
   problems::PpfcOcp ocp(t.chain, t.path,
                         ocp_options(hp, hp <= 16 ? Formulation::kCondensed : Formulation::kSparse));
-  solvers::SolverOptions so;
+  nlp::SolverOptions so;
   so.tolerance = 1e-10;
   so.max_iterations = 150;
   so.time_budget = 1.0;
-  so.hessian = solvers::HessianChoice::kGaussNewton;
-  auto solver = solvers::make_solver("ipopt", so);
+  so.hessian = nlp::HessianChoice::kGaussNewton;
+  auto solver = nlp::make_solver("ipopt", so);
+  control::OcpDriver driver(ocp);
   std::vector<VectorXd> ref;
   VectorXd guess = VectorXd::Zero(ocp.num_inputs()), prev = guess;
   int failed = 0;
   const std::size_t count = std::min(t.states.size(), states_for(hp) + 1);
   for (std::size_t i = 0; i < count; ++i) {
     ocp.set_state(t.states[i]);
-    const problems::OcpSolution sol = ocp.solve(*solver, guess);
-    if (solvers::succeeded(sol.status)) {
+    const control::OcpSolution sol = driver.solve(*solver, guess);
+    if (nlp::succeeded(sol.status)) {
       ref.push_back(sol.mu);
       prev = sol.mu;
     } else {
@@ -223,6 +225,8 @@ void BM_OcpSolve(benchmark::State& state, std::string kind, Formulation f, int h
   const std::vector<VectorXd>& ref = reference(hp);
   problems::PpfcOcp ocp(t.chain, t.path, ocp_options(hp, f));
   auto solver = make(kind);
+  control::OcpDriver driver(ocp);
+  control::OcpSolution sol;
   const int n = ocp.num_joints();
   // One pass: states 1..max_iterations (state 0 primes the warm chain).
   const std::size_t count =
@@ -231,10 +235,10 @@ void BM_OcpSolve(benchmark::State& state, std::string kind, Formulation f, int h
 
   // Untimed: solve state 0 so that the warm chain starts from a solution (states 1..).
   auto prime = [&] {
-    ocp.last_inner_result().lambda.resize(0);
+    driver.warm_start().lambda.resize(0);
     ocp.set_state(t.states[0]);
-    const auto sol = ocp.solve(*solver, VectorXd::Zero(ocp.num_inputs()));
-    prev = solvers::usable(sol.status) ? sol.mu : VectorXd::Zero(ocp.num_inputs());
+    driver.solve(*solver, VectorXd::Zero(ocp.num_inputs()), sol);
+    prev = nlp::usable(sol.status) ? sol.mu : VectorXd::Zero(ocp.num_inputs());
   };
   if (warm) prime();
 
@@ -255,20 +259,20 @@ void BM_OcpSolve(benchmark::State& state, std::string kind, Formulation f, int h
       shift(prev, n, guess);
     } else {
       guess.setZero();
-      ocp.last_inner_result().lambda.resize(0);  // no multipliers: a fresh start
-      ocp.last_inner_result().z_lower.resize(0);
-      ocp.last_inner_result().z_upper.resize(0);
+      driver.warm_start().lambda.resize(0);  // no multipliers: a fresh start
+      driver.warm_start().z_lower.resize(0);
+      driver.warm_start().z_upper.resize(0);
     }
-    const problems::OcpSolution sol = ocp.solve(*solver, guess);
+    driver.solve(*solver, guess, sol);
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     state.SetIterationTime(seconds);
     times.push_back(seconds);
     ++solves;
     inner += sol.inner_iterations;
-    if (!solvers::succeeded(sol.status)) ++unconverged;
+    if (!nlp::succeeded(sol.status)) ++unconverged;
     outer += sol.outer_iterations;
-    if (solvers::usable(sol.status) && sol.mu.allFinite()) {
+    if (nlp::usable(sol.status) && sol.mu.allFinite()) {
       cost += sol.objective;
       violation = std::max(violation, sol.constraint_violation);
       if (k < ref.size() && ref[k].allFinite())
@@ -415,15 +419,15 @@ void BM_GaussNewton(benchmark::State& state, Formulation f, int hp) {
 
 void BM_Hs(benchmark::State& state, std::string solver_name, const problems::hs::HsProblem* hs) {
   auto problem = hs->build();
-  auto solver = solvers::make_solver(solver_name, solvers::SolverOptions{});
-  solvers::SolveResult r;
+  auto solver = nlp::make_solver(solver_name, nlp::SolverOptions{});
+  nlp::SolveResult r;
   double iterations = 0.0, error = 0.0;
   long failures = 0, solves = 0;
   for (auto _ : state) {
-    solver->solve(*problem, r, solvers::StartPoint::kProblemInitial);
+    solver->solve(*problem, r, nlp::StartPoint::kProblemInitial);
     ++solves;
     iterations += r.iterations;
-    if (!solvers::succeeded(r.status)) ++failures;
+    if (!nlp::succeeded(r.status)) ++failures;
     error =
         std::max(error, std::abs(r.objective - hs->f_star) / std::max(1.0, std::abs(hs->f_star)));
   }
@@ -431,7 +435,7 @@ void BM_Hs(benchmark::State& state, std::string solver_name, const problems::hs:
   state.counters["failures"] = static_cast<double>(failures);
   state.counters["solves"] = static_cast<double>(solves);
   state.counters["objective_error"] = error;
-  state.SetLabel(solvers::to_string(r.status));
+  state.SetLabel(nlp::to_string(r.status));
 }
 
 // ---- registration ----------------------------------------------------------------

@@ -66,7 +66,7 @@ int limit_to_joint_limits(const kinematics::Chain& chain, const VectorXd& q, con
 // --- PpfcController ------------------------------------------------------------------------
 
 PpfcController::PpfcController(std::shared_ptr<problems::PpfcOcp> ocp,
-                               std::unique_ptr<solvers::Solver> solver,
+                               std::unique_ptr<nlp::Solver> solver,
                                std::unique_ptr<ExternalController> external,
                                ControllerOptions options)
     : ocp_(std::move(ocp)),
@@ -80,7 +80,8 @@ PpfcController::PpfcController(std::shared_ptr<problems::PpfcOcp> ocp,
       projection_(6, ocp_->num_joints(), 1e-9),
       n_(ocp_->num_joints()),
       hp_(ocp_->horizon()),
-      dt_(ocp_->options().dt) {
+      dt_(ocp_->options().dt),
+      driver_(*ocp_) {
   if (!solver_) throw std::invalid_argument("PPFC controller: no solver");
   if (!external_) external_ = std::make_unique<NoExternalController>();
   mu_prev_.setZero(n_ * hp_);
@@ -142,7 +143,7 @@ const VectorXd& PpfcController::update(const Measurement& m) {
     } else {
       mu_guess_.setZero();
     }
-    solution_ = ocp_->solve(*solver_, mu_guess_);
+    driver_.solve(*solver_, mu_guess_, solution_);
     if (hook_) hook_(solution_);
     status_.solve_status = solution_.status;
     status_.solve_time = solution_.solve_time;
@@ -150,17 +151,16 @@ const VectorXd& PpfcController::update(const Measurement& m) {
     status_.outer_iterations = solution_.outer_iterations;
     status_.solve_late =
         options_.solve_deadline > 0.0 && !(solution_.solve_time <= options_.solve_deadline);
-    if (solvers::usable(solution_.status) && !status_.solve_late &&
-        solution_.mu.size() == n_ * hp_ && solution_.mu.allFinite() &&
-        std::isfinite(solution_.objective)) {
+    if (nlp::usable(solution_.status) && !status_.solve_late && solution_.mu.size() == n_ * hp_ &&
+        solution_.mu.allFinite() && std::isfinite(solution_.objective)) {
       mu_prev_ = solution_.mu;
       have_solution_ = true;
       reuse_ = 0;
       u1_ = mu_prev_.head(n_);
       status_.mode = ControlMode::kNormal;
-      if (!solvers::succeeded(solution_.status)) {
-        status_.message = std::string("solve stopped early (") +
-                          solvers::to_string(solution_.status) + "): using its best iterate";
+      if (!nlp::succeeded(solution_.status)) {
+        status_.message = std::string("solve stopped early (") + nlp::to_string(solution_.status) +
+                          "): using its best iterate";
       }
     } else {
       status_.solve_failed = true;
@@ -169,9 +169,9 @@ const VectorXd& PpfcController::update(const Measurement& m) {
                     1e3 * solution_.solve_time, 1e3 * options_.solve_deadline);
       const std::string why =
           status_.solve_late ? std::string(late)
-          : solvers::usable(solution_.status)
+          : nlp::usable(solution_.status)
               ? std::string("solve returned a non-finite solution")
-              : std::string("solve failed (") + solvers::to_string(solution_.status) + ")";
+              : std::string("solve failed (") + nlp::to_string(solution_.status) + ")";
       if (have_solution_ && reuse_ < hp_ - 1) {
         // Degrade 1: the previous plan, one more period along.
         ++reuse_;

@@ -10,13 +10,14 @@
 #include <numbers>
 #include <vector>
 
+#include "ppfc/control/ocp_driver.hpp"
 #include "ppfc/kinematics/kinematics.hpp"
 #include "ppfc/nlp/derivative_checker.hpp"
+#include "ppfc/nlp/solver.hpp"
 #include "ppfc/problems/cost_registry.hpp"
 #include "ppfc/problems/ocp.hpp"
 #include "ppfc/problems/residuals.hpp"
 #include "ppfc/problems/tool_residual.hpp"
-#include "ppfc/solvers/solver.hpp"
 
 namespace pp = ppfc::problems;
 
@@ -117,14 +118,16 @@ int main() {
   }
 
   // Step 5: one Algorithm-2 solve with the gradient-projection SQP.
-  ppfc::solvers::SolverOptions so;
+  ppfc::nlp::SolverOptions so;
   so.tolerance = 1e-6;
-  auto solver = ppfc::solvers::make_solver("gpsqp", so);
-  const pp::OcpSolution sol = ocp.solve(*solver, Eigen::VectorXd::Zero(ocp.num_inputs()));
-  const bool solved = sol.status == ppfc::solvers::SolveStatus::kConverged ||
-                      sol.status == ppfc::solvers::SolveStatus::kAcceptable;
+  auto solver = ppfc::nlp::make_solver("gpsqp", so);
+  ppfc::control::OcpDriver algorithm2(ocp);
+  const ppfc::control::OcpSolution sol =
+      algorithm2.solve(*solver, Eigen::VectorXd::Zero(ocp.num_inputs()));
+  const bool solved = sol.status == ppfc::nlp::SolveStatus::kConverged ||
+                      sol.status == ppfc::nlp::SolveStatus::kAcceptable;
   std::printf("gpsqp: %s, objective %.6g, %d outer / %d inner iterations\n",
-              ppfc::solvers::to_string(sol.status), sol.objective, sol.outer_iterations,
+              ppfc::nlp::to_string(sol.status), sol.objective, sol.outer_iterations,
               sol.inner_iterations);
   return derivatives_ok && solved ? 0 : 1;
 }

@@ -6,7 +6,7 @@
 #include <memory>
 
 #include "ppfc/nlp/nlp.hpp"
-#include "ppfc/solvers/solver.hpp"
+#include "ppfc/nlp/solver.hpp"
 
 using ppfc::nlp::ConstVectorRef;
 using ppfc::nlp::SparsityPattern;
@@ -78,12 +78,12 @@ int main() {
               report.passed() ? "passed" : "FAILED", report.max_rel_error());
 
   int failures = report.passed() ? 0 : 1;
-  for (const auto& name : ppfc::solvers::solver_names()) {
-    auto result = ppfc::solvers::make_solver(name)->solve(problem);
-    const bool ok = ppfc::solvers::succeeded(result.status) &&
+  for (const auto& name : ppfc::nlp::solver_names()) {
+    auto result = ppfc::nlp::make_solver(name)->solve(problem);
+    const bool ok = ppfc::nlp::succeeded(result.status) &&
                     std::abs(result.objective - 17.0140172891563) < 1e-6 * 17.0140172891563;
     std::printf("%-6s %-10s f = %.10f  iterations %3d  %s\n", name.c_str(),
-                ppfc::solvers::to_string(result.status), result.objective, result.iterations,
+                ppfc::nlp::to_string(result.status), result.objective, result.iterations,
                 ok ? "ok" : "WRONG");
     failures += ok ? 0 : 1;
   }

@@ -9,10 +9,10 @@
 #include "ppfc/control/external.hpp"
 #include "ppfc/control/force.hpp"
 #include "ppfc/kinematics/evaluate.hpp"
+#include "ppfc/nlp/solver.hpp"
 #include "ppfc/problems/ocp.hpp"
 #include "ppfc/sim/faults.hpp"
 #include "ppfc/sim/variants.hpp"
-#include "ppfc/solvers/solver.hpp"
 
 namespace ppfc::sim {
 
@@ -40,20 +40,20 @@ Statistic statistic(const std::vector<double>& values) {
   return s;
 }
 
-solvers::SolverOptions solver_options(const SolverConfig& c) {
-  solvers::SolverOptions o;
+nlp::SolverOptions solver_options(const SolverConfig& c) {
+  nlp::SolverOptions o;
   o.tolerance = c.tolerance;
   o.max_iterations = c.max_iterations;
   o.time_budget = c.time_budget;
   o.print_level = c.print_level;
   if (c.hessian == "auto") {
-    o.hessian = solvers::HessianChoice::kAuto;
+    o.hessian = nlp::HessianChoice::kAuto;
   } else if (c.hessian == "exact") {
-    o.hessian = solvers::HessianChoice::kExact;
+    o.hessian = nlp::HessianChoice::kExact;
   } else if (c.hessian == "gauss_newton") {
-    o.hessian = solvers::HessianChoice::kGaussNewton;
+    o.hessian = nlp::HessianChoice::kGaussNewton;
   } else if (c.hessian == "quasi_newton") {
-    o.hessian = solvers::HessianChoice::kQuasiNewton;
+    o.hessian = nlp::HessianChoice::kQuasiNewton;
   } else {
     throw ScenarioError("solver.hessian: unknown value \"" + c.hessian +
                         "\" (known: auto, exact, gauss_newton, quasi_newton)");
@@ -124,14 +124,14 @@ RunSummary ClosedLoop::run() {
                     : sc.controller.projection == "none"     ? control::NormalProjection::kNone
                                                          : control::NormalProjection::kJointSpace;
     auto ppfc = std::make_unique<control::PpfcController>(
-        ocp, solvers::make_solver(solver_name, solver_options(sc.solver)), make_external(), co);
-    ppfc->set_solution_hook([&, user = options_.solution_hook](problems::OcpSolution& sol) {
+        ocp, nlp::make_solver(solver_name, solver_options(sc.solver)), make_external(), co);
+    ppfc->set_solution_hook([&, user = options_.solution_hook](control::OcpSolution& sol) {
       if (has_fault(active, FaultKind::kSolverFailure)) {
-        sol.status = solvers::SolveStatus::kNumericalFailure;
+        sol.status = nlp::SolveStatus::kNumericalFailure;
         sol.message = "injected fault: solver_failure";
       }
       if (has_fault(active, FaultKind::kBudgetOverrun)) {
-        sol.status = solvers::SolveStatus::kTimeBudget;
+        sol.status = nlp::SolveStatus::kTimeBudget;
         sol.solve_time = fault_magnitude(FaultKind::kBudgetOverrun, 3.0 * dt);
         sol.message = "injected fault: budget_overrun";
       }
@@ -257,7 +257,7 @@ RunSummary ClosedLoop::run() {
     rec.solve_time = options_.record_timing ? st.solve_time : 0.0;
     rec.iterations = st.iterations;
     rec.outer_iterations = st.outer_iterations;
-    rec.solve_status = kind == "ppfc" ? solvers::to_string(st.solve_status) : "-";
+    rec.solve_status = kind == "ppfc" ? nlp::to_string(st.solve_status) : "-";
     rec.mode = st.mode;
     rec.limited_joints = st.limited_joints;
     rec.normal_velocity = st.normal_velocity;

@@ -14,9 +14,9 @@
 #include "ppfc/kinematics/error.hpp"
 #include "ppfc/kinematics/evaluate.hpp"
 #include "ppfc/kinematics/panda.hpp"
+#include "ppfc/nlp/solver.hpp"
 #include "ppfc/problems/residuals.hpp"
 #include "ppfc/problems/variants.hpp"
-#include "ppfc/solvers/solver.hpp"
 
 namespace ppfc::sim {
 
@@ -537,7 +537,7 @@ void read_ocp(Reader r, problems::OcpOptions& o, std::vector<CostTermConfig>& co
 void read_solver(Reader r, SolverConfig& c) {
   r.string("name", c.name);
   if (c.name.empty()) r.fail_at(r.child("name"), "must not be empty");
-  if (const auto names = solvers::solver_names();
+  if (const auto names = nlp::solver_names();
       std::find(names.begin(), names.end(), c.name) == names.end()) {
     std::string known;
     for (const auto& n : names) known += (known.empty() ? "" : ", ") + n;

@@ -40,9 +40,9 @@ struct Loop {
     ocp = std::make_shared<problems::PpfcOcp>(chain, path, o);
     std::unique_ptr<control::ExternalController> ext;
     if (external) ext = std::make_unique<control::LayerHeightController>(4.0, 0.0008, 0.01);
-    solvers::SolverOptions so;
-    so.hessian = solvers::HessianChoice::kGaussNewton;
-    controller = std::make_unique<control::PpfcController>(ocp, solvers::make_solver("ipopt", so),
+    nlp::SolverOptions so;
+    so.hessian = nlp::HessianChoice::kGaussNewton;
+    controller = std::make_unique<control::PpfcController>(ocp, nlp::make_solver("ipopt", so),
                                                            std::move(ext));
     q = ppfc::testing::solve_ik(chain, path.point(0), path.axis(0));
     qd = VectorXd::Zero(7);
@@ -136,10 +136,10 @@ TEST(PpfcController, SurvivesInjectedSolverFailuresByReuseThenDeceleration) {
   Loop loop;
   for (int k = 0; k < 50; ++k) loop.step();
   int failures_left = 3;
-  loop.controller->set_solution_hook([&](problems::OcpSolution& s) {
+  loop.controller->set_solution_hook([&](control::OcpSolution& s) {
     if (failures_left > 0) {
       --failures_left;
-      s.status = solvers::SolveStatus::kNumericalFailure;
+      s.status = nlp::SolveStatus::kNumericalFailure;
     }
   });
   for (int k = 0; k < 3; ++k) {
@@ -150,7 +150,7 @@ TEST(PpfcController, SurvivesInjectedSolverFailuresByReuseThenDeceleration) {
   EXPECT_EQ(loop.controller->status().mode, control::ControlMode::kNormal);
   // A long outage: after hp - 1 reused periods the controller brakes.
   loop.controller->set_solution_hook(
-      [](problems::OcpSolution& s) { s.status = solvers::SolveStatus::kNumericalFailure; });
+      [](control::OcpSolution& s) { s.status = nlp::SolveStatus::kNumericalFailure; });
   bool braked = false;
   for (int k = 0; k < 200; ++k) {
     loop.step();

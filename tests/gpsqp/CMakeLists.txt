@@ -13,6 +13,6 @@ if(TARGET test_gpsqp_alloc)
 endif()
 if(TARGET ppfc::problems AND TARGET ppfc::kinematics AND EXISTS ${PROJECT_SOURCE_DIR}/tests/ocp/ocp_fixture.hpp)
   ppfc_add_test(test_gpsqp_ocp SOURCES test_gpsqp_ocp.cpp
-    LIBS ppfc::problems ppfc::kinematics ${_gpsqp_libs})
+    LIBS ppfc::control ppfc::problems ppfc::kinematics ${_gpsqp_libs})
   target_include_directories(test_gpsqp_ocp PRIVATE ${PROJECT_SOURCE_DIR}/tests/ocp)
 endif()

@@ -11,9 +11,9 @@
 #include <cstdlib>
 #include <new>
 
+#include "ppfc/nlp/solver.hpp"
 #include "ppfc/problems/hs.hpp"
 #include "ppfc/solvers/gpsqp.hpp"
-#include "ppfc/solvers/solver.hpp"
 #include "ppfc_qp.hpp"
 
 namespace {
@@ -54,8 +54,8 @@ namespace {
 
 using namespace ppfc;
 
-long count_allocations(solvers::Solver& solver, nlp::Problem& problem, solvers::SolveResult& r,
-                       solvers::StartPoint start) {
+long count_allocations(nlp::Solver& solver, nlp::Problem& problem, nlp::SolveResult& r,
+                       nlp::StartPoint start) {
   g_allocations = 0;
   g_counting = true;
   solver.solve(problem, r, start);
@@ -75,35 +75,34 @@ TEST(GpsqpAllocations, CountingHookWorks) {
 TEST(GpsqpAllocations, PpfcQpReSolvesAllocateNothing) {
   for (const char* ls : {"dense", "sparse"}) {
     auto qp = test::ppfc_qp();
-    solvers::SolverOptions o;
+    nlp::SolverOptions o;
     o.backend["linear_solver"] = std::string(ls);
-    auto solver = solvers::make_solver("gpsqp", o);
-    solvers::SolveResult r;
-    solver->solve(qp, r, solvers::StartPoint::kProblemInitial);  // sizes everything
-    ASSERT_EQ(r.status, solvers::SolveStatus::kConverged) << r.message;
-    EXPECT_EQ(count_allocations(*solver, qp, r, solvers::StartPoint::kProblemInitial), 0) << ls;
+    auto solver = nlp::make_solver("gpsqp", o);
+    nlp::SolveResult r;
+    solver->solve(qp, r, nlp::StartPoint::kProblemInitial);  // sizes everything
+    ASSERT_EQ(r.status, nlp::SolveStatus::kConverged) << r.message;
+    EXPECT_EQ(count_allocations(*solver, qp, r, nlp::StartPoint::kProblemInitial), 0) << ls;
     for (int k = 0; k < 5; ++k) {
       r.x.array() += 1e-2 * (k + 1);  // perturbed: projection and active-set changes
-      EXPECT_EQ(count_allocations(*solver, qp, r, solvers::StartPoint::kPrimalDual), 0) << ls;
-      ASSERT_EQ(r.status, solvers::SolveStatus::kConverged) << r.message;
+      EXPECT_EQ(count_allocations(*solver, qp, r, nlp::StartPoint::kPrimalDual), 0) << ls;
+      ASSERT_EQ(r.status, nlp::SolveStatus::kConverged) << r.message;
     }
   }
 }
 
 TEST(GpsqpAllocations, NonlinearHsReSolvesAllocateNothing) {
   for (const char* name : {"HS71", "HS39", "HS6", "HS100"}) {
-    for (auto hessian : {solvers::HessianChoice::kExact, solvers::HessianChoice::kQuasiNewton}) {
+    for (auto hessian : {nlp::HessianChoice::kExact, nlp::HessianChoice::kQuasiNewton}) {
       auto problem = problems::hs::find_hs_problem(name).build();
-      solvers::SolverOptions o;
+      nlp::SolverOptions o;
       o.hessian = hessian;
-      auto solver = solvers::make_solver("gpsqp", o);
-      solvers::SolveResult r;
-      solver->solve(*problem, r, solvers::StartPoint::kProblemInitial);
-      ASSERT_TRUE(solvers::succeeded(r.status)) << name << ": " << r.message;
-      EXPECT_EQ(count_allocations(*solver, *problem, r, solvers::StartPoint::kProblemInitial), 0)
+      auto solver = nlp::make_solver("gpsqp", o);
+      nlp::SolveResult r;
+      solver->solve(*problem, r, nlp::StartPoint::kProblemInitial);
+      ASSERT_TRUE(nlp::succeeded(r.status)) << name << ": " << r.message;
+      EXPECT_EQ(count_allocations(*solver, *problem, r, nlp::StartPoint::kProblemInitial), 0)
           << name;
-      EXPECT_EQ(count_allocations(*solver, *problem, r, solvers::StartPoint::kPrimalDual), 0)
-          << name;
+      EXPECT_EQ(count_allocations(*solver, *problem, r, nlp::StartPoint::kPrimalDual), 0) << name;
     }
   }
 }

@@ -13,13 +13,14 @@
 #include <string>
 #include <tuple>
 
+#include "ppfc/nlp/solver.hpp"
 #include "ppfc/problems/hs.hpp"
 #include "ppfc/solvers/gpsqp.hpp"
-#include "ppfc/solvers/solver.hpp"
 
 namespace hs = ppfc::problems::hs;
+namespace nlp = ppfc::nlp;
 namespace solvers = ppfc::solvers;
-using solvers::HessianChoice;
+using nlp::HessianChoice;
 
 namespace {
 
@@ -97,35 +98,34 @@ TEST_P(HsGpsqp, ReachesThePublishedOptimum) {
   const auto& info = hs::find_hs_problem(name);
   auto problem = info.build();
 
-  solvers::SolverOptions options;
+  nlp::SolverOptions options;
   options.tolerance = 1e-8;
   options.hessian = hessian;
   options.max_iterations = hessian == HessianChoice::kExact ? 500 : 3000;
   auto solver = solvers::make_gpsqp_solver(options);
-  const solvers::SolveResult r = solver->solve(*problem);
+  const nlp::SolveResult r = solver->solve(*problem);
 
   RecordProperty("iterations", r.iterations);
-  RecordProperty("solve_status", solvers::to_string(r.status));
+  RecordProperty("solve_status", nlp::to_string(r.status));
   auto& row = table()[info.number];
   row.first = info.name;
   std::ostringstream cell;
-  cell << r.iterations << " / " << r.counters.at("qp_iterations");
-  if (r.status != solvers::SolveStatus::kConverged)
-    cell << " (" << solvers::to_string(r.status) << ")";
+  cell << r.iterations << " / " << r.counters.qp_iterations;
+  if (r.status != nlp::SolveStatus::kConverged) cell << " (" << nlp::to_string(r.status) << ")";
   if (known_exception(name, hessian) != nullptr) cell << " *";
   (hessian == HessianChoice::kExact ? row.second.exact : row.second.bfgs) = cell.str();
 
   const double tol = 1e-6 * std::max(1.0, std::abs(info.f_star));
   if (const auto* e = known_exception(name, hessian)) {
     RecordProperty("known_exception", e->reason);
-    EXPECT_TRUE(solvers::usable(r.status)) << name << ": " << r.message;
+    EXPECT_TRUE(nlp::usable(r.status)) << name << ": " << r.message;
     EXPECT_NEAR(r.objective, e->reached, 1e-6 * std::max(1.0, std::abs(e->reached)))
         << name << " is a documented exception (" << e->reason
         << ") but no longer ends where documented: update kKnownExceptions";
     return;
   }
-  EXPECT_TRUE(solvers::succeeded(r.status))
-      << name << ": " << solvers::to_string(r.status) << " - " << r.message;
+  EXPECT_TRUE(nlp::succeeded(r.status))
+      << name << ": " << nlp::to_string(r.status) << " - " << r.message;
   EXPECT_NEAR(r.objective, info.f_star, tol) << name << " after " << r.iterations << " iterations";
   EXPECT_LE(r.constraint_violation, 1e-6) << name;
   if (info.x_star && !flat_minimum(name)) {
@@ -153,10 +153,10 @@ TEST(HsGpsqpFeasiblePath, EveryIterateOfALinearlyConstrainedProblemIsFeasible) {
     }
     ++checked;
     for (int k = 0; k <= 6; ++k) {
-      solvers::SolverOptions o;
+      nlp::SolverOptions o;
       o.max_iterations = k;
       const auto r = solvers::make_gpsqp_solver(o)->solve(*problem);
-      EXPECT_TRUE(solvers::usable(r.status)) << info.name << " k=" << k << ": " << r.message;
+      EXPECT_TRUE(nlp::usable(r.status)) << info.name << " k=" << k << ": " << r.message;
       EXPECT_LE(r.constraint_violation, 1e-9) << info.name << " after " << k << " iterations";
     }
   }
@@ -168,15 +168,15 @@ TEST(HsGpsqpFeasiblePath, EveryIterateOfALinearlyConstrainedProblemIsFeasible) {
 TEST(HsGpsqpSparse, EveryProblemOnTheCholmodPath) {
   for (const auto& info : hs::hs_problems()) {
     auto problem = info.build();
-    solvers::SolverOptions o;
+    nlp::SolverOptions o;
     o.tolerance = 1e-8;
     o.max_iterations = 500;
     o.backend["linear_solver"] = std::string("sparse");
     const auto r = solvers::make_gpsqp_solver(o)->solve(*problem);
-    EXPECT_EQ(r.counters.at("sparse"), 1.0);
+    EXPECT_EQ(r.counters.sparse_linear_algebra, 1.0);
     const auto* e = known_exception(info.name, HessianChoice::kExact);
     const double target = e != nullptr ? e->reached : info.f_star;
-    EXPECT_TRUE(solvers::succeeded(r.status)) << info.name << ": " << r.message;
+    EXPECT_TRUE(nlp::succeeded(r.status)) << info.name << ": " << r.message;
     EXPECT_NEAR(r.objective, target, 1e-6 * std::max(1.0, std::abs(target))) << info.name;
   }
 }

@@ -6,15 +6,15 @@
 #include <cmath>
 
 #include "ppfc/nlp/nlp.hpp"
+#include "ppfc/nlp/solver.hpp"
 #include "ppfc/solvers/gpsqp.hpp"
-#include "ppfc/solvers/solver.hpp"
 #include "qp_problem.hpp"
 
 namespace {
 
 using namespace ppfc;
+using nlp::SolveStatus;
 using nlp::Vector;
-using solvers::SolveStatus;
 constexpr double kInf = nlp::kInfinity;
 
 struct Quadratic2 {
@@ -54,9 +54,9 @@ std::unique_ptr<nlp::CompositeProblem> two_var_problem(double gl, double gu, Vec
 
 TEST(GpsqpNlp, ElasticModeWhenTheLinearisationIsInconsistent) {
   auto p = two_var_problem<UnitX>(1.0, 1.0, Vector::Zero(2));  // x1^2 = 1 from x1 = 0
-  auto r = solvers::make_solver("gpsqp")->solve(*p);
+  auto r = nlp::make_solver("gpsqp")->solve(*p);
   ASSERT_EQ(r.status, SolveStatus::kConverged) << r.message;
-  EXPECT_GE(r.counters.at("elastic_qps"), 1.0);
+  EXPECT_GE(r.counters.elastic_qps, 1.0);
   EXPECT_NEAR(r.x[0], 1.0, 1e-8);
   EXPECT_NEAR(r.x[1], 1.0, 1e-8);
   EXPECT_NEAR(r.objective, 1.0, 1e-8);
@@ -67,9 +67,9 @@ TEST(GpsqpNlp, LocallyInfeasibleProblemIsReported) {
   Vector x0(2);
   x0 << 0.5, 0.5;
   auto p = two_var_problem<NegativeSquare>(-kInf, -1.0, x0);
-  solvers::SolverOptions o;
+  nlp::SolverOptions o;
   o.max_iterations = 200;
-  auto r = solvers::make_solver("gpsqp", o)->solve(*p);
+  auto r = nlp::make_solver("gpsqp", o)->solve(*p);
   EXPECT_EQ(r.status, SolveStatus::kInfeasible) << r.message;
 }
 
@@ -88,7 +88,7 @@ TEST(GpsqpNlp, EvaluationErrorIsAStatusWithTheComponentName) {
   p.add_cost(std::make_shared<nlp::AutoDiffCost<1, NanAwayFromStart>>(
       "sqrt_term", std::vector<std::string>{"x"}));
   p.finalize();
-  auto r = solvers::make_solver("gpsqp")->solve(p);
+  auto r = nlp::make_solver("gpsqp")->solve(p);
   EXPECT_EQ(r.status, SolveStatus::kEvaluationError);
   EXPECT_NE(r.message.find("sqrt_term"), std::string::npos) << r.message;
 }
@@ -97,33 +97,33 @@ TEST(GpsqpNlp, InvalidProblemIsAStatus) {
   test::QpProblem qp(nlp::Matrix::Identity(2, 2), Vector::Zero(2), nlp::Matrix::Ones(1, 2),
                      Vector::Constant(1, 1.0), Vector::Constant(1, 0.0), Vector::Zero(2),
                      Vector::Ones(2), Vector::Zero(2));  // g_lower > g_upper
-  auto r = solvers::make_solver("gpsqp")->solve(qp);
+  auto r = nlp::make_solver("gpsqp")->solve(qp);
   EXPECT_EQ(r.status, SolveStatus::kInvalidProblem) << r.message;
   // A warm start of the wrong size.
   test::QpProblem ok(nlp::Matrix::Identity(2, 2), Vector::Zero(2), nlp::Matrix::Ones(1, 2),
                      Vector::Constant(1, 0.0), Vector::Constant(1, 1.0), Vector::Zero(2),
                      Vector::Ones(2), Vector::Zero(2));
-  solvers::SolveResult res;
+  nlp::SolveResult res;
   res.x = Vector::Zero(3);
-  auto s = solvers::make_solver("gpsqp");
-  s->solve(ok, res, solvers::StartPoint::kPrimal);
+  auto s = nlp::make_solver("gpsqp");
+  s->solve(ok, res, nlp::StartPoint::kPrimal);
   EXPECT_EQ(res.status, SolveStatus::kInvalidProblem) << res.message;
   // ... and the solver still works afterwards.
-  s->solve(ok, res, solvers::StartPoint::kProblemInitial);
+  s->solve(ok, res, nlp::StartPoint::kProblemInitial);
   EXPECT_EQ(res.status, SolveStatus::kConverged) << res.message;
 }
 
 TEST(GpsqpNlp, NonlinearProblemBudgets) {
   auto p = two_var_problem<UnitX>(1.0, 1.0, Vector::Zero(2));
-  solvers::SolverOptions o;
+  nlp::SolverOptions o;
   o.max_iterations = 1;
-  auto r = solvers::make_solver("gpsqp", o)->solve(*p);
+  auto r = nlp::make_solver("gpsqp", o)->solve(*p);
   EXPECT_EQ(r.status, SolveStatus::kMaxIterations) << r.message;
   EXPECT_EQ(r.iterations, 1);
   EXPECT_TRUE(r.x.allFinite());
-  solvers::SolverOptions t;
+  nlp::SolverOptions t;
   t.time_budget = 1e-12;
-  r = solvers::make_solver("gpsqp", t)->solve(*p);
+  r = nlp::make_solver("gpsqp", t)->solve(*p);
   EXPECT_EQ(r.status, SolveStatus::kTimeBudget) << r.message;
 }
 
@@ -146,21 +146,21 @@ TEST(GpsqpNlp, LongBandedQpUsesTheSparsePathAutomatically) {
   for (int i = 0; i < n; ++i) q[i] = std::sin(0.05 * i) * 3.0;
   test::QpProblem qp(h, q, a, Vector::Constant(m, -0.3), Vector::Constant(m, 0.3),
                      Vector::Constant(n, -0.5), Vector::Constant(n, 0.6), Vector::Zero(n));
-  auto rs = solvers::make_solver("gpsqp")->solve(qp);
+  auto rs = nlp::make_solver("gpsqp")->solve(qp);
   ASSERT_EQ(rs.status, SolveStatus::kConverged) << rs.message;
-  EXPECT_EQ(rs.counters.at("sparse"), 1.0);
-  EXPECT_EQ(rs.counters.at("constraint_blocks"), m);
-  solvers::SolverOptions o;
+  EXPECT_EQ(rs.counters.sparse_linear_algebra, 1.0);
+  EXPECT_EQ(rs.counters.constraint_blocks, m);
+  nlp::SolverOptions o;
   o.backend["linear_solver"] = std::string("dense");
-  auto rd = solvers::make_solver("gpsqp", o)->solve(qp);
+  auto rd = nlp::make_solver("gpsqp", o)->solve(qp);
   ASSERT_EQ(rd.status, SolveStatus::kConverged) << rd.message;
-  EXPECT_EQ(rd.counters.at("sparse"), 0.0);
+  EXPECT_EQ(rd.counters.sparse_linear_algebra, 0.0);
   EXPECT_LT((rs.x - rd.x).lpNorm<Eigen::Infinity>(), 1e-9);
   EXPECT_LT(rs.kkt_residual, 1e-8);
   RecordProperty("sparse_time_us", std::to_string(1e6 * rs.wall_time));
   RecordProperty("dense_time_us", std::to_string(1e6 * rd.wall_time));
-  std::printf("n = %d: sparse %.2f ms, dense %.2f ms, %g QP iterations\n", n, 1e3 * rs.wall_time,
-              1e3 * rd.wall_time, rs.counters.at("qp_iterations"));
+  std::printf("n = %d: sparse %.2f ms, dense %.2f ms, %d QP iterations\n", n, 1e3 * rs.wall_time,
+              1e3 * rd.wall_time, rs.counters.qp_iterations);
 }
 
 }  // namespace

@@ -10,8 +10,9 @@
 #include <random>
 
 #include "ocp_fixture.hpp"
+#include "ppfc/control/ocp_driver.hpp"
+#include "ppfc/nlp/solver.hpp"
 #include "ppfc/solvers/gpsqp.hpp"
-#include "ppfc/solvers/solver.hpp"
 
 namespace {
 
@@ -54,17 +55,18 @@ Outcome run(problems::Formulation formulation, const char* linear_solver, int st
   oo.formulation = formulation;
   problems::PpfcOcp a(ppfc::testing::printing_panda(), ppfc::testing::cylinder_raster(), oo);
   problems::PpfcOcp b(ppfc::testing::printing_panda(), ppfc::testing::cylinder_raster(), oo);
-  solvers::SolverOptions so;
+  control::OcpDriver da(a), db(b);
+  nlp::SolverOptions so;
   so.tolerance = tolerance;
-  so.hessian = solvers::HessianChoice::kGaussNewton;
+  so.hessian = nlp::HessianChoice::kGaussNewton;
   so.backend["linear_solver"] = std::string(linear_solver);
   if (std::getenv("GPSQP_OCP_PRINT") != nullptr) so.print_level = 1;
-  auto gp = solvers::make_solver("gpsqp", so);
-  solvers::SolverOptions si;
+  auto gp = nlp::make_solver("gpsqp", so);
+  nlp::SolverOptions si;
   si.tolerance = 1e-10;
-  si.hessian = solvers::HessianChoice::kGaussNewton;
+  si.hessian = nlp::HessianChoice::kGaussNewton;
   si.backend["bound_relax_factor"] = 0.0;  // compare against the unrelaxed limits
-  auto ip = solvers::make_solver("ipopt", si);
+  auto ip = nlp::make_solver("ipopt", si);
   std::mt19937 rng(23);
   Outcome out;
   const std::size_t segments = a.path().num_segments();
@@ -75,17 +77,17 @@ Outcome run(problems::Formulation formulation, const char* linear_solver, int st
     a.set_state(s);
     b.set_state(s);
     const VectorXd guess = VectorXd::Zero(a.num_inputs());
-    const auto rg = a.solve(*gp, guess);
-    const auto ri = b.solve(*ip, guess);
+    const auto rg = da.solve(*gp, guess);
+    const auto ri = db.solve(*ip, guess);
     ++out.states;
-    EXPECT_TRUE(solvers::usable(rg.status)) << "state " << i << ": " << rg.message;
-    EXPECT_TRUE(solvers::usable(ri.status)) << "state " << i << ": " << ri.message;
-    out.converged += solvers::succeeded(rg.status) ? 1 : 0;
-    out.capped += rg.status == solvers::SolveStatus::kMaxIterations ? 1 : 0;
+    EXPECT_TRUE(nlp::usable(rg.status)) << "state " << i << ": " << rg.message;
+    EXPECT_TRUE(nlp::usable(ri.status)) << "state " << i << ": " << ri.message;
+    out.converged += nlp::succeeded(rg.status) ? 1 : 0;
+    out.capped += rg.status == nlp::SolveStatus::kMaxIterations ? 1 : 0;
     out.inner += rg.inner_iterations;
-    if (!solvers::succeeded(rg.status) && std::getenv("GPSQP_OCP_VERBOSE") != nullptr) {
+    if (!nlp::succeeded(rg.status) && std::getenv("GPSQP_OCP_VERBOSE") != nullptr) {
       std::printf("state %d: %s (%s), %d inner iterations, %d outer\n", i,
-                  solvers::to_string(rg.status), rg.message.c_str(), rg.inner_iterations,
+                  nlp::to_string(rg.status), rg.message.c_str(), rg.inner_iterations,
                   rg.outer_iterations);
     }
     EXPECT_LE(rg.constraint_violation, 1e-9) << "state " << i;
@@ -105,8 +107,8 @@ Outcome run(problems::Formulation formulation, const char* linear_solver, int st
       out.matched += match ? 1 : 0;
       if (!match) {
         std::printf("state %d: objective gpsqp %.12g (%s) ipopt %.12g (%s), |mu - mu_ipopt| %.2e\n",
-                    i, rg.objective, solvers::to_string(rg.status), ri.objective,
-                    solvers::to_string(ri.status), mu_err);
+                    i, rg.objective, nlp::to_string(rg.status), ri.objective,
+                    nlp::to_string(ri.status), mu_err);
       }
     }
   }
@@ -162,12 +164,13 @@ TEST(GpsqpOcp, RecedingHorizonAlongThePathMatchesIpopt) {
   problems::OcpOptions oo;
   problems::PpfcOcp a(ppfc::testing::printing_panda(), ppfc::testing::cylinder_raster(), oo);
   problems::PpfcOcp b(ppfc::testing::printing_panda(), ppfc::testing::cylinder_raster(), oo);
-  solvers::SolverOptions so;
+  control::OcpDriver da(a), db(b);
+  nlp::SolverOptions so;
   so.tolerance = 1e-10;
-  so.hessian = solvers::HessianChoice::kGaussNewton;
-  auto gp = solvers::make_solver("gpsqp", so);
+  so.hessian = nlp::HessianChoice::kGaussNewton;
+  auto gp = nlp::make_solver("gpsqp", so);
   so.backend["bound_relax_factor"] = 0.0;
-  auto ip = solvers::make_solver("ipopt", so);
+  auto ip = nlp::make_solver("ipopt", so);
   std::mt19937 rng(3);
   problems::OcpState st = state_at(a, 0, rng);
   st.qd.setZero();
@@ -182,10 +185,10 @@ TEST(GpsqpOcp, RecedingHorizonAlongThePathMatchesIpopt) {
   for (int period = 0; period < periods; ++period) {
     a.set_state(st);
     b.set_state(st);
-    const auto rg = a.solve(*gp, guess);
-    const auto ri = b.solve(*ip, guess);
-    ASSERT_TRUE(solvers::usable(rg.status)) << "period " << period << ": " << rg.message;
-    ASSERT_TRUE(solvers::usable(ri.status)) << "period " << period << ": " << ri.message;
+    const auto rg = da.solve(*gp, guess);
+    const auto ri = db.solve(*ip, guess);
+    ASSERT_TRUE(nlp::usable(rg.status)) << "period " << period << ": " << rg.message;
+    ASSERT_TRUE(nlp::usable(ri.status)) << "period " << period << ": " << ri.message;
     EXPECT_LE(rg.constraint_violation, 1e-9);
     tg += rg.solve_time;
     ti += ri.solve_time;

@@ -4,28 +4,28 @@
 
 #include <cmath>
 
+#include "ppfc/nlp/solver.hpp"
 #include "ppfc/solvers/gpsqp.hpp"
-#include "ppfc/solvers/solver.hpp"
 #include "ppfc_qp.hpp"
 
 namespace {
 
 using namespace ppfc;
 using nlp::Index;
+using nlp::SolveStatus;
 using nlp::Vector;
-using solvers::SolveStatus;
 
 // Ipopt relaxes every bound by bound_relax_factor (1e-8 relative) before it solves; with
 // the PPFC's small row coefficients (dt^2 / 2 = 5e-5) and large multipliers that moves
 // its objective by ~1e-6 relative. The reference is therefore Ipopt without relaxation.
-std::unique_ptr<solvers::Solver> reference_ipopt() {
-  solvers::SolverOptions o;
+std::unique_ptr<nlp::Solver> reference_ipopt() {
+  nlp::SolverOptions o;
   o.backend["bound_relax_factor"] = 0.0;
   o.tolerance = 1e-10;
-  return solvers::make_solver("ipopt", o);
+  return nlp::make_solver("ipopt", o);
 }
 
-int active_rows(const solvers::SolveResult& r) {
+int active_rows(const nlp::SolveResult& r) {
   int k = 0;
   for (Index i = 0; i < r.lambda.size(); ++i) k += r.lambda[i] != 0.0 ? 1 : 0;
   return k;
@@ -50,21 +50,21 @@ TEST(GpsqpPpfcQp, JointLimitsSeparateIntoSevenBlocksOfEightVariables) {
     EXPECT_EQ(b.variable_block[static_cast<std::size_t>(j)],
               b.variable_block[static_cast<std::size_t>(j % 7)]);
   }
-  auto r = solvers::make_solver("gpsqp")->solve(qp);
-  EXPECT_EQ(r.counters.at("constraint_blocks"), 7.0);
+  auto r = nlp::make_solver("gpsqp")->solve(qp);
+  EXPECT_EQ(r.counters.constraint_blocks, 7.0);
 }
 
 TEST(GpsqpPpfcQp, MatchesIpoptWithActiveLimits) {
   auto qp = test::ppfc_qp();
   for (const char* cauchy : {"auto", "never"}) {
     for (const char* la : {"dense", "sparse"}) {
-      solvers::SolverOptions o;
+      nlp::SolverOptions o;
       o.backend["cauchy_step"] = std::string(cauchy);
       o.backend["linear_solver"] = std::string(la);
-      auto r = solvers::make_solver("gpsqp", o)->solve(qp);
+      auto r = nlp::make_solver("gpsqp", o)->solve(qp);
       ASSERT_EQ(r.status, SolveStatus::kConverged) << r.message;
       auto ri = reference_ipopt()->solve(qp);
-      ASSERT_TRUE(solvers::succeeded(ri.status)) << ri.message;
+      ASSERT_TRUE(nlp::succeeded(ri.status)) << ri.message;
       EXPECT_NEAR(r.objective, ri.objective, 1e-6 * std::max(1.0, std::abs(ri.objective)))
           << cauchy << " " << la;
       EXPECT_LT(r.constraint_violation, 1e-9);
@@ -79,19 +79,19 @@ TEST(GpsqpPpfcQp, MatchesIpoptWithActiveLimits) {
 TEST(GpsqpPpfcQp, WarmStartFromPerturbedSolution) {
   auto qp = test::ppfc_qp();
   solvers::GpsqpSolver solver;
-  solvers::SolveResult r;
-  solver.solve(qp, r, solvers::StartPoint::kProblemInitial);
+  nlp::SolveResult r;
+  solver.solve(qp, r, nlp::StartPoint::kProblemInitial);
   ASSERT_EQ(r.status, SolveStatus::kConverged) << r.message;
   const double f_opt = r.objective;
-  const double cold_qp = r.counters.at("qp_iterations");
+  const double cold_qp = r.counters.qp_iterations;
   std::mt19937 rng(1);
   std::normal_distribution<double> normal;
   for (int k = 0; k < 10; ++k) {
     for (Index j = 0; j < r.x.size(); ++j) r.x[j] += 1e-2 * normal(rng);
-    solver.solve(qp, r, solvers::StartPoint::kPrimalDual);
+    solver.solve(qp, r, nlp::StartPoint::kPrimalDual);
     ASSERT_EQ(r.status, SolveStatus::kConverged) << r.message;
     EXPECT_NEAR(r.objective, f_opt, 1e-9 * std::max(1.0, std::abs(f_opt)));
-    EXPECT_LE(r.counters.at("qp_iterations"), cold_qp);
+    EXPECT_LE(r.counters.qp_iterations, cold_qp);
   }
 }
 
@@ -105,7 +105,7 @@ TEST(GpsqpPpfcQp, RecedingHorizonAgreesWithIpopt) {
   spec.acceleration_bounds = false;
   solvers::GpsqpSolver solver;
   auto ipopt = reference_ipopt();
-  solvers::SolveResult r;
+  nlp::SolveResult r;
   bool first = true;
   double max_gap = 0.0;
   for (int period = 0; period < 60; ++period) {
@@ -127,11 +127,10 @@ TEST(GpsqpPpfcQp, RecedingHorizonAgreesWithIpopt) {
       r.z_lower.head(49) = zl.tail(49);
       r.z_upper.head(49) = zu.tail(49);
     }
-    solver.solve(qp, r,
-                 first ? solvers::StartPoint::kProblemInitial : solvers::StartPoint::kPrimalDual);
+    solver.solve(qp, r, first ? nlp::StartPoint::kProblemInitial : nlp::StartPoint::kPrimalDual);
     ASSERT_EQ(r.status, SolveStatus::kConverged) << "period " << period << ": " << r.message;
     auto ri = ipopt->solve(qp);
-    ASSERT_TRUE(solvers::succeeded(ri.status)) << ri.message;
+    ASSERT_TRUE(nlp::succeeded(ri.status)) << ri.message;
     const double gap = std::abs(r.objective - ri.objective) / std::max(1.0, std::abs(ri.objective));
     max_gap = std::max(max_gap, gap);
     EXPECT_LT(gap, 1e-6) << "period " << period;

@@ -9,8 +9,8 @@
 #include <limits>
 #include <random>
 
+#include "ppfc/nlp/solver.hpp"
 #include "ppfc/solvers/gpsqp.hpp"
-#include "ppfc/solvers/solver.hpp"
 #include "qp_problem.hpp"
 
 namespace {
@@ -18,8 +18,8 @@ namespace {
 using namespace ppfc;
 using nlp::Index;
 using nlp::Matrix;
+using nlp::SolveStatus;
 using nlp::Vector;
-using solvers::SolveStatus;
 constexpr double kInf = nlp::kInfinity;
 
 struct RandomQpSpec {
@@ -79,7 +79,7 @@ test::QpProblem random_qp(const RandomQpSpec& spec) {
 }
 
 // Exact KKT check of a QP result (conventions of problem.hpp).
-void expect_kkt(test::QpProblem& qp, const solvers::SolveResult& r, double tol = 1e-7) {
+void expect_kkt(test::QpProblem& qp, const nlp::SolveResult& r, double tol = 1e-7) {
   const auto& s = qp.structure();
   const Matrix& a = qp.constraint_matrix();
   Vector grad = qp.hessian() * r.x + qp.linear_term();
@@ -110,8 +110,8 @@ void expect_kkt(test::QpProblem& qp, const solvers::SolveResult& r, double tol =
   }
 }
 
-solvers::SolverOptions with_backend(const std::string& name, const std::string& value) {
-  solvers::SolverOptions o;
+nlp::SolverOptions with_backend(const std::string& name, const std::string& value) {
+  nlp::SolverOptions o;
   o.backend[name] = value;
   return o;
 }
@@ -128,15 +128,15 @@ TEST(GpsqpQp, RandomQpsMatchIpoptAndSatisfyKkt) {
     auto r = solvers::make_gpsqp_solver()->solve(qp);
     ASSERT_EQ(r.status, SolveStatus::kConverged) << "seed " << seed << ": " << r.message;
     expect_kkt(qp, r);
-    auto ri = solvers::make_solver("ipopt")->solve(qp);
-    ASSERT_TRUE(solvers::succeeded(ri.status)) << ri.message;
+    auto ri = nlp::make_solver("ipopt")->solve(qp);
+    ASSERT_TRUE(nlp::succeeded(ri.status)) << ri.message;
     EXPECT_NEAR(r.objective, ri.objective, 1e-6 * std::max(1.0, std::abs(ri.objective)))
         << "seed " << seed;
     EXPECT_LT((r.x - ri.x).lpNorm<Eigen::Infinity>(), 1e-5) << "seed " << seed;
-    EXPECT_GT(r.counters.at("qp_iterations"), 0.0);
+    EXPECT_GT(r.counters.qp_iterations, 0.0);
     // Result fields agree with the generic evaluation.
-    solvers::SolveResult copy = r;
-    solvers::evaluate_result(qp, copy);
+    nlp::SolveResult copy = r;
+    nlp::evaluate_result(qp, copy);
     EXPECT_NEAR(copy.objective, r.objective, 1e-12 * std::max(1.0, std::abs(r.objective)));
     EXPECT_NEAR(copy.kkt_residual, r.kkt_residual, 1e-10);
     EXPECT_NEAR(copy.constraint_violation, r.constraint_violation, 1e-12);
@@ -161,7 +161,7 @@ TEST(GpsqpQp, BoundOnlyQp) {
   auto r = solvers::make_gpsqp_solver()->solve(qp);
   ASSERT_EQ(r.status, SolveStatus::kConverged) << r.message;
   expect_kkt(qp, r);
-  auto ri = solvers::make_solver("ipopt")->solve(qp);
+  auto ri = nlp::make_solver("ipopt")->solve(qp);
   EXPECT_NEAR(r.objective, ri.objective, 1e-6 * std::max(1.0, std::abs(ri.objective)));
 }
 
@@ -238,7 +238,7 @@ TEST(GpsqpQp, DegenerateVertexManyActiveConstraints) {
   auto r = solvers::make_gpsqp_solver()->solve(qp);
   ASSERT_EQ(r.status, SolveStatus::kConverged) << r.message;
   expect_kkt(qp, r);
-  auto ri = solvers::make_solver("ipopt")->solve(qp);
+  auto ri = nlp::make_solver("ipopt")->solve(qp);
   EXPECT_NEAR(r.objective, ri.objective, 1e-6);
 }
 
@@ -273,8 +273,8 @@ TEST(GpsqpQp, DenseAndSparsePathsAgree) {
   auto rs = solvers::make_gpsqp_solver(with_backend("linear_solver", "sparse"))->solve(qp);
   ASSERT_EQ(rd.status, SolveStatus::kConverged) << rd.message;
   ASSERT_EQ(rs.status, SolveStatus::kConverged) << rs.message;
-  EXPECT_EQ(rd.counters.at("sparse"), 0.0);
-  EXPECT_EQ(rs.counters.at("sparse"), 1.0);
+  EXPECT_EQ(rd.counters.sparse_linear_algebra, 0.0);
+  EXPECT_EQ(rs.counters.sparse_linear_algebra, 1.0);
   EXPECT_LT((rd.x - rs.x).lpNorm<Eigen::Infinity>(), 1e-9);
   EXPECT_NEAR(rd.objective, rs.objective, 1e-10 * std::max(1.0, std::abs(rd.objective)));
   expect_kkt(qp, rs);
@@ -287,17 +287,17 @@ TEST(GpsqpQp, WarmStartFromOwnSolutionIsCheap) {
   spec.seed = 5;
   auto qp = random_qp(spec);
   solvers::GpsqpSolver solver;
-  solvers::SolveResult r;
-  solver.solve(qp, r, solvers::StartPoint::kProblemInitial);
+  nlp::SolveResult r;
+  solver.solve(qp, r, nlp::StartPoint::kProblemInitial);
   ASSERT_EQ(r.status, SolveStatus::kConverged) << r.message;
-  const double cold_qp = r.counters.at("qp_iterations");
+  const double cold_qp = r.counters.qp_iterations;
   const Vector x = r.x;
-  solver.solve(qp, r, solvers::StartPoint::kPrimalDual);
+  solver.solve(qp, r, nlp::StartPoint::kPrimalDual);
   ASSERT_EQ(r.status, SolveStatus::kConverged) << r.message;
   EXPECT_LT((r.x - x).lpNorm<Eigen::Infinity>(), 1e-10);
-  EXPECT_LE(r.counters.at("qp_iterations"), 2.0);
-  EXPECT_LT(r.counters.at("qp_iterations"), cold_qp);
-  EXPECT_EQ(r.counters.at("active_set_changes"), 0.0);
+  EXPECT_LE(r.counters.qp_iterations, 2.0);
+  EXPECT_LT(r.counters.qp_iterations, cold_qp);
+  EXPECT_EQ(r.counters.active_set_changes, 0.0);
 }
 
 TEST(GpsqpQp, InfeasibleStartIsProjectedFirst) {
@@ -307,7 +307,7 @@ TEST(GpsqpQp, InfeasibleStartIsProjectedFirst) {
   qp.mutable_structure().x_initial = Vector::Constant(qp.num_variables(), 50.0);
   auto r = solvers::make_gpsqp_solver()->solve(qp);
   ASSERT_EQ(r.status, SolveStatus::kConverged) << r.message;
-  EXPECT_GE(r.counters.at("projections"), 1.0);
+  EXPECT_GE(r.counters.projections, 1.0);
   expect_kkt(qp, r);
 }
 
@@ -320,15 +320,15 @@ TEST(GpsqpQp, BudgetsReturnFeasibleIterate) {
   auto qp = random_qp(spec);
   qp.mutable_structure().x_initial = Vector::Constant(qp.num_variables(), 5.0);
   {
-    solvers::SolverOptions o;
+    nlp::SolverOptions o;
     o.max_iterations = 0;
     auto r = solvers::make_gpsqp_solver(o)->solve(qp);
     EXPECT_EQ(r.status, SolveStatus::kMaxIterations) << r.message;
     EXPECT_LT(r.constraint_violation, 1e-8);  // the projected start
-    EXPECT_TRUE(solvers::usable(r.status));
+    EXPECT_TRUE(nlp::usable(r.status));
   }
   {
-    solvers::SolverOptions o;
+    nlp::SolverOptions o;
     o.backend["max_qp_iterations"] = 2;
     o.max_iterations = 1;
     auto r = solvers::make_gpsqp_solver(o)->solve(qp);
@@ -336,7 +336,7 @@ TEST(GpsqpQp, BudgetsReturnFeasibleIterate) {
     EXPECT_LT(r.constraint_violation, 1e-8);
   }
   {
-    solvers::SolverOptions o;
+    nlp::SolverOptions o;
     o.time_budget = 1e-9;
     auto r = solvers::make_gpsqp_solver(o)->solve(qp);
     EXPECT_EQ(r.status, SolveStatus::kTimeBudget) << r.message;
@@ -353,14 +353,14 @@ TEST(GpsqpQp, BadOptionsAreReported) {
     EXPECT_EQ(r.status, SolveStatus::kInvalidOption) << name;
     EXPECT_NE(r.message.find(name), std::string::npos) << r.message;
   }
-  solvers::SolverOptions o;
+  nlp::SolverOptions o;
   o.backend["sparse_threshold"] = 1.5;  // not an integer
   EXPECT_EQ(solvers::make_gpsqp_solver(o)->solve(qp).status, SolveStatus::kInvalidOption);
-  solvers::SolverOptions o2;
+  nlp::SolverOptions o2;
   o2.tolerance = -1.0;
   EXPECT_EQ(solvers::make_gpsqp_solver(o2)->solve(qp).status, SolveStatus::kInvalidOption);
-  solvers::SolverOptions o3;
-  o3.hessian = solvers::HessianChoice::kQuasiNewton;
+  nlp::SolverOptions o3;
+  o3.hessian = nlp::HessianChoice::kQuasiNewton;
   o3.backend["linear_solver"] = std::string("sparse");
   EXPECT_EQ(solvers::make_gpsqp_solver(o3)->solve(qp).status, SolveStatus::kInvalidOption);
 }
@@ -369,12 +369,12 @@ TEST(GpsqpQp, QuasiNewtonSolvesQp) {
   RandomQpSpec spec;
   spec.seed = 13;
   auto qp = random_qp(spec);
-  solvers::SolverOptions o;
-  o.hessian = solvers::HessianChoice::kQuasiNewton;
+  nlp::SolverOptions o;
+  o.hessian = nlp::HessianChoice::kQuasiNewton;
   o.max_iterations = 200;
   auto r = solvers::make_gpsqp_solver(o)->solve(qp);
-  ASSERT_TRUE(solvers::succeeded(r.status)) << r.message;
-  auto ri = solvers::make_solver("ipopt")->solve(qp);
+  ASSERT_TRUE(nlp::succeeded(r.status)) << r.message;
+  auto ri = nlp::make_solver("ipopt")->solve(qp);
   EXPECT_NEAR(r.objective, ri.objective, 1e-6 * std::max(1.0, std::abs(ri.objective)));
 }
 

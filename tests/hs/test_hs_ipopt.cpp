@@ -14,13 +14,12 @@
 #include <string>
 #include <tuple>
 
+#include "ppfc/nlp/solver.hpp"
 #include "ppfc/problems/hs.hpp"
-#include "ppfc/solvers/solver.hpp"
 
 namespace hs = ppfc::problems::hs;
 namespace nlp = ppfc::nlp;
-namespace solvers = ppfc::solvers;
-using solvers::HessianChoice;
+using nlp::HessianChoice;
 
 namespace {
 
@@ -114,20 +113,20 @@ TEST_P(HsIpopt, ReachesThePublishedOptimum) {
   const auto& info = hs::find_hs_problem(name);
   auto problem = info.build();
 
-  solvers::SolverOptions options;
+  nlp::SolverOptions options;
   options.tolerance = 1e-8;
   options.hessian = hessian;
   // Limited-memory BFGS converges superlinearly at best; give it room.
   options.max_iterations = hessian == HessianChoice::kExact ? 500 : 3000;
-  auto solver = solvers::make_solver("ipopt", options);
-  const solvers::SolveResult r = solver->solve(*problem);
+  auto solver = nlp::make_solver("ipopt", options);
+  const nlp::SolveResult r = solver->solve(*problem);
 
   RecordProperty("iterations", r.iterations);
-  RecordProperty("solve_status", solvers::to_string(r.status));
+  RecordProperty("solve_status", nlp::to_string(r.status));
   RecordProperty("objective", std::to_string(r.objective));
   auto& row = table()[info.number];
   row.first = info.name;
-  const std::string status = std::string(solvers::to_string(r.status)) +
+  const std::string status = std::string(nlp::to_string(r.status)) +
                              (known_exception(name, hessian) != nullptr ? ", exception" : "");
   if (hessian == HessianChoice::kExact) {
     row.second.exact = r.iterations;
@@ -140,14 +139,14 @@ TEST_P(HsIpopt, ReachesThePublishedOptimum) {
   const double tol = 1e-6 * std::max(1.0, std::abs(info.f_star));
   if (const auto* e = known_exception(name, hessian)) {
     RecordProperty("known_exception", e->reason);
-    EXPECT_TRUE(solvers::usable(r.status)) << name << ": " << r.message;
+    EXPECT_TRUE(nlp::usable(r.status)) << name << ": " << r.message;
     EXPECT_NEAR(r.objective, e->reached, 1e-6 * std::max(1.0, std::abs(e->reached)))
         << name << " is a documented exception (" << e->reason
         << ") but no longer ends where documented: update kKnownExceptions";
     return;
   }
-  EXPECT_TRUE(solvers::succeeded(r.status))
-      << name << ": " << solvers::to_string(r.status) << " - " << r.message;
+  EXPECT_TRUE(nlp::succeeded(r.status))
+      << name << ": " << nlp::to_string(r.status) << " - " << r.message;
   EXPECT_NEAR(r.objective, info.f_star, tol) << name << " after " << r.iterations << " iterations";
   EXPECT_LE(r.constraint_violation, 1e-6) << name;
   ASSERT_EQ(r.x.size(), problem->num_variables());

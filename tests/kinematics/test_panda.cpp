@@ -120,111 +120,67 @@ TEST(kinematicsPanda, SameAsSharedReferenceUrdf) {
   }
 }
 
-// reference_fk.json: the layout is described by ../shared/robots/README*; it is read
-// defensively: a list of samples (top level, or under one of a few usual keys), each with
-// joint positions and a position, optionally a rotation (3x3 nested or 9 row-major
-// numbers) or a quaternion; optional top-level "base"/"tip" link names.
-const nlohmann::json* find_key(const nlohmann::json& j, std::initializer_list<const char*> keys) {
-  if (!j.is_object()) return nullptr;
-  for (const char* k : keys) {
-    if (j.contains(k)) return &j.at(k);
-  }
-  return nullptr;
-}
-
-bool to_vector(const nlohmann::json& j, Eigen::VectorXd& out) {
-  if (!j.is_array()) return false;
-  out.resize(static_cast<Eigen::Index>(j.size()));
-  for (std::size_t i = 0; i < j.size(); ++i) {
-    if (!j[i].is_number()) return false;
-    out[static_cast<Eigen::Index>(i)] = j[i].get<double>();
-  }
-  return true;
-}
-
-bool to_rotation(const nlohmann::json& j, Eigen::Matrix3d& out) {
-  Eigen::VectorXd flat;
-  if (j.is_array() && j.size() == 3 && j[0].is_array()) {
-    for (int r = 0; r < 3; ++r) {
-      Eigen::VectorXd row;
-      if (!to_vector(j[static_cast<std::size_t>(r)], row) || row.size() != 3) return false;
-      out.row(r) = row.transpose();
+// reference_fk.json (layout in ../shared/robots/README.md): top-level "chains", each with
+// base_link, tip_link, joint_names and samples of q, position, rotation (3x3 nested,
+// row-major) and a 6 x N geometric Jacobian [linear; angular] in the base frame, all
+// computed with orocos KDL. Both chains (flange and hand TCP) are checked through the
+// shared URDF, and the flange chain also through the project's own robots/panda.urdf.
+Eigen::MatrixXd to_matrix(const nlohmann::json& j, std::size_t rows, std::size_t cols) {
+  if (!j.is_array() || j.size() != rows)
+    throw std::runtime_error("expected " + std::to_string(rows) + " rows");
+  Eigen::MatrixXd m(static_cast<Eigen::Index>(rows), static_cast<Eigen::Index>(cols));
+  for (std::size_t r = 0; r < rows; ++r) {
+    const auto& row = j[r];
+    if (!row.is_array() || row.size() != cols) {
+      throw std::runtime_error("row " + std::to_string(r) + " is not " + std::to_string(cols) +
+                               " numbers");
     }
-    return true;
+    for (std::size_t c = 0; c < cols; ++c) {
+      m(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c)) = row[c].get<double>();
+    }
   }
-  if (to_vector(j, flat) && flat.size() == 9) {
-    out = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(flat.data());
-    return true;
-  }
-  return false;
+  return m;
 }
 
 TEST(kinematicsPanda, ReproducesSharedReferenceFk) {
   PPFC_REQUIRE_SHARED("robots/panda.urdf");
   PPFC_REQUIRE_SHARED("robots/reference_fk.json");
   const auto dir = ppfc::testing::shared_dir() / "robots";
-  nlohmann::json doc;
-  try {
-    doc = nlohmann::json::parse(read_text(dir / "reference_fk.json"));
-  } catch (const std::exception& e) {
-    FAIL() << "cannot parse " << dir / "reference_fk.json"
-           << ": " << e.what();
-  }
-  std::string base = kPandaBaseLink, tip = kPandaFlangeLink;
-  if (const auto* b = find_key(doc, {"base", "base_link"}); b && b->is_string()) base = *b;
-  if (const auto* t = find_key(doc, {"tip", "tip_link", "ee_link", "frame"}); t && t->is_string()) {
-    tip = *t;
-  }
-  const nlohmann::json* samples =
-      doc.is_array()
-          ? &doc
-          : find_key(doc, {"samples", "configurations", "cases", "data", "entries", "poses"});
-  ASSERT_TRUE(samples && samples->is_array() && !samples->empty())
-      << dir / "reference_fk.json"
-      << ": unrecognised layout (expected a list of samples, at top level or under 'samples'); "
-         "see the README in that folder and adapt this test";
-  const Chain real = Chain::from_urdf_file(dir / "panda.urdf", base, tip);
-  ChainData data(real);
+  const auto file = dir / "reference_fk.json";
   int checked = 0;
-  for (const auto& s : *samples) {
-    Eigen::VectorXd q, p;
-    const auto* qj = find_key(s, {"q", "joint_positions", "joints"});
-    const auto* pj = find_key(s, {"position", "p", "translation", "xyz"});
-    ASSERT_TRUE(qj && pj && to_vector(*qj, q) && to_vector(*pj, p) && p.size() == 3)
-        << "sample " << checked << " of reference_fk.json: expected numeric 'q' and 'position'";
-    ASSERT_EQ(q.size(), real.num_joints()) << "sample " << checked;
-    compute_jacobian(real, data, q);
-    EXPECT_LT((data.position - p).cwiseAbs().maxCoeff(), 1e-9) << "sample " << checked;
-    if (const auto* rj = find_key(s, {"rotation", "R", "orientation"})) {
-      Eigen::Matrix3d r;
-      ASSERT_TRUE(to_rotation(*rj, r)) << "sample " << checked << ": unrecognised rotation";
-      EXPECT_LT((data.rotation - r).cwiseAbs().maxCoeff(), 1e-9) << "sample " << checked;
-    } else if (const auto* quat = find_key(s, {"quaternion", "quat"})) {
-      Eigen::VectorXd v;
-      ASSERT_TRUE(to_vector(*quat, v) && v.size() == 4) << "sample " << checked;
-      // Ambiguous order (xyzw or wxyz): accept the one that matches, report otherwise.
-      const Eigen::Quaterniond xyzw(v[3], v[0], v[1], v[2]), wxyz(v[0], v[1], v[2], v[3]);
-      const double e = std::min((xyzw.toRotationMatrix() - data.rotation).cwiseAbs().maxCoeff(),
-                                (wxyz.toRotationMatrix() - data.rotation).cwiseAbs().maxCoeff());
-      EXPECT_LT(e, 1e-9) << "sample " << checked;
-    }
-    if (const auto* jj = find_key(s, {"jacobian", "J"})) {
-      Eigen::MatrixXd jac(6, real.num_joints());
-      bool ok = jj->is_array() && jj->size() == 6;
-      for (std::size_t r = 0; ok && r < 6; ++r) {
-        Eigen::VectorXd row;
-        ok = to_vector((*jj)[r], row) && row.size() == real.num_joints();
-        if (ok) jac.row(static_cast<Eigen::Index>(r)) = row.transpose();
-      }
-      if (ok) {
-        EXPECT_LT((data.jacobian - jac).cwiseAbs().maxCoeff(), 1e-9) << "sample " << checked;
-      } else {
-        ADD_FAILURE() << "sample " << checked << ": 'jacobian' is not 6 rows of n numbers";
+  try {
+    const nlohmann::json doc = nlohmann::json::parse(read_text(file));
+    const auto& chains = doc.at("chains");
+    ASSERT_TRUE(chains.is_array() && !chains.empty()) << file << ": no chains";
+    for (const auto& c : chains) {
+      const std::string base = c.at("base_link"), tip = c.at("tip_link");
+      const Chain real = Chain::from_urdf_file(dir / c.at("urdf").get<std::string>(), base, tip);
+      ASSERT_EQ(real.joint_names(), c.at("joint_names").get<std::vector<std::string>>()) << tip;
+      std::vector<const Chain*> models = {&real};
+      const Chain ours = panda_chain();  // robots/panda.urdf, flange chain
+      if (base == kPandaBaseLink && tip == kPandaFlangeLink) models.push_back(&ours);
+      const auto n = static_cast<std::size_t>(real.num_joints());
+      for (const auto& s : c.at("samples")) {
+        const Eigen::VectorXd q = to_matrix(nlohmann::json::array({s.at("q")}), 1, n).row(0);
+        const Eigen::Vector3d p = to_matrix(nlohmann::json::array({s.at("position")}), 1, 3).row(0);
+        const Eigen::Matrix3d r = to_matrix(s.at("rotation"), 3, 3);
+        const Eigen::MatrixXd jac = to_matrix(s.at("jacobian"), 6, n);
+        const std::string label = tip + "/" + s.at("label").get<std::string>();
+        for (const Chain* model : models) {
+          ChainData data(*model);
+          compute_jacobian(*model, data, q);
+          EXPECT_LT((data.position - p).cwiseAbs().maxCoeff(), 1e-9) << label;
+          EXPECT_LT((data.rotation - r).cwiseAbs().maxCoeff(), 1e-9) << label;
+          EXPECT_LT((data.jacobian - jac).cwiseAbs().maxCoeff(), 1e-9) << label;
+          ++checked;
+        }
       }
     }
-    ++checked;
+  } catch (const std::exception& e) {
+    FAIL() << file << ": " << e.what() << " (layout: ../shared/robots/README.md)";
   }
-  EXPECT_GT(checked, 0);
+  // 2 chains x 6 samples through the shared URDF, 6 more through ours.
+  EXPECT_GE(checked, 18);
 }
 
 }  // namespace

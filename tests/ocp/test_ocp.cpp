@@ -7,9 +7,10 @@
 #include <sstream>
 
 #include "ocp_fixture.hpp"
+#include "ppfc/control/ocp_driver.hpp"
 #include "ppfc/nlp/derivative_checker.hpp"
+#include "ppfc/nlp/solver.hpp"
 #include "ppfc/problems/residuals.hpp"
-#include "ppfc/solvers/solver.hpp"
 
 namespace {
 
@@ -228,11 +229,12 @@ TEST(Ocp, IpoptSolvesBothFormulationsToTheSameOptimumWithinTheLimits) {
                               options_for(problems::Formulation::kCondensed));
   problems::PpfcOcp sparse(ppfc::testing::printing_panda(), ppfc::testing::cylinder_raster(),
                            options_for(problems::Formulation::kSparse));
-  solvers::SolverOptions so;
+  nlp::SolverOptions so;
   so.tolerance = 1e-10;
-  so.hessian = solvers::HessianChoice::kGaussNewton;
-  auto ipopt_c = solvers::make_solver("ipopt", so);
-  auto ipopt_s = solvers::make_solver("ipopt", so);
+  so.hessian = nlp::HessianChoice::kGaussNewton;
+  auto ipopt_c = nlp::make_solver("ipopt", so);
+  auto ipopt_s = nlp::make_solver("ipopt", so);
+  control::OcpDriver dc(condensed), ds(sparse);
   std::mt19937 rng(17);
   int compared = 0;
   for (int trial = 0; trial < 10; ++trial) {
@@ -240,10 +242,10 @@ TEST(Ocp, IpoptSolvesBothFormulationsToTheSameOptimumWithinTheLimits) {
     condensed.set_state(s.state);
     sparse.set_state(s.state);
     const VectorXd guess = VectorXd::Zero(condensed.num_inputs());
-    const auto a = condensed.solve(*ipopt_c, guess);
-    const auto b = sparse.solve(*ipopt_s, guess);
-    ASSERT_TRUE(solvers::succeeded(a.status)) << a.message;
-    ASSERT_TRUE(solvers::succeeded(b.status)) << b.message;
+    const auto a = dc.solve(*ipopt_c, guess);
+    const auto b = ds.solve(*ipopt_s, guess);
+    ASSERT_TRUE(nlp::succeeded(a.status)) << a.message;
+    ASSERT_TRUE(nlp::succeeded(b.status)) << b.message;
     EXPECT_LE(a.constraint_violation, 1e-7);
     EXPECT_LE(b.constraint_violation, 1e-7);
     if (a.segments == b.segments) {  // the same frozen K: the same NLP

@@ -73,11 +73,11 @@ TEST(ClosedLoop, InjectedSolverFailuresAreSurvivedWithinTheLimits) {
   sc.simulation.duration = 8.0;
   sim::RunOptions o;
   int period = 0;
-  o.solution_hook = [&](problems::OcpSolution& s) {
+  o.solution_hook = [&](control::OcpSolution& s) {
     ++period;
     // Short outages (served by the shifted plan) and one long one (braking).
     if ((period > 100 && period <= 103) || (period > 300 && period <= 340)) {
-      s.status = solvers::SolveStatus::kNumericalFailure;
+      s.status = nlp::SolveStatus::kNumericalFailure;
     }
   };
   sim::ClosedLoop loop(sc, o);

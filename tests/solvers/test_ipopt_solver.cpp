@@ -5,8 +5,8 @@
 #include <limits>
 
 #include "ppfc/nlp/nlp.hpp"
+#include "ppfc/nlp/solver.hpp"
 #include "ppfc/solvers/ipopt_solver.hpp"
-#include "ppfc/solvers/solver.hpp"
 
 namespace {
 
@@ -48,7 +48,7 @@ TEST(IpoptSolver, SolvesHs071WithExactHessian) {
   auto p = hs071();
   solvers::IpoptSolver solver;
   auto r = solver.solve(*p);
-  ASSERT_EQ(r.status, solvers::SolveStatus::kConverged) << r.message;
+  ASSERT_EQ(r.status, nlp::SolveStatus::kConverged) << r.message;
   EXPECT_NEAR(r.objective, kHs071Optimum, 1e-6 * kHs071Optimum);
   // Ipopt relaxes bounds by bound_relax_factor (1e-8 relative) before solving.
   EXPECT_LT(r.constraint_violation, 1e-7);
@@ -59,55 +59,55 @@ TEST(IpoptSolver, SolvesHs071WithExactHessian) {
 
 TEST(IpoptSolver, SolvesHs071WithLimitedMemory) {
   auto p = hs071();
-  solvers::SolverOptions o;
-  o.hessian = solvers::HessianChoice::kQuasiNewton;
-  auto r = solvers::make_solver("ipopt", o)->solve(*p);
-  ASSERT_TRUE(solvers::succeeded(r.status)) << r.message;
+  nlp::SolverOptions o;
+  o.hessian = nlp::HessianChoice::kQuasiNewton;
+  auto r = nlp::make_solver("ipopt", o)->solve(*p);
+  ASSERT_TRUE(nlp::succeeded(r.status)) << r.message;
   EXPECT_NEAR(r.objective, kHs071Optimum, 1e-6 * kHs071Optimum);
 }
 
 TEST(IpoptSolver, WarmStartFromOwnOptimumTakesFewIterations) {
   auto p = hs071();
   solvers::IpoptSolver solver;
-  solvers::SolveResult r;
-  solver.solve(*p, r, solvers::StartPoint::kProblemInitial);
-  ASSERT_EQ(r.status, solvers::SolveStatus::kConverged);
+  nlp::SolveResult r;
+  solver.solve(*p, r, nlp::StartPoint::kProblemInitial);
+  ASSERT_EQ(r.status, nlp::SolveStatus::kConverged);
   const int cold = r.iterations;
-  solver.solve(*p, r, solvers::StartPoint::kPrimalDual);  // ReOptimizeTNLP path
-  ASSERT_TRUE(solvers::succeeded(r.status)) << r.message;
+  solver.solve(*p, r, nlp::StartPoint::kPrimalDual);  // ReOptimizeTNLP path
+  ASSERT_TRUE(nlp::succeeded(r.status)) << r.message;
   EXPECT_NEAR(r.objective, kHs071Optimum, 1e-6 * kHs071Optimum);
   EXPECT_LT(r.iterations, cold);
 }
 
 TEST(IpoptSolver, IterationCapIsReported) {
   auto p = hs071();
-  solvers::SolverOptions o;
+  nlp::SolverOptions o;
   o.max_iterations = 2;
-  auto r = solvers::make_solver("ipopt", o)->solve(*p);
-  EXPECT_EQ(r.status, solvers::SolveStatus::kMaxIterations) << r.message;
+  auto r = nlp::make_solver("ipopt", o)->solve(*p);
+  EXPECT_EQ(r.status, nlp::SolveStatus::kMaxIterations) << r.message;
 }
 
 TEST(IpoptSolver, BadOptionIsReportedNotIgnored) {
-  solvers::SolverOptions o;
+  nlp::SolverOptions o;
   o.backend["mu_strategy"] = std::string("no-such-strategy");
   auto p = hs071();
-  auto r = solvers::make_solver("ipopt", o)->solve(*p);
-  EXPECT_EQ(r.status, solvers::SolveStatus::kInvalidOption);
+  auto r = nlp::make_solver("ipopt", o)->solve(*p);
+  EXPECT_EQ(r.status, nlp::SolveStatus::kInvalidOption);
   EXPECT_NE(r.message.find("mu_strategy"), std::string::npos) << r.message;
 }
 
 TEST(IpoptSolver, UnavailableLinearSolverIsRefusedBeforeIpoptSeesIt) {
-  solvers::SolverOptions o;
+  nlp::SolverOptions o;
   o.backend["linear_solver"] = std::string("ma97");  // would exit(1) inside Ipopt
   auto p = hs071();
-  auto r = solvers::make_solver("ipopt", o)->solve(*p);
-  EXPECT_EQ(r.status, solvers::SolveStatus::kInvalidOption);
+  auto r = nlp::make_solver("ipopt", o)->solve(*p);
+  EXPECT_EQ(r.status, nlp::SolveStatus::kInvalidOption);
   EXPECT_NE(r.message.find("ma97"), std::string::npos) << r.message;
 }
 
 TEST(IpoptSolver, UnknownSolverNameListsKnownOnes) {
   try {
-    solvers::make_solver("cplex");
+    nlp::make_solver("cplex");
     FAIL() << "expected std::invalid_argument";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("ipopt"), std::string::npos);
@@ -130,8 +130,8 @@ TEST(IpoptSolver, NanFromCallbackIsAnEvaluationErrorWithTheComponentName) {
   p.add_cost(std::make_shared<nlp::AutoDiffCost<1, NanAwayFromStart>>(
       "sqrt_term", std::vector<std::string>{"x"}));
   p.finalize();
-  auto r = solvers::make_solver("ipopt")->solve(p);
-  EXPECT_FALSE(solvers::succeeded(r.status));
+  auto r = nlp::make_solver("ipopt")->solve(p);
+  EXPECT_FALSE(nlp::succeeded(r.status));
   EXPECT_NE(r.message.find("sqrt_term"), std::string::npos) << r.message;
 }
 

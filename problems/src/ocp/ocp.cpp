@@ -510,8 +510,6 @@ PpfcOcp::PpfcOcp(kinematics::Chain chain, Path path, OcpOptions options,
   problem_->finalize();
 
   x_work_.setZero(problem_->num_variables());
-  mu_work_.setZero(num_inputs());
-  mu_prev_.setZero(num_inputs());
   k_work_.assign(static_cast<std::size_t>(hp), 0);
 }
 
@@ -616,59 +614,6 @@ void PpfcOcp::variables_from_mu(const VectorXd& mu, VectorXd& x) const {
 
 void PpfcOcp::mu_from_variables(const VectorXd& x, VectorXd& mu) const {
   mu = x.head(num_inputs());
-}
-
-OcpSolution PpfcOcp::solve(solvers::Solver& solver, const VectorXd& mu_guess) {
-  OcpSolution sol;
-  solvers::Stopwatch clock;
-  if (mu_guess.size() != num_inputs() || !mu_guess.allFinite()) {
-    sol.status = solvers::SolveStatus::kInvalidProblem;
-    sol.message = "initial guess mu has size " + std::to_string(mu_guess.size()) +
-                  " or is not finite (expected " + std::to_string(num_inputs()) + ")";
-    return sol;
-  }
-  const auto& s = problem_->structure();
-  const auto lo = s.x_lower.head(num_inputs()), up = s.x_upper.head(num_inputs());
-  mu_work_ = mu_guess.cwiseMax(lo).cwiseMin(up);
-  for (int it = 1; it <= options_.max_outer_iterations; ++it) {
-    track(mu_work_, k_work_);
-    freeze_segments(k_work_);
-    variables_from_mu(mu_work_, inner_.x);
-    const bool duals = inner_.lambda.size() == s.num_constraints &&
-                       inner_.z_lower.size() == s.num_variables && inner_.lambda.allFinite();
-    solver.solve(*problem_, inner_,
-                 duals ? solvers::StartPoint::kPrimalDual : solvers::StartPoint::kPrimal);
-    if (duals && !solvers::usable(inner_.status)) {
-      // Multipliers from another state or other segments can mislead an interior-point
-      // warm start; retry from the primal guess alone before giving up.
-      sol.inner_iterations += inner_.iterations;
-      ++sol.retries;
-      variables_from_mu(mu_work_, inner_.x);
-      solver.solve(*problem_, inner_, solvers::StartPoint::kPrimal);
-    }
-    sol.outer_iterations = it;
-    sol.inner_iterations += inner_.iterations;
-    sol.status = inner_.status;
-    sol.message = inner_.message;
-    if (!solvers::usable(inner_.status) || !inner_.x.allFinite()) {
-      sol.mu = mu_work_;
-      sol.segments = k_work_;
-      inner_.lambda.resize(0);  // do not warm-start from a failed solve
-      sol.solve_time = clock.seconds();
-      return sol;
-    }
-    mu_prev_ = mu_work_;
-    mu_from_variables(inner_.x, mu_work_);
-    sol.objective = inner_.objective;
-    sol.constraint_violation = inner_.constraint_violation;
-    sol.segments = k_work_;
-    const double change = (mu_work_ - mu_prev_).lpNorm<Eigen::Infinity>();
-    track(mu_work_, k_work_);
-    if (change < options_.outer_tolerance || k_work_ == sol.segments) break;
-  }
-  sol.mu = mu_work_;
-  sol.solve_time = clock.seconds();
-  return sol;
 }
 
 void PpfcOcp::gradient_mu(const VectorXd& mu, VectorXd& grad) {

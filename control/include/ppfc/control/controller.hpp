@@ -23,11 +23,12 @@
 #include <string_view>
 
 #include "ppfc/control/external.hpp"
+#include "ppfc/control/ocp_driver.hpp"
 #include "ppfc/kinematics/chain.hpp"
 #include "ppfc/kinematics/evaluate.hpp"
+#include "ppfc/nlp/solver.hpp"
 #include "ppfc/problems/ocp.hpp"
 #include "ppfc/problems/path.hpp"
-#include "ppfc/solvers/solver.hpp"
 
 namespace ppfc::control {
 
@@ -50,7 +51,7 @@ const char* to_string(ControlMode mode);
 
 struct ControlStatus {
   ControlMode mode = ControlMode::kNormal;
-  solvers::SolveStatus solve_status = solvers::SolveStatus::kConverged;
+  nlp::SolveStatus solve_status = nlp::SolveStatus::kConverged;
   std::string message;      // why the mode is not kNormal
   double solve_time = 0.0;  // seconds (OCP solve only)
   int iterations = 0;       // inner solver iterations, summed over Algorithm 2
@@ -103,11 +104,11 @@ class Controller {
 
 // Test and fault-injection hook: called with the OCP solution before it is used; may
 // overwrite the status (to simulate a solver failure or a budget overrun) or the inputs.
-using SolutionHook = std::function<void(problems::OcpSolution&)>;
+using SolutionHook = std::function<void(OcpSolution&)>;
 
 class PpfcController final : public Controller {
  public:
-  PpfcController(std::shared_ptr<problems::PpfcOcp> ocp, std::unique_ptr<solvers::Solver> solver,
+  PpfcController(std::shared_ptr<problems::PpfcOcp> ocp, std::unique_ptr<nlp::Solver> solver,
                  std::unique_ptr<ExternalController> external, ControllerOptions options = {});
 
   std::string name() const override { return "ppfc"; }
@@ -117,7 +118,7 @@ class PpfcController final : public Controller {
 
   void set_solution_hook(SolutionHook hook) { hook_ = std::move(hook); }
   problems::PpfcOcp& ocp() { return *ocp_; }
-  const problems::OcpSolution& last_solution() const { return solution_; }
+  const OcpSolution& last_solution() const { return solution_; }
   ExternalController& external() { return *external_; }
 
  private:
@@ -125,7 +126,7 @@ class PpfcController final : public Controller {
   void limit_command(const Measurement& m);
 
   std::shared_ptr<problems::PpfcOcp> ocp_;
-  std::unique_ptr<solvers::Solver> solver_;
+  std::unique_ptr<nlp::Solver> solver_;
   std::unique_ptr<ExternalController> external_;
   ControllerOptions options_;
   SolutionHook hook_;
@@ -137,7 +138,8 @@ class PpfcController final : public Controller {
   int n_, hp_;
   double dt_;
 
-  problems::OcpSolution solution_;
+  OcpDriver driver_;
+  OcpSolution solution_;
   Eigen::VectorXd mu_prev_;  // last usable solution, shifted as periods pass
   int reuse_ = 0;            // periods served from mu_prev_
   bool have_solution_ = false;

@@ -12,7 +12,8 @@
 //
 // Both minimise the same J(mu) (eq. 3) with the same cost terms, so they share the
 // optimum. A PpfcOcp is built once (structure frozen); each control period sets the
-// state (set_state) and runs Algorithm 2 (solve) warm-started from a shifted solution.
+// state (set_state); Algorithm 2 (control::OcpDriver) then tracks, freezes the segments
+// and runs an inner solver on problem(), warm-started from a shifted solution.
 #include <memory>
 #include <string>
 #include <vector>
@@ -22,7 +23,6 @@
 #include "ppfc/problems/ocp_options.hpp"
 #include "ppfc/problems/path.hpp"
 #include "ppfc/problems/stage.hpp"
-#include "ppfc/solvers/solver.hpp"
 
 namespace ppfc::problems {
 
@@ -51,20 +51,6 @@ struct OcpState {
   Eigen::VectorXd q, qd;  // measured joint positions and velocities
   Eigen::VectorXd u0;     // input applied in the previous period
   std::size_t k0 = 0;     // the controller's current segment
-};
-
-// What one Algorithm-2 solve returns.
-struct OcpSolution {
-  solvers::SolveStatus status = solvers::SolveStatus::kInvalidProblem;
-  std::string message;
-  Eigen::VectorXd mu;                 // the inputs u_1..u_hp (step-major)
-  std::vector<std::size_t> segments;  // k_1..k_hp the final solve was made with
-  double objective = 0.0;
-  int outer_iterations = 0;
-  int inner_iterations = 0;  // summed over the outer iterations
-  int retries = 0;           // inner solves repeated without multipliers
-  double solve_time = 0.0;   // seconds, all outer iterations
-  double constraint_violation = 0.0;
 };
 
 class PpfcOcp {
@@ -111,13 +97,6 @@ class PpfcOcp {
   void variables_from_mu(const Eigen::VectorXd& mu, Eigen::VectorXd& x) const;
   void mu_from_variables(const Eigen::VectorXd& x, Eigen::VectorXd& mu) const;
 
-  // Algorithm 2: freeze K along the prediction of mu_guess, solve, re-track, repeat.
-  // mu_guess is projected onto the acceleration bounds first.
-  OcpSolution solve(solvers::Solver& solver, const Eigen::VectorXd& mu_guess);
-
-  // The last warm start kept between solves (multipliers of the final inner solve).
-  solvers::SolveResult& last_inner_result() { return inner_; }
-
   // Evaluation at mu with the current frozen segments (for `ppfc ocp eval`, tests).
   struct Evaluation {
     std::vector<std::string> term_names;
@@ -145,8 +124,7 @@ class PpfcOcp {
   OcpState state_;
   std::unique_ptr<Impl> impl_;
   std::unique_ptr<nlp::CompositeProblem> problem_;
-  solvers::SolveResult inner_;
-  Eigen::VectorXd x_work_, mu_work_, mu_prev_;
+  Eigen::VectorXd x_work_;
   std::vector<std::size_t> k_work_;
 };
 

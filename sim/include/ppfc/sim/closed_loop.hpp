@@ -114,7 +114,7 @@ class ClosedLoop {
 };
 
 // Converts the scenario's solver section (throws ScenarioError for a bad value).
-solvers::SolverOptions solver_options(const SolverConfig& config);
+nlp::SolverOptions solver_options(const SolverConfig& config);
 
 // Output of a run (each file written to a temporary name and renamed, so a failed run
 // never leaves a half-written file behind).

@@ -286,7 +286,8 @@ IpoptSolver::~IpoptSolver() = default;
 
 void IpoptSolver::solve(nlp::Problem& problem, SolveResult& result, StartPoint start) {
   Stopwatch clock;
-  result.counters.clear();
+  result.counters = {};
+  result.timers = {};
   result.message.clear();
   if (!impl_->option_error.empty()) {
     result.status = SolveStatus::kInvalidOption;
@@ -389,3 +390,11 @@ std::unique_ptr<Solver> make_ipopt_solver(const SolverOptions& options) {
 }
 
 }  // namespace ppfc::solvers
+
+// Registration with nlp::make_solver; the symbol is kept by consumers' linkers
+// (solvers/CMakeLists.txt).
+extern "C" {
+extern const bool ppfc_ipopt_registered;
+const bool ppfc_ipopt_registered =
+    ppfc::nlp::register_solver("ipopt", &ppfc::solvers::make_ipopt_solver);
+}

@@ -30,27 +30,6 @@ bool finite(double v) {
   return std::abs(v) < kInf;
 }
 
-// Counter keys, constructed once (a map lookup with a literal longer than the small-
-// string buffer would allocate a temporary key on every solve).
-const std::string& key(int i) {
-  static const std::string keys[] = {"qp_iterations",
-                                     "active_set_changes",
-                                     "qp_solves",
-                                     "cauchy_steps",
-                                     "elastic_qps",
-                                     "projections",
-                                     "regularizations",
-                                     "line_search_backtracks",
-                                     "sparse",
-                                     "constraint_blocks",
-                                     "second_order_corrections",
-                                     "convexifications",
-                                     "eliminated_equalities"};
-  return keys[i];
-}
-
-constexpr int kCounters = 13;
-
 struct Failure {
   SolveStatus status;
   const char* message;
@@ -130,7 +109,7 @@ struct GpsqpSolver::Impl {
   bool elastic_used = false;
 
   // --- per-solve state -----------------------------------------------------------------
-  double counters[kCounters] = {};
+  nlp::SolveCounters counters;
   const GpsqpOptions* o = nullptr;
   const SolverOptions* so = nullptr;
   Stopwatch clock;
@@ -449,7 +428,7 @@ void GpsqpSolver::Impl::factor_hessian() {
       }
     }
     last_shift = shift;
-    counters[6] += 1;
+    counters.regularizations += 1;
     return;
   }
   if (factor.factor(0.0)) {
@@ -536,7 +515,7 @@ void GpsqpSolver::Impl::factor_hessian() {
         if (factor.factor(0.0)) {
           qp.c -= rho * ab;
           last_shift = 0.0;
-          counters[11] += 1;
+          counters.convexifications += 1;
           return;
         }
       }
@@ -557,7 +536,7 @@ void GpsqpSolver::Impl::factor_hessian() {
     }
   }
   last_shift = shift;
-  counters[6] += 1;
+  counters.regularizations += 1;
 }
 
 void GpsqpSolver::Impl::build_qp(const nlp::ProblemStructure& s) {
@@ -862,7 +841,7 @@ void GpsqpSolver::Impl::take_multipliers(const Vector& y, Index dim) {
 }
 
 QpStatus GpsqpSolver::Impl::solve_qp(bool allow_cauchy) {
-  counters[2] += 1;
+  counters.qp_solves += 1;
   const double ftol = o->feasibility_tolerance;
   // The QP in the full space, or in the null space of the equalities (reduce).
   QpData& q = reduce ? rqp : qp;
@@ -890,9 +869,9 @@ QpStatus GpsqpSolver::Impl::solve_qp(bool allow_cauchy) {
   if (!feasible0) {
     pr.refresh(q);
     refreshed = true;
-    counters[5] += 1;
+    counters.projections += 1;
     const bool ok = pr.project(z0, dd, pset, qc);
-    counters[0] += static_cast<double>(qc.iterations);
+    counters.qp_iterations += static_cast<int>(qc.iterations);
     qc = QpCounters{};
     if (!ok) return QpStatus::kInfeasible;
   }
@@ -946,19 +925,19 @@ QpStatus GpsqpSolver::Impl::solve_qp(bool allow_cauchy) {
         const double q1 = sol.value(q, dcc);
         if (q1 < q0 + 1e-4 * gg.dot(dcc - dd)) {
           dd = dcc;
-          counters[3] += 1;
+          counters.cauchy_steps += 1;
           break;
         }
         t *= 0.25;
       }
-      counters[0] += static_cast<double>(qc.iterations);
+      counters.qp_iterations += static_cast<int>(qc.iterations);
       qc = QpCounters{};
     }
   }
   add_start_set(cauchy || ncand == 0);
   const QpStatus st = sol.primal(q, dd, w, qset, qc);
-  counters[0] += static_cast<double>(qc.iterations);
-  counters[1] += static_cast<double>(qc.changes);
+  counters.qp_iterations += static_cast<int>(qc.iterations);
+  counters.active_set_changes += static_cast<int>(qc.changes);
   if (reduce) {
     // d = Z y + dp, and the multipliers of the full QP.
     d = dp;
@@ -999,7 +978,7 @@ QpStatus GpsqpSolver::Impl::solve_qp(bool allow_cauchy) {
 }
 
 QpStatus GpsqpSolver::Impl::solve_elastic(double rho) {
-  counters[4] += 1;
+  counters.elastic_qps += 1;
   const Index ne = n + 2 * m;
   for (std::size_t k = 0; k < jac_to_row_e.size(); ++k) {
     qpe.a.val[jac_to_row_e[k]] = jac[static_cast<Index>(k)];
@@ -1033,8 +1012,8 @@ QpStatus GpsqpSolver::Impl::solve_elastic(double rho) {
   }
   QpCounters qc;
   const QpStatus st = qse.primal(qpe, de, wse, qset, qc);
-  counters[0] += static_cast<double>(qc.iterations);
-  counters[1] += static_cast<double>(qc.changes);
+  counters.qp_iterations += static_cast<int>(qc.iterations);
+  counters.active_set_changes += static_cast<int>(qc.changes);
   d = de.head(n);
   take_multipliers(qse.y(), ne);
   remember_working_set(wse, ne);
@@ -1112,7 +1091,7 @@ void GpsqpSolver::solve(nlp::Problem& problem, SolveResult& result, StartPoint s
   im.clock = Stopwatch();
   im.o = &extra_;
   im.so = &options_;
-  for (double& c : im.counters) c = 0.0;
+  im.counters = {};
   result.iterations = 0;
   auto finish = [&](SolveStatus st, const char* msg) {
     result.status = st;
@@ -1120,7 +1099,7 @@ void GpsqpSolver::solve(nlp::Problem& problem, SolveResult& result, StartPoint s
     if (result.message.capacity() < 128) result.message.reserve(128);
     result.message = msg;
     result.wall_time = im.clock.seconds();
-    for (int i = 0; i < kCounters; ++i) result.counters[key(i)] = im.counters[i];
+    result.counters = im.counters;
   };
   if (!option_error_.empty()) {
     result.status = SolveStatus::kInvalidOption;
@@ -1166,8 +1145,8 @@ void GpsqpSolver::solve(nlp::Problem& problem, SolveResult& result, StartPoint s
     }
     const Index n = im.n;
     const Index m = im.m;
-    im.counters[8] = im.factor.is_sparse() ? 1.0 : 0.0;
-    im.counters[9] = static_cast<double>(im.num_blocks);
+    im.counters.sparse_linear_algebra = im.factor.is_sparse() ? 1 : 0;
+    im.counters.constraint_blocks = static_cast<int>(im.num_blocks);
     im.qset.max_iterations = extra_.max_qp_iterations > 0 ? extra_.max_qp_iterations
                                                           : 10 * static_cast<int>(n + m) + 100;
     im.qset.bland_after = extra_.bland_after;
@@ -1245,9 +1224,9 @@ void GpsqpSolver::solve(nlp::Problem& problem, SolveResult& result, StartPoint s
       im.build_qp(s);
       im.proj.refresh(im.qp);
       QpCounters qc;
-      im.counters[5] += 1;
+      im.counters.projections += 1;
       const bool ok = im.proj.project(im.zero, im.d, im.pset, qc);
-      im.counters[0] += static_cast<double>(qc.iterations);
+      im.counters.qp_iterations += static_cast<int>(qc.iterations);
       if (!ok) {
         result.x = im.x;
         result.lambda.setZero(m);
@@ -1269,7 +1248,7 @@ void GpsqpSolver::solve(nlp::Problem& problem, SolveResult& result, StartPoint s
     }
 
     im.build_reduction(s);
-    im.counters[12] = im.reduce ? static_cast<double>(im.mb) : 0.0;
+    im.counters.eliminated_equalities = im.reduce ? static_cast<int>(im.mb) : 0;
     if (im.secant) {
       const Index ns = im.reduce ? im.nr : (im.factor.is_sparse() ? 0 : n);
       if (im.sr1.rows() != ns) {  // allocates only when the reduction appears or goes
@@ -1385,7 +1364,7 @@ void GpsqpSolver::solve(nlp::Problem& problem, SolveResult& result, StartPoint s
           im.zu.swap(im.zu_qp);
           im.lambda.swap(im.lam_qp);
           const QpStatus sst = im.solve_qp(false);
-          im.counters[10] += 1;
+          im.counters.second_order_corrections += 1;
           bool soc_ok = false;
           if (sst == QpStatus::kOptimal) {
             im.xt = im.x + im.d;
@@ -1410,7 +1389,7 @@ void GpsqpSolver::solve(nlp::Problem& problem, SolveResult& result, StartPoint s
           im.d = im.dc;
         }
         alpha *= extra_.backtrack;
-        im.counters[7] += 1;
+        im.counters.line_search_backtracks += 1;
         if (alpha < extra_.min_step) break;
       }
       if (!accepted) {
@@ -1588,3 +1567,11 @@ std::unique_ptr<Solver> make_gpsqp_solver(const SolverOptions& options) {
 }
 
 }  // namespace ppfc::solvers
+
+// Registration with nlp::make_solver; the symbol is kept by consumers' linkers
+// (solvers/CMakeLists.txt).
+extern "C" {
+extern const bool ppfc_gpsqp_registered;
+const bool ppfc_gpsqp_registered =
+    ppfc::nlp::register_solver("gpsqp", &ppfc::solvers::make_gpsqp_solver);
+}

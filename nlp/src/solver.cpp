@@ -1,12 +1,10 @@
-#include "ppfc/solvers/solver.hpp"
+#include "ppfc/nlp/solver.hpp"
 
 #include <algorithm>
 #include <stdexcept>
+#include <utility>
 
-#include "ppfc/solvers/gpsqp.hpp"
-#include "ppfc/solvers/ipopt_solver.hpp"
-
-namespace ppfc::solvers {
+namespace ppfc::nlp {
 
 const char* to_string(SolveStatus status) {
   switch (status) {
@@ -55,45 +53,73 @@ const char* to_string(HessianChoice choice) {
   return "?";
 }
 
-nlp::HessianMode resolve_hessian(HessianChoice choice, const nlp::ProblemStructure& s) {
+HessianMode resolve_hessian(HessianChoice choice, const ProblemStructure& s) {
   switch (choice) {
     case HessianChoice::kAuto:
-      if (s.has_exact_hessian) return nlp::HessianMode::kExact;
-      if (s.has_gauss_newton_hessian) return nlp::HessianMode::kGaussNewton;
-      return nlp::HessianMode::kNone;
+      if (s.has_exact_hessian) return HessianMode::kExact;
+      if (s.has_gauss_newton_hessian) return HessianMode::kGaussNewton;
+      return HessianMode::kNone;
     case HessianChoice::kExact:
-      if (!s.has_exact_hessian) throw nlp::ProblemError("the problem offers no exact Hessian");
-      return nlp::HessianMode::kExact;
+      if (!s.has_exact_hessian) throw ProblemError("the problem offers no exact Hessian");
+      return HessianMode::kExact;
     case HessianChoice::kGaussNewton:
       if (!s.has_gauss_newton_hessian) {
-        throw nlp::ProblemError("the problem offers no Gauss-Newton Hessian");
+        throw ProblemError("the problem offers no Gauss-Newton Hessian");
       }
-      return nlp::HessianMode::kGaussNewton;
+      return HessianMode::kGaussNewton;
     case HessianChoice::kQuasiNewton:
-      return nlp::HessianMode::kNone;
+      return HessianMode::kNone;
   }
-  return nlp::HessianMode::kNone;
+  return HessianMode::kNone;
+}
+
+namespace {
+
+// Function-local so that registration from other libraries' static initialisers never
+// runs before the registry exists.
+std::vector<std::pair<std::string, SolverFactory>>& registry() {
+  static std::vector<std::pair<std::string, SolverFactory>> r;
+  return r;
+}
+
+}  // namespace
+
+bool register_solver(std::string_view name, SolverFactory factory) {
+  for (const auto& [n, f] : registry()) {
+    if (n == name) {
+      if (f == factory) return true;
+      throw std::logic_error("two solver backends register the name '" + std::string(name) + "'");
+    }
+  }
+  registry().emplace_back(std::string(name), factory);
+  std::sort(registry().begin(), registry().end(),
+            [](const auto& a, const auto& b) { return a.first < b.first; });
+  return true;
 }
 
 std::vector<std::string> solver_names() {
-  return {"ipopt", "gpsqp"};
+  std::vector<std::string> names;
+  for (const auto& entry : registry()) names.push_back(entry.first);
+  return names;
 }
 
 std::unique_ptr<Solver> make_solver(std::string_view name, const SolverOptions& options) {
-  if (name == "ipopt") return make_ipopt_solver(options);
-  if (name == "gpsqp") return make_gpsqp_solver(options);
+  for (const auto& [n, factory] : registry()) {
+    if (n == name) return factory(options);
+  }
   std::string known;
   for (const auto& n : solver_names()) known += (known.empty() ? "" : ", ") + n;
+  if (known.empty()) known = "none: link ppfc::ipopt or ppfc::gpsqp";
   throw std::invalid_argument("unknown solver '" + std::string(name) + "' (known: " + known + ")");
 }
 
-void evaluate_result(nlp::Problem& problem, SolveResult& result) {
+void evaluate_result(Problem& problem, SolveResult& result) {
   const auto& s = problem.structure();
   const Index n = s.num_variables, m = s.num_constraints;
   result.objective = problem.objective(result.x);
   result.g.resize(m);
   if (m > 0) problem.constraints(result.x, result.g);
-  result.constraint_violation = nlp::constraint_violation(s, result.x, result.g);
+  result.constraint_violation = constraint_violation(s, result.x, result.g);
   // Stationarity: grad f + J^T lambda - z_l + z_u.
   Vector r(n);
   problem.gradient(result.x, r);
@@ -111,4 +137,4 @@ void evaluate_result(nlp::Problem& problem, SolveResult& result) {
   result.kkt_residual = n > 0 ? r.lpNorm<Eigen::Infinity>() : 0.0;
 }
 
-}  // namespace ppfc::solvers
+}  // namespace ppfc::nlp

@@ -8,9 +8,21 @@
 // (mu_strategy under limited memory) are set explicitly, so comparisons are fair.
 #include <memory>
 
-#include "ppfc/solvers/solver.hpp"
+#include "ppfc/nlp/solver.hpp"
 
 namespace ppfc::solvers {
+
+// The backends implement the contract of ppfc/nlp/solver.hpp.
+using nlp::HessianChoice;
+using nlp::Index;
+using nlp::make_solver;
+using nlp::Solver;
+using nlp::SolveResult;
+using nlp::SolverOptions;
+using nlp::SolveStatus;
+using nlp::StartPoint;
+using nlp::Stopwatch;
+using nlp::Vector;
 
 struct IpoptExtraOptions {
   std::string mu_strategy = "monotone";  // set explicitly for both Hessian choices

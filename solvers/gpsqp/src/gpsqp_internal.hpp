@@ -10,14 +10,16 @@
 #include <cstdint>
 #include <vector>
 
+#include "ppfc/nlp/solver.hpp"
 #include "ppfc/nlp/sparsity.hpp"
 #include "ppfc/nlp/types.hpp"
-#include "ppfc/solvers/solver.hpp"
 
 namespace ppfc::solvers::gpsqp {
 
 using nlp::Index;
 using nlp::Matrix;
+using nlp::SolveStatus;
+using nlp::Stopwatch;
 using nlp::Vector;
 
 inline std::size_t uz(Index i) {

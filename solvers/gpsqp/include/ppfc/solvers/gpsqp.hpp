@@ -30,9 +30,21 @@
 #include <string>
 #include <vector>
 
-#include "ppfc/solvers/solver.hpp"
+#include "ppfc/nlp/solver.hpp"
 
 namespace ppfc::solvers {
+
+// The backends implement the contract of ppfc/nlp/solver.hpp.
+using nlp::HessianChoice;
+using nlp::Index;
+using nlp::make_solver;
+using nlp::Solver;
+using nlp::SolveResult;
+using nlp::SolverOptions;
+using nlp::SolveStatus;
+using nlp::StartPoint;
+using nlp::Stopwatch;
+using nlp::Vector;
 
 struct GpsqpOptions {
   // --- linear algebra -------------------------------------------------------------

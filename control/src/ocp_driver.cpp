@@ -1,0 +1,104 @@
+#include "ppfc/control/ocp_driver.hpp"
+
+#include <string>
+
+namespace ppfc::control {
+
+namespace {
+
+void accumulate(const nlp::SolveResult& inner, OcpSolution& sol) {
+  sol.inner_iterations += inner.iterations;
+  auto& c = sol.counters;
+  const auto& d = inner.counters;
+  c.qp_solves += d.qp_solves;
+  c.qp_iterations += d.qp_iterations;
+  c.active_set_changes += d.active_set_changes;
+  c.cauchy_steps += d.cauchy_steps;
+  c.elastic_qps += d.elastic_qps;
+  c.projections += d.projections;
+  c.regularizations += d.regularizations;
+  c.convexifications += d.convexifications;
+  c.line_search_backtracks += d.line_search_backtracks;
+  c.second_order_corrections += d.second_order_corrections;
+  c.factorizations += d.factorizations;
+  c.eliminated_equalities = d.eliminated_equalities;
+  c.constraint_blocks = d.constraint_blocks;
+  c.sparse_linear_algebra = d.sparse_linear_algebra;
+  c.function_evaluations += d.function_evaluations;
+  c.derivative_evaluations += d.derivative_evaluations;
+  sol.timers.evaluation += inner.timers.evaluation;
+  sol.timers.assembly += inner.timers.assembly;
+  sol.timers.factorization += inner.timers.factorization;
+  sol.timers.qp += inner.timers.qp;
+  sol.timers.line_search += inner.timers.line_search;
+}
+
+}  // namespace
+
+OcpDriver::OcpDriver(problems::PpfcOcp& ocp) : ocp_(ocp) {}
+
+OcpSolution OcpDriver::solve(nlp::Solver& solver, const Eigen::VectorXd& mu_guess) {
+  OcpSolution sol;
+  solve(solver, mu_guess, sol);
+  return sol;
+}
+
+void OcpDriver::solve(nlp::Solver& solver, const Eigen::VectorXd& mu_guess, OcpSolution& sol) {
+  nlp::Stopwatch clock;
+  sol.status = nlp::SolveStatus::kInvalidProblem;
+  sol.message.clear();
+  sol.objective = 0.0;
+  sol.outer_iterations = sol.inner_iterations = sol.retries = 0;
+  sol.solve_time = sol.constraint_violation = 0.0;
+  sol.counters = {};
+  sol.timers = {};
+  const int nu = ocp_.num_inputs();
+  if (mu_guess.size() != nu || !mu_guess.allFinite()) {
+    sol.message = "initial guess mu has size " + std::to_string(mu_guess.size()) +
+                  " or is not finite (expected " + std::to_string(nu) + ")";
+    return;
+  }
+  nlp::CompositeProblem& problem = ocp_.problem();
+  const auto& s = problem.structure();
+  const auto lo = s.x_lower.head(nu), up = s.x_upper.head(nu);
+  mu_work_ = mu_guess.cwiseMax(lo).cwiseMin(up);
+  for (int it = 1; it <= ocp_.options().max_outer_iterations; ++it) {
+    ocp_.track(mu_work_, k_work_);
+    ocp_.freeze_segments(k_work_);
+    ocp_.variables_from_mu(mu_work_, inner_.x);
+    const bool duals = inner_.lambda.size() == s.num_constraints &&
+                       inner_.z_lower.size() == s.num_variables && inner_.lambda.allFinite();
+    solver.solve(problem, inner_, duals ? nlp::StartPoint::kPrimalDual : nlp::StartPoint::kPrimal);
+    if (duals && !nlp::usable(inner_.status)) {
+      // Multipliers from another state or other segments can mislead an interior-point
+      // warm start; retry from the primal guess alone before giving up.
+      accumulate(inner_, sol);
+      ++sol.retries;
+      ocp_.variables_from_mu(mu_work_, inner_.x);
+      solver.solve(problem, inner_, nlp::StartPoint::kPrimal);
+    }
+    sol.outer_iterations = it;
+    accumulate(inner_, sol);
+    sol.status = inner_.status;
+    sol.message = inner_.message;
+    if (!nlp::usable(inner_.status) || !inner_.x.allFinite()) {
+      sol.mu = mu_work_;
+      sol.segments = k_work_;
+      inner_.lambda.resize(0);  // do not warm-start from a failed solve
+      sol.solve_time = clock.seconds();
+      return;
+    }
+    mu_prev_ = mu_work_;
+    ocp_.mu_from_variables(inner_.x, mu_work_);
+    sol.objective = inner_.objective;
+    sol.constraint_violation = inner_.constraint_violation;
+    sol.segments = k_work_;
+    const double change = (mu_work_ - mu_prev_).lpNorm<Eigen::Infinity>();
+    ocp_.track(mu_work_, k_work_);
+    if (change < ocp_.options().outer_tolerance || k_work_ == sol.segments) break;
+  }
+  sol.mu = mu_work_;
+  sol.solve_time = clock.seconds();
+}
+
+}  // namespace ppfc::control
