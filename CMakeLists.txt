@@ -35,7 +35,9 @@ endif()
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(GNUInstallDirs)
 include(PpfcWarnings)
+include(PpfcLibrary)
 include(PpfcDependencies)
+ppfc_find_all_dependencies()
 
 # Areas in dependency order. PPFC_SKIP_AREAS (a developer's switch) leaves some out.
 set(PPFC_SKIP_AREAS "" CACHE STRING "Areas not to build (e.g. one under construction)")
@@ -61,7 +63,6 @@ endif()
 
 # --- installation and the exported CMake package (find_package(ppfc)) -------------
 include(CMakePackageConfigHelpers)
-install(EXPORT ppfcTargets NAMESPACE ppfc:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ppfc)
 configure_package_config_file(cmake/ppfcConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/ppfcConfig.cmake
   INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ppfc)

@@ -1,12 +1,14 @@
 find_package(CLI11 REQUIRED)
 
+add_subdirectory(plot)
+
 # The ppfc program: one executable, one file per subcommand (cmd_*.cpp), each of which
 # registers itself with the CommandRegistry (command.hpp), so adding a command never
 # edits main.cpp.
 file(GLOB PPFC_COMMAND_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/ppfc/cmd_*.cpp)
 add_executable(ppfc_cli ppfc/main.cpp ${PPFC_COMMAND_SOURCES})
 set_target_properties(ppfc_cli PROPERTIES OUTPUT_NAME ppfc)
-target_link_libraries(ppfc_cli PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json ppfc_warnings)
+target_link_libraries(ppfc_cli PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json ppfc_plot ppfc_warnings)
 foreach(lib nlp kinematics solvers problems control sim)
   if(TARGET ppfc_${lib})
     target_link_libraries(ppfc_cli PRIVATE ppfc::${lib})

@@ -1,32 +1,99 @@
-# Finds ppfc's dependencies (all Debian 12 packages, see scripts/install-deps.sh) and
-# provides imported targets for the two that ship no CMake package. Used by the build
-# and, installed, by ppfcConfig.cmake for consumers.
-find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+# Finds ppfc's third-party dependencies (all Debian 12 packages, scripts/install-deps.sh),
+# one macro per dependency, and provides imported targets for the two that ship no CMake
+# package. The build calls them all (ppfc_find_all_dependencies); the installed
+# ppfcConfig.cmake calls only those of the components a consumer asks for, so that
+# find_package(ppfc COMPONENTS nlp gpsqp) works on a machine with Eigen and CHOLMOD only.
+# `ppfc_find` is find_package in the build and find_dependency in the package.
+macro(ppfc_find)
+  if(PPFC_FINDING_FOR_CONSUMER)
+    find_dependency(${ARGN})
+  else()
+    find_package(${ARGN} REQUIRED)
+  endif()
+endmacro()
+
+# For the two found by hand: in the package, a missing one makes find_package(ppfc) fail
+# with a message (return() leaves ppfcConfig.cmake); in the build it is an error.
+macro(ppfc_dependency_missing what)
+  if(PPFC_FINDING_FOR_CONSUMER)
+    set(ppfc_FOUND FALSE)
+    set(ppfc_NOT_FOUND_MESSAGE "ppfc: ${what} not found (Debian: see scripts/install-deps.sh)")
+    return()
+  endif()
+  message(FATAL_ERROR "${what} not found (scripts/install-deps.sh installs it)")
+endmacro()
+
+macro(ppfc_find_eigen)
+  if(NOT TARGET Eigen3::Eigen)
+    ppfc_find(Eigen3 3.3 NO_MODULE)
+  endif()
+endmacro()
 
 # Ipopt: pkg-config only (headers under coin/, needs HAVE_CSTDDEF). Its headers are
 # marked SYSTEM so that their -Wunused-parameter noise does not trip -Werror.
-if(NOT TARGET ppfc_dep::ipopt)
-  find_package(PkgConfig REQUIRED)
-  pkg_check_modules(PPFC_IPOPT REQUIRED IMPORTED_TARGET GLOBAL ipopt)
-  add_library(ppfc_dep::ipopt INTERFACE IMPORTED GLOBAL)
-  target_link_libraries(ppfc_dep::ipopt INTERFACE PkgConfig::PPFC_IPOPT)
-  set_target_properties(PkgConfig::PPFC_IPOPT PROPERTIES SYSTEM TRUE)
-  get_target_property(_ipopt_inc PkgConfig::PPFC_IPOPT INTERFACE_INCLUDE_DIRECTORIES)
-  target_include_directories(ppfc_dep::ipopt SYSTEM INTERFACE ${_ipopt_inc})
-endif()
+macro(ppfc_find_ipopt)
+  if(NOT TARGET ppfc_dep::ipopt)
+    find_package(PkgConfig QUIET)
+    if(PkgConfig_FOUND)
+      pkg_check_modules(PPFC_IPOPT QUIET IMPORTED_TARGET GLOBAL ipopt)
+    endif()
+    if(NOT PPFC_IPOPT_FOUND)
+      ppfc_dependency_missing("Ipopt (pkg-config module ipopt)")
+    endif()
+    add_library(ppfc_dep::ipopt INTERFACE IMPORTED GLOBAL)
+    target_link_libraries(ppfc_dep::ipopt INTERFACE PkgConfig::PPFC_IPOPT)
+    set_target_properties(PkgConfig::PPFC_IPOPT PROPERTIES SYSTEM TRUE)
+    get_target_property(_ipopt_inc PkgConfig::PPFC_IPOPT INTERFACE_INCLUDE_DIRECTORIES)
+    target_include_directories(ppfc_dep::ipopt SYSTEM INTERFACE ${_ipopt_inc})
+  endif()
+endmacro()
 
 # SuiteSparse 5.12: neither CMake config nor pkg-config in Debian 12.
-if(NOT TARGET ppfc_dep::cholmod)
-  find_path(PPFC_CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
-  set(_ss_libs)
-  foreach(lib cholmod amd colamd camd ccolamd suitesparseconfig)
-    find_library(PPFC_SS_${lib}_LIBRARY ${lib} REQUIRED)
-    list(APPEND _ss_libs ${PPFC_SS_${lib}_LIBRARY})
-  endforeach()
-  add_library(ppfc_dep::cholmod INTERFACE IMPORTED GLOBAL)
-  target_include_directories(ppfc_dep::cholmod SYSTEM INTERFACE ${PPFC_CHOLMOD_INCLUDE_DIR})
-  target_link_libraries(ppfc_dep::cholmod INTERFACE ${_ss_libs})
-endif()
+macro(ppfc_find_cholmod)
+  if(NOT TARGET ppfc_dep::cholmod)
+    find_path(PPFC_CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse)
+    if(NOT PPFC_CHOLMOD_INCLUDE_DIR)
+      ppfc_dependency_missing("SuiteSparse CHOLMOD (cholmod.h)")
+    endif()
+    set(_ss_libs)
+    foreach(lib cholmod amd colamd camd ccolamd suitesparseconfig)
+      find_library(PPFC_SS_${lib}_LIBRARY ${lib})
+      if(NOT PPFC_SS_${lib}_LIBRARY)
+        ppfc_dependency_missing("SuiteSparse library ${lib}")
+      endif()
+      list(APPEND _ss_libs ${PPFC_SS_${lib}_LIBRARY})
+    endforeach()
+    add_library(ppfc_dep::cholmod INTERFACE IMPORTED GLOBAL)
+    target_include_directories(ppfc_dep::cholmod SYSTEM INTERFACE ${PPFC_CHOLMOD_INCLUDE_DIR})
+    target_link_libraries(ppfc_dep::cholmod INTERFACE ${_ss_libs})
+  endif()
+endmacro()
 
-find_package(urdfdom REQUIRED)  # no version file is shipped: never ask for one
-find_package(nlohmann_json 3 REQUIRED)
+macro(ppfc_find_urdfdom)
+  if(NOT TARGET urdfdom::urdfdom_model)
+    ppfc_find(urdfdom)  # no version file is shipped: never ask for one
+  endif()
+endmacro()
+
+macro(ppfc_find_json)
+  if(NOT TARGET nlohmann_json::nlohmann_json)
+    ppfc_find(nlohmann_json 3)
+  endif()
+endmacro()
+
+# What each component needs of the outside world (the ppfc components it builds on are
+# listed in ppfcConfig.cmake.in).
+set(PPFC_COMPONENT_DEPENDENCIES_nlp eigen)
+set(PPFC_COMPONENT_DEPENDENCIES_kinematics eigen urdfdom)
+set(PPFC_COMPONENT_DEPENDENCIES_problems eigen)
+set(PPFC_COMPONENT_DEPENDENCIES_ipopt ipopt)
+set(PPFC_COMPONENT_DEPENDENCIES_gpsqp eigen cholmod)
+set(PPFC_COMPONENT_DEPENDENCIES_solvers)
+set(PPFC_COMPONENT_DEPENDENCIES_control eigen)
+set(PPFC_COMPONENT_DEPENDENCIES_sim json)
+
+macro(ppfc_find_all_dependencies)
+  foreach(_dep eigen ipopt cholmod urdfdom json)
+    cmake_language(CALL ppfc_find_${_dep})
+  endforeach()
+endmacro()

@@ -2,10 +2,15 @@
 # reader and the URDF-to-chain loader. Built with Clang only (PPFC_FUZZ, on by default in
 # the Clang sanitizer build, scripts/build.sh asan), where the whole tree is compiled with
 # -fsanitize=fuzzer-no-link (cmake/PpfcWarnings.cmake) so that libFuzzer sees the
-# libraries' coverage. Each target is also a ctest entry: a short run (PPFC_FUZZ_SECONDS,
-# default 30 s) seeded from a scratch copy of the corpus files of its format, failing on
-# any finding.
-set(PPFC_FUZZ_SECONDS 30 CACHE STRING "Run time of each fuzz target in ctest [s]")
+# libraries' coverage. Each target is also a ctest entry: a short, deterministic run
+# (a fixed seed and a fixed number of inputs, about 30 s each under ASan on the CI
+# machine) seeded from a scratch copy of the corpus files of its format, failing on any
+# finding. A gating test must not depend on a random seed or the machine's speed; the
+# open-ended search is scripts/fuzz.sh (docs/fuzzing.md).
+set(PPFC_FUZZ_SEED 20261217 CACHE STRING "libFuzzer -seed of the ctest fuzz runs")
+set(PPFC_FUZZ_RUNS_path_csv 150000 CACHE STRING "Inputs of the ctest run of fuzz_path_csv")
+set(PPFC_FUZZ_RUNS_scenario 12000 CACHE STRING "Inputs of the ctest run of fuzz_scenario")
+set(PPFC_FUZZ_RUNS_urdf 30000 CACHE STRING "Inputs of the ctest run of fuzz_urdf")
 
 set(_corpus ${PROJECT_SOURCE_DIR}/tests/corpus)
 # tests/corpus/fuzz/<target>/: inputs of past findings that are not bad-input cases (a
@@ -26,7 +31,8 @@ foreach(target path_csv scenario urdf)
       -DFUZZER=$<TARGET_FILE:fuzz_${target}>
       "-DSEEDS=${_seeds_${target}}"
       -DWORK=${CMAKE_CURRENT_BINARY_DIR}/ctest-${target}
-      -DSECONDS=${PPFC_FUZZ_SECONDS}
+      -DRUNS=${PPFC_FUZZ_RUNS_${target}}
+      -DSEED=${PPFC_FUZZ_SEED}
       -P ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzzer.cmake)
   set_tests_properties(fuzz_${target} PROPERTIES TIMEOUT 900 LABELS fuzz)
   # Every seed once, no mutation: the regression check of past findings (seconds).
@@ -35,7 +41,8 @@ foreach(target path_csv scenario urdf)
       -DFUZZER=$<TARGET_FILE:fuzz_${target}>
       "-DSEEDS=${_seeds_${target}}"
       -DWORK=${CMAKE_CURRENT_BINARY_DIR}/regression-${target}
-      -DSECONDS=0
+      -DRUNS=0
+      -DSEED=${PPFC_FUZZ_SEED}
       -P ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzzer.cmake)
   set_tests_properties(fuzz_regression_${target} PROPERTIES TIMEOUT 300 LABELS fuzz)
 endforeach()

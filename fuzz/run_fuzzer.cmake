@@ -1,8 +1,9 @@
-# Runs one libFuzzer target for SECONDS, seeded from a scratch copy of SEEDS (files or
-# folders; the committed corpus is never written to). Fails on any finding (libFuzzer
-# exits non-zero and writes the input to WORK/artifacts/).
-#   cmake -DFUZZER=... -DSEEDS=a;b -DWORK=dir -DSECONDS=30 -P run_fuzzer.cmake
-# (SECONDS=0: run every seed once and stop.)
+# Runs one libFuzzer target on RUNS generated inputs from the fixed SEED (one process:
+# the same binary and corpus give the same inputs every time), seeded from a scratch copy
+# of SEEDS (files or folders; the committed corpus is never written to). Fails on any
+# finding (libFuzzer exits non-zero and writes the input to WORK/artifacts/).
+#   cmake -DFUZZER=... -DSEEDS=a;b -DWORK=dir -DRUNS=30000 -DSEED=1 -P run_fuzzer.cmake
+# (RUNS=0: run every seed once and stop.)
 file(REMOVE_RECURSE ${WORK})
 file(MAKE_DIRECTORY ${WORK}/corpus ${WORK}/artifacts)
 foreach(seed IN LISTS SEEDS)
@@ -24,14 +25,9 @@ foreach(seed IN LISTS SEEDS)
     endif()
   endforeach()
 endforeach()
-# SECONDS 0: every seed once, no mutation (the regression check of past findings).
-if(SECONDS EQUAL 0)
-  set(_length -runs=0)
-else()
-  set(_length -max_total_time=${SECONDS})
-endif()
+# RUNS 0: every seed once, no mutation (the regression check of past findings).
 execute_process(
-  COMMAND ${FUZZER} ${_length} -timeout=20 -rss_limit_mb=2048
+  COMMAND ${FUZZER} -runs=${RUNS} -seed=${SEED} -timeout=20 -rss_limit_mb=2048
           -max_len=65536 -print_final_stats=1 -artifact_prefix=${WORK}/artifacts/
           ${WORK}/corpus
   RESULT_VARIABLE result)

@@ -4,6 +4,7 @@
 #   asan:              build-asan/  ASan+UBSan, -O1 -g, warnings as errors, no benchmarks;
 #                      with clang++ when installed (then the libFuzzer targets in fuzz/
 #                      are built and run by ctest too, docs/fuzzing.md)
+# PPFC_TARGETS="t1 t2" builds only those targets (scripts/run.sh: just the program).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 kind=${1:-release}
@@ -31,4 +32,6 @@ if [ ! -f "$dir/CMakeCache.txt" ]; then
 else
   cmake -S . -B "$dir" "${args[@]}" "$@" >/dev/null
 fi
-cmake --build "$dir" -j "$jobs"
+targets=()
+for t in ${PPFC_TARGETS:-}; do targets+=(--target "$t"); done
+cmake --build "$dir" -j "$jobs" "${targets[@]}"

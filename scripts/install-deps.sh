@@ -1,20 +1,30 @@
 #!/usr/bin/env bash
-# Installs every build/run dependency of ppfc from Debian 12 packages. Idempotent:
-# packages already present are skipped, so a second run is a no-op (no apt-get update).
+# Installs ppfc's dependencies from Debian 12 packages. Idempotent: packages already
+# present are skipped, so a second run is a no-op (no apt-get update).
+#   scripts/install-deps.sh run   what the program needs (build it and run it)
+#   scripts/install-deps.sh       (or `all`) also the test suite's and developers' tools
 set -euo pipefail
 
-packages=(
+set_name=${1:-all}
+run_packages=(
   build-essential cmake pkg-config ninja-build
-  clang clang-format libclang-rt-dev   # sanitizer and fuzzer runtimes, formatting
   libeigen3-dev                        # dense linear algebra, AutoDiff
   coinor-libipopt-dev                  # Ipopt (MUMPS), the reference NLP solver
   libsuitesparse-dev                   # CHOLMOD for the sparse SQP path
   liburdfdom-dev                       # URDF parsing
-  libbenchmark-dev libgtest-dev libgmock-dev
   nlohmann-json3-dev                   # JSON in/out (problem files, summaries)
   libcli11-dev                         # command-line parsing with subcommands
   gnuplot-nox                          # plots (SVG) for reports and the simulation
 )
+test_packages=(
+  libbenchmark-dev libgtest-dev libgmock-dev  # Google Benchmark, GoogleTest
+  clang clang-format libclang-rt-dev   # sanitizer and fuzzer runtimes, formatting
+)
+case "$set_name" in
+  run) packages=("${run_packages[@]}") ;;
+  all) packages=("${run_packages[@]}" "${test_packages[@]}") ;;
+  *) echo "usage: $0 [run|all]" >&2; exit 2 ;;
+esac
 
 missing=()
 for p in "${packages[@]}"; do

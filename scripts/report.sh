@@ -21,7 +21,7 @@ t0=$(date +%s)
 if [ -n "${PPFC_REPORT_BUILD_DIR:-}" ]; then
   build=$PPFC_REPORT_BUILD_DIR
 else
-  ./scripts/build.sh release >&2
+  ./scripts/build.sh release -DPPFC_BUILD_BENCH=ON >&2
   build=build
 fi
 for exe in "$build/apps/ppfc" "$build/bench/solve/bench_solve"; do

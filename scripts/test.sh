@@ -3,7 +3,7 @@
 # build, both with warnings as errors; then checks formatting. Installs dependencies
 # first (Debian packages, idempotent). Exit status non-zero on any failure. The ASan build
 # uses clang++ (scripts/build.sh), so its ctest run includes the bad-input corpus under
-# ASan and a 30 s run of each libFuzzer target (docs/fuzzing.md).
+# ASan and a fixed-seed, fixed-length run of each libFuzzer target (docs/fuzzing.md).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 start=$(date +%s)
@@ -11,7 +11,7 @@ start=$(date +%s)
 ./scripts/check-format.sh
 
 echo "== Release build and tests"
-./scripts/build.sh release
+./scripts/build.sh release -DPPFC_BUILD_TESTS=ON -DPPFC_BUILD_BENCH=ON
 ctest --test-dir build --output-on-failure -j "${PPFC_TEST_JOBS:-2}" --timeout 900
 
 echo "== ASan+UBSan build and tests"

@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "command.hpp"
+#include "ppfc/plot/gnuplot.hpp"
 
 namespace {
 
@@ -366,10 +367,6 @@ struct Series {
   std::vector<std::pair<double, double>> points;
 };
 
-bool have_gnuplot() {
-  return std::system("gnuplot --version >/dev/null 2>&1") == 0;
-}
-
 // Writes OUT/<stem>.svg through gnuplot; data in OUT/plot-data/<stem>-<i>.dat.
 bool plot(const fs::path& out, const std::string& stem, const std::string& title,
           const std::string& ylabel, bool logy, const std::vector<Series>& series) {
@@ -397,14 +394,8 @@ bool plot(const fs::path& out, const std::string& stem, const std::string& title
   }
   if (used == 0) return false;
   gp << "\n";
-  const fs::path script = data / (stem + ".gp");
-  write_text(script, gp.str());
-  std::string dir = out.string();  // single-quoted for the shell
-  for (std::size_t at = 0; (at = dir.find('\'', at)) != std::string::npos; at += 4) {
-    dir.replace(at, 1, "'\\''");
-  }
-  return std::system(
-             ("cd '" + dir + "' && gnuplot 'plot-data/" + stem + ".gp' 2>/dev/null").c_str()) == 0;
+  std::string message;
+  return ppfc::plot::run_gnuplot(out, "plot-data/" + stem + ".gp", gp.str(), message);
 }
 
 // ---- the report --------------------------------------------------------------------
@@ -595,7 +586,7 @@ int run_report(const ReportOptions& o) {
     }
 
     // Plots.
-    if (have_gnuplot()) {
+    if (ppfc::plot::gnuplot_available()) {
       for (const std::string f : {"condensed", "sparse"}) {
         std::vector<Series> time_series, iter_series;
         for (const std::string solver :

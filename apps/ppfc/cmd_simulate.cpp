@@ -8,6 +8,7 @@
 #include <string>
 
 #include "command.hpp"
+#include "ppfc/plot/run_plots.hpp"
 #include "ppfc/problems/path.hpp"
 #include "ppfc/sim/closed_loop.hpp"
 #include "ppfc/sim/scenario.hpp"
@@ -84,7 +85,8 @@ int run_simulate(const SimulateOptions& o) {
     ppfc::sim::write_text_file(out / "path.csv",
                                ppfc::problems::format_path_csv(loop.world().path));
     std::string message;
-    const auto plots = ppfc::sim::write_plots(loop.records(), loop.world(), summary, out, message);
+    const auto plots =
+        ppfc::plot::write_run_plots(loop.records(), loop.world(), summary, out, message);
     if (!message.empty()) std::cerr << "ppfc simulate: warning: " << message << "\n";
     std::cout << "wrote " << (out / "log.csv").string() << ", summary.json, scenario.json, "
               << "path.csv";

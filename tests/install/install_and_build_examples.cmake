@@ -1,5 +1,7 @@
-# cmake -P script: install BUILD_DIR to WORK_DIR/prefix, configure and build
-# SOURCE_DIR/examples against it, run every example executable.
+# cmake -P script: install BUILD_DIR to WORK_DIR/prefix; configure and build against it
+# SOURCE_DIR/examples (running every example executable), the components check (a
+# consumer of nlp + gpsqp only, on a machine without the other dependencies) and the
+# header check (every public header compiles on its own).
 file(REMOVE_RECURSE ${WORK_DIR})
 set(prefix ${WORK_DIR}/prefix)
 execute_process(COMMAND ${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${prefix}
@@ -19,6 +21,32 @@ execute_process(COMMAND ${CMAKE_COMMAND} --build ${WORK_DIR}/build -j2 RESULT_VA
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "building examples against the installed package failed (${rc})")
 endif()
+# build_against_package(name source build extra-args...): configure and build an outside project.
+function(build_against_package name src bin)
+  execute_process(COMMAND ${CMAKE_COMMAND} -S ${src} -B ${bin}
+    -G ${GENERATOR} -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_BUILD_TYPE=Release
+    -DCMAKE_CXX_COMPILER=${CXX_COMPILER} "-DCMAKE_CXX_FLAGS=${CXX_FLAGS}" ${ARGN}
+    RESULT_VARIABLE rc)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "${name}: configuring against the installed package failed (${rc})")
+  endif()
+  execute_process(COMMAND ${CMAKE_COMMAND} --build ${bin} -j2 RESULT_VARIABLE rc)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "${name}: building against the installed package failed (${rc})")
+  endif()
+endfunction()
+set(tests_install ${SOURCE_DIR}/tests/install)
+build_against_package(components ${tests_install}/components ${WORK_DIR}/components
+  -DHS071_SOURCE=${SOURCE_DIR}/examples/hs071/main.cpp)
+foreach(exe components_hs071 components_registry)
+  execute_process(COMMAND ${WORK_DIR}/components/${exe} RESULT_VARIABLE rc)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "${exe} failed (${rc})")
+  endif()
+endforeach()
+build_against_package(headers ${tests_install}/headers ${WORK_DIR}/headers
+  -DPPFC_INCLUDE_DIR=${prefix}/include)
+
 file(GLOB_RECURSE exes LIST_DIRECTORIES false ${WORK_DIR}/build/*/example_*)
 if(NOT exes)
   message(FATAL_ERROR "no example executables were built")

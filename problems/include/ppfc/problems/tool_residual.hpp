@@ -18,6 +18,8 @@
 // and ToolSpaceResidual differentiates it with respect to (p, n, v) by forward-mode AD
 // (9 fixed-size directions, no allocation), then chains through the analytic kinematics:
 //   dr/dq = dr/dp J_p + dr/dn dn/dq + dr/dv d(J_p q')/dq,   dr/dq' = dr/dv J_p.
+// Eigen's AutoDiff module does not include Eigen/Core itself: it must come first.
+#include <Eigen/Core>
 #include <unsupported/Eigen/AutoDiff>
 
 #include <cmath>

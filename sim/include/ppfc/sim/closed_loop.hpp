@@ -125,13 +125,6 @@ void write_text_file(const std::filesystem::path& file, const std::string& text)
 std::string csv_field(const std::string& text);
 // A table like the letter's Table II, for people.
 std::string summary_table(const RunSummary& summary);
-// SVG plots by gnuplot (desired vs executed path, errors and height over time,
-// solve-time histogram). Returns the files written; an empty list and a warning in
-// `message` when gnuplot is unavailable.
-std::vector<std::filesystem::path> write_plots(const std::vector<PeriodRecord>& records,
-                                               const World& world, const RunSummary& summary,
-                                               const std::filesystem::path& dir,
-                                               std::string& message);
 std::string machine_description();
 
 }  // namespace ppfc::sim
