@@ -61,18 +61,7 @@ void SpdFactor::setup_sparse(Index n, std::vector<Index> col_ptr, std::vector<In
   cc_.error_handler = nullptr;
   cc_.supernodal = CHOLMOD_SIMPLICIAL;
   cc_.final_ll = 1;
-  cholmod_sparse a{};
-  a.nrow = a.ncol = static_cast<std::size_t>(n);
-  a.nzmax = static_cast<std::size_t>(nnz);
-  a.p = cp_.data();
-  a.i = ri_.data();
-  a.x = hs_values_.data();
-  a.stype = -1;
-  a.itype = CHOLMOD_INT;
-  a.xtype = CHOLMOD_REAL;
-  a.dtype = CHOLMOD_DOUBLE;
-  a.sorted = 1;
-  a.packed = 1;
+  cholmod_sparse a = shifted_view();
   factor_ = cholmod_analyze(&a, &cc_);
   if (factor_ == nullptr) throw std::runtime_error("gpsqp: CHOLMOD analysis failed");
   // A first factorisation of the identity sizes the numeric factor once.
@@ -80,6 +69,22 @@ void SpdFactor::setup_sparse(Index n, std::vector<Index> col_ptr, std::vector<In
   factor(0.0);
   hv_.setZero();
   factor_ok_ = false;
+}
+
+cholmod_sparse SpdFactor::shifted_view() {
+  cholmod_sparse a{};
+  a.nrow = a.ncol = static_cast<std::size_t>(n_);
+  a.nzmax = static_cast<std::size_t>(cp_[uz(n_)]);
+  a.p = cp_.data();
+  a.i = ri_.data();
+  a.x = hs_values_.data();
+  a.stype = -1;  // lower triangle
+  a.itype = CHOLMOD_INT;
+  a.xtype = CHOLMOD_REAL;
+  a.dtype = CHOLMOD_DOUBLE;
+  a.sorted = 1;
+  a.packed = 1;
+  return a;
 }
 
 double SpdFactor::max_abs_diagonal() const {
@@ -98,6 +103,7 @@ bool SpdFactor::factor(double shift) {
     return true;
   }
   shift_ = shift;
+  ++factorizations_;
   if (!sparse_) {
     h_factored_ = h_;
     hs_ = h_;
@@ -116,18 +122,7 @@ bool SpdFactor::factor(double shift) {
   hv_factored_ = hv_;
   hs_values_ = hv_;
   for (Index j = 0; j < n_; ++j) hs_values_[diag_[uz(j)]] += shift;
-  cholmod_sparse a{};
-  a.nrow = a.ncol = static_cast<std::size_t>(n_);
-  a.nzmax = static_cast<std::size_t>(cp_[uz(n_)]);
-  a.p = cp_.data();
-  a.i = ri_.data();
-  a.x = hs_values_.data();
-  a.stype = -1;
-  a.itype = CHOLMOD_INT;
-  a.xtype = CHOLMOD_REAL;
-  a.dtype = CHOLMOD_DOUBLE;
-  a.sorted = 1;
-  a.packed = 1;
+  cholmod_sparse a = shifted_view();
   const int ok = cholmod_factorize(&a, factor_, &cc_);
   factor_ok_ = ok != 0 && cc_.status == CHOLMOD_OK &&
                factor_->minor == static_cast<std::size_t>(n_) && factor_->is_super == 0;

@@ -69,6 +69,7 @@ class SpdFactor {
   const std::vector<Index>& sparse_rows() const { return ri_; }
   double max_abs_diagonal() const;
   long reused() const { return reused_; }
+  long factorizations() const { return factorizations_; }  // numeric, since construction
 
   // Factors H + shift I; false if it is not (numerically) positive definite. When H and
   // the shift equal those of the last successful factorisation, the factor is reused.
@@ -85,7 +86,10 @@ class SpdFactor {
   Matrix h_, hs_, h_factored_;  // hs_: H + shift I, then its Cholesky factor (lower)
   std::vector<Index> cp_, ri_, diag_;
   Vector hv_, hs_values_, hv_factored_;
+  // The CSC matrix H + shift I (values in hs_values_) as CHOLMOD sees it.
+  cholmod_sparse shifted_view();
   long reused_ = 0;
+  long factorizations_ = 0;
   mutable Vector tmp_;
   cholmod_common cc_{};
   bool cc_started_ = false;

@@ -1,0 +1,108 @@
+// gpsqp: making the QP model strictly convex — augmented-Lagrangian convexification on
+// the predicted active set, then the smallest sufficient diagonal shift.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "sqp_phases.hpp"
+
+namespace ppfc::solvers::gpsqp {
+
+namespace {
+bool finite(double v) {
+  return std::abs(v) < std::numeric_limits<double>::infinity();
+}
+}  // namespace
+
+// H + rho sum_A a a', with c - rho sum_A a b, leaves the QP solution unchanged while A
+// stays active, and makes H positive definite for a large enough rho at points
+// satisfying the second-order sufficient conditions (Debreu).
+bool QpModel::convexify(const ActiveGuess& guess, nlp::SolveCounters& counters) {
+  const bool sp = factor.is_sparse();
+  if (sp) {
+    saved_h_values_ = factor.sparse_values();
+    normals_outer_values_.setZero();
+  } else {
+    saved_h_ = factor.dense();
+    normals_outer_.setZero();
+  }
+  normals_times_bounds_.setZero();
+  bool any = false;
+  auto accumulate = [&](Index id, int sig) {
+    const double b = sig > 0 ? qp.lo(id) : qp.hi(id);
+    if (!finite(b)) return;
+    any = true;
+    if (sp) {
+      if (id < n_) {
+        normals_outer_values_[diagonal_slot_[uz(id)]] += 1.0;
+        normals_times_bounds_[id] += b;
+        return;
+      }
+      const Index r = id - n_;
+      for (Index k = outer_ptr_[uz(r)]; k < outer_ptr_[uz(r) + 1]; ++k) {
+        normals_outer_values_[outer_slot_[uz(k)]] +=
+            qp.a.val[outer_a_[uz(k)]] * qp.a.val[outer_b_[uz(k)]];
+      }
+      qp.a.axpy(r, b, normals_times_bounds_.data());
+      return;
+    }
+    normal_.setZero();
+    WorkingSet::normal(qp, id, 1, normal_.data());
+    normals_outer_.noalias() += normal_ * normal_.transpose();
+    normals_times_bounds_ += b * normal_;
+  };
+  for (Index r = 0; r < m_; ++r) {
+    if (qp.row_lo[r] == qp.row_hi[r]) accumulate(n_ + r, 1);
+  }
+  for (Index c = 0; c < guess.size; ++c) {
+    const Index id = guess.ids[uz(c)];
+    if (qp.lo(id) != qp.hi(id)) accumulate(id, guess.sigmas[uz(c)]);
+  }
+  if (!any) return false;
+  double hmax = 0.0, amax = 0.0;
+  if (sp) {
+    for (Index j = 0; j < n_; ++j) {
+      hmax = std::max(hmax, std::abs(saved_h_values_[diagonal_slot_[uz(j)]]));
+      amax = std::max(amax, normals_outer_values_[diagonal_slot_[uz(j)]]);
+    }
+  } else {
+    hmax = saved_h_.diagonal().cwiseAbs().maxCoeff();
+    amax = normals_outer_.diagonal().maxCoeff();
+  }
+  const double hscale = std::max(1.0, hmax);
+  const double ascale = std::max(1e-12, amax);
+  for (double rho = hscale / ascale; rho <= 1e6 * hscale / ascale; rho *= 10.0) {
+    if (sp) {
+      factor.sparse_values() = saved_h_values_ + rho * normals_outer_values_;
+    } else {
+      factor.dense() = saved_h_ + rho * normals_outer_;
+    }
+    if (factor.factor(0.0)) {
+      qp.c -= rho * normals_times_bounds_;
+      counters.convexifications += 1;
+      return true;
+    }
+  }
+  if (sp) {
+    factor.sparse_values() = saved_h_values_;
+  } else {
+    factor.dense() = saved_h_;
+  }
+  return false;
+}
+
+double regularize(SpdFactor& f, double last_shift, const GpsqpOptions& o, const char* failure,
+                  nlp::SolveCounters& counters) {
+  const double scale = std::max(1.0, f.max_abs_diagonal());
+  double shift = std::max(o.regularization_min * scale, last_shift / 4.0);
+  while (!f.factor(shift)) {
+    shift *= 10.0;
+    if (shift > o.regularization_max * scale) {
+      throw Failure{SolveStatus::kNumericalFailure, failure};
+    }
+  }
+  counters.regularizations += 1;
+  return shift;
+}
+
+}  // namespace ppfc::solvers::gpsqp
