@@ -121,10 +121,21 @@ class GpsqpSolver final : public Solver {
   std::string_view name() const override { return "gpsqp"; }
   const SolverOptions& options() const override { return options_; }
   const GpsqpOptions& gpsqp_options() const { return extra_; }
-  // Counters in result.counters: qp_iterations, active_set_changes, qp_solves,
-  // cauchy_steps, elastic_qps, projections, regularizations, line_search_backtracks,
-  // sparse (0/1: which linear-algebra path ran), constraint_blocks,
-  // second_order_corrections, convexifications.
+  // result.counters: qp_solves, qp_iterations (active-set and projection iterations),
+  // active_set_changes, cauchy_steps, elastic_qps, projections, regularizations
+  // (diagonal shifts), convexifications, line_search_backtracks,
+  // second_order_corrections, factorizations (numeric Cholesky factorisations of the
+  // full or reduced QP Hessian; reused factors do not count), eliminated_equalities,
+  // constraint_blocks, sparse_linear_algebra (0/1: which path ran),
+  // function_evaluations (objective + constraint calls), derivative_evaluations
+  // (gradient + Jacobian + Hessian calls).
+  // result.timers (steady_clock, exclusive: a nested phase pauses the enclosing one):
+  // evaluation (problem callbacks), assembly (Hessian scatter / reduction / secant or
+  // BFGS update, linearised constraints, null-space basis), factorization (incl.
+  // convexification and shifts), qp (QP and elastic QP solves, start projections),
+  // line_search (merit, backtracking, SOC bookkeeping; its evaluations and SOC QP count
+  // under evaluation / qp). Both are set unless the solve ends on an option error,
+  // an invalid problem, an evaluation error or an exception.
   void solve(nlp::Problem& problem, SolveResult& result, StartPoint start) override;
   using Solver::solve;
 
