@@ -15,5 +15,6 @@ add_test(NAME install.examples_build_against_installed_package
     -DGENERATOR=${CMAKE_GENERATOR}
     -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
     "-DCXX_FLAGS=${_example_flags}"
+    -DCHECK_HEADERS=$<IF:$<BOOL:${PPFC_SANITIZE}>,OFF,ON>
     -P ${CMAKE_CURRENT_SOURCE_DIR}/install_and_build_examples.cmake)
 set_tests_properties(install.examples_build_against_installed_package PROPERTIES TIMEOUT 900)

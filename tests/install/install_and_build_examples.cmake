@@ -44,8 +44,11 @@ foreach(exe components_hs071 components_registry)
     message(FATAL_ERROR "${exe} failed (${rc})")
   endif()
 endforeach()
-build_against_package(headers ${tests_install}/headers ${WORK_DIR}/headers
-  -DPPFC_INCLUDE_DIR=${prefix}/include)
+# Compile-only, so once is enough: the sanitizer build skips it.
+if(CHECK_HEADERS)
+  build_against_package(headers ${tests_install}/headers ${WORK_DIR}/headers
+    -DPPFC_INCLUDE_DIR=${prefix}/include)
+endif()
 
 file(GLOB_RECURSE exes LIST_DIRECTORIES false ${WORK_DIR}/build/*/example_*)
 if(NOT exes)
