@@ -6,7 +6,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <limits>
 #include <map>
 #include <mutex>
@@ -16,6 +15,7 @@
 
 #include "ppfc/kinematics/chain.hpp"
 #include "ppfc/kinematics/error.hpp"
+#include "ppfc/kinematics/text_file.hpp"
 
 namespace ppfc::kinematics {
 namespace {
@@ -384,29 +384,13 @@ Eigen::Isometry3d transform_from_xyz_rpy(double x, double y, double z, double ro
 
 Chain Chain::from_urdf_file(const std::filesystem::path& urdf_file, const std::string& base_link,
                             const std::string& tip_link) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(urdf_file, ec)) {
-    throw KinematicsError("URDF file '" + urdf_file.string() + "' is a folder");
-  }
-  std::ifstream in(urdf_file, std::ios::binary);
-  if (!in) {
-    throw KinematicsError("cannot open URDF file '" + urdf_file.string() + "'");
-  }
-  // Read in blocks up to a limit: /dev/zero or a wrong multi-GB file is refused, not read
-  // without end (the Panda's URDF is 20 kB).
-  constexpr std::size_t kMaxBytes = std::size_t{64} << 20;
-  std::string text;
-  std::vector<char> block(std::size_t{1} << 16);
-  while (in.read(block.data(), static_cast<std::streamsize>(block.size())) || in.gcount() > 0) {
-    text.append(block.data(), static_cast<std::size_t>(in.gcount()));
-    if (text.size() > kMaxBytes) {
-      throw KinematicsError("URDF file '" + urdf_file.string() +
-                            "' is larger than 64 MiB: not read");
+  const std::string text = [&] {
+    try {
+      return read_text_file(urdf_file, "URDF file");  // the Panda's URDF is 20 kB
+    } catch (const TextFileError& e) {
+      throw KinematicsError(e.what());
     }
-  }
-  if (in.bad()) {
-    throw KinematicsError("cannot read URDF file '" + urdf_file.string() + "'");
-  }
+  }();
   try {
     return from_urdf_string(text, base_link, tip_link);
   } catch (const KinematicsError& e) {

@@ -5,9 +5,9 @@
 #include <cmath>
 #include <fstream>
 #include <sstream>
-#include <system_error>
 #include <vector>
 
+#include "ppfc/kinematics/text_file.hpp"
 #include "ppfc/problems/path.hpp"
 
 namespace ppfc::problems {
@@ -168,24 +168,15 @@ Path parse_path_csv(std::string_view text, std::string_view source_name,
 }
 
 Path load_path_csv(const std::filesystem::path& file, const PathOptions& options) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(file, ec)) {
-    throw PathError(file.string() + ": is a folder, not a path file");
-  }
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw PathError(file.string() + ": cannot open path file for reading");
-  // Read in blocks up to a limit: /dev/zero or a wrong multi-GB file is refused, not read
-  // without end (a million-point path is about 60 MB).
+  // A million-point path is about 60 MB: the cap is above the usual 64 MiB.
   constexpr std::size_t kMaxBytes = std::size_t{512} << 20;
-  std::string text;
-  std::vector<char> block(std::size_t{1} << 16);
-  while (in.read(block.data(), static_cast<std::streamsize>(block.size())) || in.gcount() > 0) {
-    text.append(block.data(), static_cast<std::size_t>(in.gcount()));
-    if (text.size() > kMaxBytes) {
-      throw PathError(file.string() + ": larger than 512 MiB: not read as a path file");
+  const std::string text = [&] {
+    try {
+      return kinematics::read_text_file(file, "path file", kMaxBytes);
+    } catch (const kinematics::TextFileError& e) {
+      throw PathError(e.what());
     }
-  }
-  if (in.bad()) throw PathError(file.string() + ": error while reading path file");
+  }();
   return parse_path_csv(text, file.string(), options);
 }
 
