@@ -18,6 +18,7 @@
 #include <string_view>
 
 #include "ppfc/sim/scenario.hpp"
+#include "ppfc/sim/world.hpp"
 
 namespace {
 
@@ -48,8 +49,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const ppfc::sim::Scenario again = ppfc::sim::parse_scenario(written, "written.json", base);
     if (ppfc::sim::to_json(again) != written) std::abort();
     const bool cheap =
-        (s.path.source == "raster" && raster_points(s) <= 5000) || s.path.source == "csv" ||
-        (s.path.source == "fillet" && s.path.fillet.length / s.path.fillet.point_spacing <= 5000);
+        (s.path.source == ppfc::sim::PathSource::kRaster && raster_points(s) <= 5000) ||
+        s.path.source == ppfc::sim::PathSource::kCsv ||
+        (s.path.source == ppfc::sim::PathSource::kFillet &&
+         s.path.fillet.length / s.path.fillet.point_spacing <= 5000);
     if (cheap) {
       try {
         (void)ppfc::sim::build_world(s);

@@ -15,6 +15,7 @@ namespace {
 
 struct CampaignCliOptions {
   ppfc::sim::CampaignOptions campaign;
+  std::string segment_switching;  // empty: the scenario's
   std::string out;
   bool no_faults = false;
   bool quiet = false;
@@ -22,6 +23,10 @@ struct CampaignCliOptions {
 
 int run_campaign_command(CampaignCliOptions o) {
   o.campaign.faults = !o.no_faults;
+  if (!o.segment_switching.empty()) {
+    o.campaign.segment_switching = ppfc::sim::parse_enum<ppfc::problems::SegmentSwitching>(
+        o.segment_switching, "--segment-switching");
+  }
   // Refuse an unusable output folder before hours of simulation, not after.
   const std::filesystem::path out =
       o.out.empty() ? std::filesystem::path() : ppfc::app::make_output_folder(o.out);
@@ -76,7 +81,7 @@ const ppfc::app::CommandRegistration kCampaign{ppfc::app::Command{
                      "Calibration rotation error bound [deg]")
           ->check(CLI::Range(0.0, 30.0));
       sub.add_flag("--no-faults", o->no_faults, "Do not inject solver or sensor faults");
-      sub.add_option("--segment-switching", o->campaign.segment_switching,
+      sub.add_option("--segment-switching", o->segment_switching,
                      "Algorithm 1's switching rule (default: the scenario's)")
           ->check(CLI::IsMember({"end_plane", "bisector"}));
       sub.add_option("--out", o->out, "Folder for campaign.csv and campaign.json");

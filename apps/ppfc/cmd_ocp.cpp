@@ -9,7 +9,9 @@
 #include "command.hpp"
 #include "ppfc/nlp/derivative_checker.hpp"
 #include "ppfc/problems/ocp.hpp"
+#include "ppfc/problems/variants.hpp"
 #include "ppfc/sim/scenario.hpp"
+#include "ppfc/sim/world.hpp"
 
 namespace {
 
@@ -28,12 +30,13 @@ struct Instance {
 
 Instance load(const std::string& path) {
   Instance in;
-  in.file = ppfc::sim::load_ocp_problem(path);
+  const ppfc::problems::CostTermRegistry registry = ppfc::problems::builtin_term_registry();
+  in.file = ppfc::sim::load_ocp_problem(path, registry);
   const auto& sc = in.file.scenario;
   auto chain = ppfc::sim::make_chain(sc);
   auto p = ppfc::sim::make_path(sc);
-  in.ocp =
-      std::make_unique<ppfc::problems::PpfcOcp>(chain, p, sc.ocp, ppfc::sim::make_cost_terms(sc));
+  in.ocp = std::make_unique<ppfc::problems::PpfcOcp>(chain, p, sc.ocp,
+                                                     ppfc::sim::make_cost_terms(sc, registry));
   ppfc::problems::OcpState st{in.file.q, in.file.qd, in.file.u0, in.file.k0};
   try {
     in.ocp->set_state(st);

@@ -9,6 +9,7 @@
 
 #include "command.hpp"
 #include "ppfc/problems/path.hpp"
+#include "ppfc/problems/variants.hpp"
 #include "ppfc/sim/closed_loop.hpp"
 #include "ppfc/sim/scenario.hpp"
 
@@ -26,8 +27,11 @@ struct SimulateOptions {
 };
 
 int run_simulate(const SimulateOptions& o) {
-  ppfc::sim::Scenario scenario =
-      o.scenario.empty() ? ppfc::sim::default_scenario() : ppfc::sim::load_scenario(o.scenario);
+  // The cost terms a scenario may name: every built-in one.
+  const ppfc::problems::CostTermRegistry registry = ppfc::problems::builtin_term_registry();
+  ppfc::sim::Scenario scenario = o.scenario.empty()
+                                     ? ppfc::sim::default_scenario()
+                                     : ppfc::sim::load_scenario(o.scenario, registry);
   if (o.duration > 0.0) {
     scenario.simulation.duration = o.duration;
     if (scenario.simulation.settling_time >= o.duration) {
@@ -36,12 +40,14 @@ int run_simulate(const SimulateOptions& o) {
   }
   ppfc::sim::RunOptions ro;
   ro.solver = o.solver;
-  ro.controller = o.controller;
+  if (!o.controller.empty()) {
+    ro.controller = ppfc::sim::parse_enum<ppfc::sim::ControllerKind>(o.controller, "--controller");
+  }
   ro.external_off = o.no_external;
   ro.record_timing = !o.no_timing;
   if (!ro.solver.empty()) scenario.solver.name = ro.solver;
-  if (!ro.controller.empty()) scenario.controller.kind = ro.controller;
-  if (ro.external_off) scenario.external_controller.kind = "none";
+  if (ro.controller) scenario.controller.kind = *ro.controller;
+  if (ro.external_off) scenario.external_controller.kind = ppfc::sim::ExternalControllerKind::kNone;
 
   const auto start = std::chrono::steady_clock::now();
   const bool tty = !o.quiet;
@@ -57,7 +63,7 @@ int run_simulate(const SimulateOptions& o) {
   // Building the world (path file, start IK) may still refuse the scenario: name its file.
   ppfc::sim::ClosedLoop loop = [&] {
     try {
-      return ppfc::sim::ClosedLoop(scenario, ro);
+      return ppfc::sim::ClosedLoop(scenario, ro, registry);
     } catch (const ppfc::sim::ScenarioError& e) {
       if (o.scenario.empty()) throw;
       throw ppfc::sim::ScenarioError(o.scenario + ": " + e.what());
@@ -67,7 +73,7 @@ int run_simulate(const SimulateOptions& o) {
   // refused scenario leaves nothing behind.
   const std::filesystem::path out =
       o.out.empty() ? std::filesystem::path() : ppfc::app::make_output_folder(o.out);
-  std::cerr << "ppfc simulate: " << scenario.name << ", " << scenario.controller.kind
+  std::cerr << "ppfc simulate: " << scenario.name << ", " << to_string(scenario.controller.kind)
             << " controller, solver " << scenario.solver.name << ", path "
             << 1e3 * loop.world().path.length() << " mm, " << loop.world().path.num_points()
             << " points\n";

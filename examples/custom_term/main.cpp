@@ -1,6 +1,8 @@
 // The tutorial's cost term (docs/tutorial-new-cost-term.md): a lead angle of the tool
 // axis along the travel direction, r = n . e_k + sin(lead), written once as a template
-// in tool space. It is registered by name, used in a PPFC OCP on the embedded Panda
+// in tool space. It is registered by name in a registry of our own (a value, passed to
+// whatever builds cost terms: sim::load_scenario, sim::make_cost_terms, sim::ClosedLoop),
+// used in a PPFC OCP on the embedded Panda
 // next to the letter's terms, checked with the derivative checker, and one Algorithm-2
 // solve with gpsqp is run. Exit status 0 only if both succeed.
 #include <Eigen/Dense>
@@ -33,10 +35,10 @@ struct LeadAngle {
   }
 };
 
-// Step 2: register it, with its parameter checked.
-void register_lead_angle() {
-  auto& registry = pp::CostTermRegistry::global();
-  if (registry.contains("lead_angle")) return;
+// Step 2: register it, with its parameter checked, in a registry that also holds the
+// letter's six terms.
+pp::CostTermRegistry registry_with_lead_angle() {
+  pp::CostTermRegistry registry = pp::letter_term_registry();
   registry.add(
       "lead_angle",
       [](const pp::TermParameters& params) -> std::shared_ptr<const pp::StageResidual> {
@@ -48,6 +50,7 @@ void register_lead_angle() {
         return std::make_shared<pp::ToolSpaceResidual<LeadAngle>>("lead_angle", f, false);
       },
       "n . e_k + sin(lead): lead angle of the tool along the path");
+  return registry;
 }
 
 // A small path: 20 mm along y at z = 0.40 m, the tool axis pointing down.
@@ -81,7 +84,7 @@ Eigen::VectorXd solve_ik(const ppfc::kinematics::Chain& chain, const Eigen::Vect
 }
 
 int main() {
-  register_lead_angle();
+  const pp::CostTermRegistry registry = registry_with_lead_angle();
 
   // Step 3: the OCP with the letter's terms plus the new one (what a scenario's
   // "ocp.costs" entry {"term": "lead_angle", "weight": 1e4, "params": {"angle_deg": 10}}
@@ -90,8 +93,7 @@ int main() {
   chain.set_tool(0.0, 0.0, 0.10, 0.0, 0.0, 0.0);
   pp::OcpOptions options;
   auto terms = pp::paper_cost_terms(options.weights);
-  terms.push_back(
-      {pp::CostTermRegistry::global().create("lead_angle", {{"angle_deg", 10.0}}), 1e4});
+  terms.push_back({registry.create("lead_angle", {{"angle_deg", 10.0}}), 1e4});
   const pp::Path path = straight_path();
   pp::PpfcOcp ocp(chain, path, options, terms);
 

@@ -35,7 +35,7 @@ Scenario random_scenario(const CampaignOptions& o, int index, CampaignRun& drawn
   Scenario s = default_scenario();
   s.name = "campaign-" + std::to_string(index);
   s.solver.name = o.solver;
-  if (!o.segment_switching.empty()) s.path.segment_switching = o.segment_switching;
+  if (o.segment_switching) s.path.segment_switching = *o.segment_switching;
   // Surface: shape and size around the letter's forearm.
   switch (pick(3)) {
     case 0:

@@ -46,28 +46,22 @@ nlp::SolverOptions solver_options(const SolverConfig& c) {
   o.max_iterations = c.max_iterations;
   o.time_budget = c.time_budget;
   o.print_level = c.print_level;
-  if (c.hessian == "auto") {
-    o.hessian = nlp::HessianChoice::kAuto;
-  } else if (c.hessian == "exact") {
-    o.hessian = nlp::HessianChoice::kExact;
-  } else if (c.hessian == "gauss_newton") {
-    o.hessian = nlp::HessianChoice::kGaussNewton;
-  } else if (c.hessian == "quasi_newton") {
-    o.hessian = nlp::HessianChoice::kQuasiNewton;
-  } else {
-    throw ScenarioError("solver.hessian: unknown value \"" + c.hessian +
-                        "\" (known: auto, exact, gauss_newton, quasi_newton)");
-  }
+  o.hessian = c.hessian;
   for (const auto& [k, v] : c.backend) {
     std::visit([&, key = k](const auto& x) { o.backend[key] = x; }, v);
   }
   return o;
 }
 
-ClosedLoop::ClosedLoop(Scenario scenario, RunOptions options)
+ClosedLoop::ClosedLoop(Scenario scenario, RunOptions options,
+                       const problems::CostTermRegistry& registry)
     : scenario_(std::move(scenario)),
       options_(std::move(options)),
+      registry_(registry),
       world_(build_world(scenario_)) {}
+
+ClosedLoop::ClosedLoop(Scenario scenario, RunOptions options)
+    : ClosedLoop(std::move(scenario), std::move(options), problems::builtin_term_registry()) {}
 
 ClosedLoop::~ClosedLoop() = default;
 
@@ -76,18 +70,18 @@ RunSummary ClosedLoop::run() {
   const Scenario& sc = scenario_;
   const auto& chain = world_.chain;
   const auto& path = world_.path;
-  const std::string kind = options_.controller.empty() ? sc.controller.kind : options_.controller;
+  const ControllerKind kind = options_.controller.value_or(sc.controller.kind);
   const std::string solver_name = options_.solver.empty() ? sc.solver.name : options_.solver;
   const double dt = sc.ocp.dt;
 
   auto make_external = [&]() -> std::unique_ptr<control::ExternalController> {
-    if (options_.external_off || sc.external_controller.kind == "none") {
+    const ExternalControllerConfig& ec = sc.external_controller;
+    if (options_.external_off || ec.kind == ExternalControllerKind::kNone) {
       return std::make_unique<control::NoExternalController>();
     }
-    if (sc.external_controller.kind == "contact_force") {
-      return std::make_unique<control::ContactForceController>(sc.external_controller.gain,
-                                                               sc.external_controller.desired_force,
-                                                               sc.external_controller.max_speed);
+    if (ec.kind == ExternalControllerKind::kContactForce) {
+      return std::make_unique<control::ContactForceController>(ec.gain, ec.desired_force,
+                                                               ec.max_speed);
     }
     control::ReadingGuard guard;
     guard.max_reading_age = sc.external_controller.max_reading_age;
@@ -106,8 +100,8 @@ RunSummary ClosedLoop::run() {
     return fallback;
   };
   std::unique_ptr<control::Controller> controller;
-  if (kind == "ppfc") {
-    auto terms = make_cost_terms(sc);
+  if (kind == ControllerKind::kPpfc) {
+    auto terms = make_cost_terms(sc, registry_);
     if (!terms.empty() && std::any_of(sc.faults.begin(), sc.faults.end(), [](const FaultWindow& w) {
           return w.kind == FaultKind::kNanCost;
         })) {
@@ -120,9 +114,7 @@ RunSummary ClosedLoop::run() {
     co.brake_fraction = sc.controller.brake_fraction;
     co.stop_time = sc.controller.stop_time;
     co.solve_deadline = sc.controller.solve_deadline;
-    co.projection = sc.controller.projection == "task_space" ? control::NormalProjection::kTaskSpace
-                    : sc.controller.projection == "none"     ? control::NormalProjection::kNone
-                                                         : control::NormalProjection::kJointSpace;
+    co.projection = sc.controller.projection;
     auto ppfc = std::make_unique<control::PpfcController>(
         ocp, nlp::make_solver(solver_name, solver_options(sc.solver)), make_external(), co);
     ppfc->set_solution_hook([&, user = options_.solution_hook](control::OcpSolution& sol) {
@@ -138,7 +130,7 @@ RunSummary ClosedLoop::run() {
       if (user) user(sol);
     });
     controller = std::move(ppfc);
-  } else if (kind == "tracking") {
+  } else {
     control::TrackingOptions to;
     to.position_gain = sc.controller.position_gain;
     to.orientation_gain = sc.controller.orientation_gain;
@@ -146,8 +138,6 @@ RunSummary ClosedLoop::run() {
     to.dt = dt;
     to.v_d = sc.ocp.v_d;
     controller = std::make_unique<control::TrackingController>(chain, path, make_external(), to);
-  } else {
-    throw ScenarioError("controller.kind: unknown value \"" + kind + "\" (known: ppfc, tracking)");
   }
 
   RobotSimulator robot(chain, world_.q0, make_robot_options(sc));
@@ -155,7 +145,7 @@ RunSummary ClosedLoop::run() {
   kinematics::ChainData kin(chain);
   // Process variants: a simulated contact force replaces the distance reading of the
   // external controller; the monitor collects the variant's own metrics.
-  const bool force_contact = sc.external_controller.kind == "contact_force";
+  const bool force_contact = sc.external_controller.kind == ExternalControllerKind::kContactForce;
   std::unique_ptr<ContactForceSensor> force_sensor;
   if (force_contact) {
     ContactForceOptions fo;
@@ -164,13 +154,13 @@ RunSummary ClosedLoop::run() {
     fo.seed = sc.sensor.seed + 1;
     force_sensor = std::make_unique<ContactForceSensor>(*world_.true_surface, fo);
   }
-  ProcessMonitor monitor(process_targets(sc));
+  ProcessMonitor monitor(process_targets(sc, registry_));
   ContactReading contact;
 
   RunSummary sum;
   sum.scenario = sc.name;
-  sum.controller = kind;
-  sum.solver = kind == "ppfc" ? solver_name : "none";
+  sum.controller = to_string(kind);
+  sum.solver = kind == ControllerKind::kPpfc ? solver_name : "none";
   sum.formulation = problems::to_string(sc.ocp.formulation);
   sum.settling_time = sc.simulation.settling_time;
   sum.path_length = path.length();
@@ -257,7 +247,7 @@ RunSummary ClosedLoop::run() {
     rec.solve_time = options_.record_timing ? st.solve_time : 0.0;
     rec.iterations = st.iterations;
     rec.outer_iterations = st.outer_iterations;
-    rec.solve_status = kind == "ppfc" ? nlp::to_string(st.solve_status) : "-";
+    rec.solve_status = kind == ControllerKind::kPpfc ? nlp::to_string(st.solve_status) : "-";
     rec.mode = st.mode;
     rec.limited_joints = st.limited_joints;
     rec.normal_velocity = st.normal_velocity;
@@ -286,7 +276,7 @@ RunSummary ClosedLoop::run() {
         speed.push_back(1e3 * rec.speed);
       }
     }
-    if (kind == "ppfc" && st.mode != control::ControlMode::kFinishing &&
+    if (kind == ControllerKind::kPpfc && st.mode != control::ControlMode::kFinishing &&
         st.mode != control::ControlMode::kStopped) {
       solve_ms.push_back(options_.record_timing ? 1e3 * st.solve_time : 0.0);
       iters.push_back(st.iterations);

@@ -59,7 +59,7 @@ TEST(Campaign, SharpCornerStallsWithTheLettersSwitchingNotWithTheBisector) {
   sc.simulation.duration = 40.0;
   sim::RunOptions ro;
   ro.keep_records = false;
-  sc.path.segment_switching = "bisector";
+  sc.path.segment_switching = problems::SegmentSwitching::kBisector;
   const auto good = sim::ClosedLoop(sc, ro).run();
   EXPECT_TRUE(good.completed) << good.progress << " of " << good.path_length;
   EXPECT_LE(good.lateral_error_mm.max_abs, 0.05);
@@ -67,7 +67,7 @@ TEST(Campaign, SharpCornerStallsWithTheLettersSwitchingNotWithTheBisector) {
   // a fixed point of the closed loop whose existence depends on the last bits of the
   // arithmetic (a Clang sanitizer build passes the corner), so only safety is asserted.
   // The mechanism itself is tested exactly in tests/path (SegmentSwitching.*).
-  sc.path.segment_switching = "end_plane";
+  sc.path.segment_switching = problems::SegmentSwitching::kEndPlane;
   const auto letter = sim::ClosedLoop(sc, ro).run();
   EXPECT_EQ(letter.joint_limit_violations, 0);
   std::cout << "letter's switching: " << (letter.completed ? "completed" : "stalled at ")

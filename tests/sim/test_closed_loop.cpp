@@ -95,7 +95,7 @@ TEST(ClosedLoop, TrackingBaselineRunsWithTheSameExternalController) {
   auto sc = sim::default_scenario();
   sc.simulation.duration = 10.0;
   sim::RunOptions o;
-  o.controller = "tracking";
+  o.controller = sim::ControllerKind::kTracking;
   const auto s = sim::ClosedLoop(sc, o).run();
   EXPECT_EQ(s.controller, "tracking");
   EXPECT_EQ(s.joint_limit_violations, 0);

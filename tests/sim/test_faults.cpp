@@ -216,7 +216,7 @@ TEST(Faults, StaleMeasurementIsUsedUntilItIsTooOldThenHolds) {
 
 TEST(Faults, AllAtOnceWithIpoptAndTheLettersProjectionKeepTheLimits) {
   auto sc = short_scenario(6.0);
-  sc.controller.projection = "joint_space";
+  sc.controller.projection = control::NormalProjection::kJointSpace;
   sc.controller.solve_deadline = 0.5;
   sc.sensor.dropout_probability = 0.05;
   sc.sensor.outlier_probability = 0.05;

@@ -6,6 +6,7 @@
 #include "ppfc/kinematics/kinematics.hpp"
 #include "ppfc/sim/ik.hpp"
 #include "ppfc/sim/scenario.hpp"
+#include "ppfc/sim/world.hpp"
 
 namespace {
 

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "ppfc/sim/scenario.hpp"
+#include "ppfc/sim/world.hpp"
 #include "shared_dir.hpp"
 
 namespace {
@@ -181,7 +182,7 @@ TEST(Scenario, DefaultWorld) {
   EXPECT_EQ(ro.time_constant, 0.0);
   // Explicit start.
   auto e = s;
-  e.simulation.start.mode = "explicit";
+  e.simulation.start.mode = ppfc::sim::StartMode::kExplicit;
   const auto we = ppfc::sim::build_world(e);
   EXPECT_EQ(we.q0, ppfc::sim::panda_home());
 }
@@ -200,6 +201,36 @@ TEST(Scenario, OtherShapesBuildAWorld) {
 TEST(Scenario, MissingUrdfNamesTheRobot) {
   const std::string msg = error_of(R"({"robot": {"urdf": "/nonexistent/robot.urdf"}})");
   EXPECT_NE(msg.find("test.json: robot: "), std::string::npos) << msg;
+}
+
+TEST(Scenario, EnumLikeFieldsAreTypedAndNamedAsInTheFile) {
+  using namespace ppfc::sim;
+  const Scenario s = parse_scenario(
+      R"({"controller": {"kind": "tracking", "projection": "none"},
+          "solver": {"hessian": "gauss_newton"},
+          "external_controller": {"kind": "none"},
+          "path": {"segment_switching": "end_plane"},
+          "simulation": {"start": {"mode": "explicit"}}})");
+  EXPECT_EQ(s.controller.kind, ControllerKind::kTracking);
+  EXPECT_EQ(s.controller.projection, ppfc::control::NormalProjection::kNone);
+  EXPECT_EQ(s.solver.hessian, ppfc::nlp::HessianChoice::kGaussNewton);
+  EXPECT_EQ(s.external_controller.kind, ExternalControllerKind::kNone);
+  EXPECT_EQ(s.path.segment_switching, ppfc::problems::SegmentSwitching::kEndPlane);
+  EXPECT_EQ(s.simulation.start.mode, StartMode::kExplicit);
+  EXPECT_EQ(std::string(enum_name(ppfc::nlp::HessianChoice::kQuasiNewton)), "quasi_newton");
+  EXPECT_EQ(std::string(to_string(PathSource::kFillet)), "fillet");
+  EXPECT_EQ(parse_enum<ExternalControllerKind>("contact_force", "k"),
+            ExternalControllerKind::kContactForce);
+  try {
+    (void)parse_enum<ControllerKind>("mpc", "--controller");
+    FAIL();
+  } catch (const ScenarioError& e) {
+    EXPECT_STREQ(e.what(), "--controller: unknown value \"mpc\" (known: ppfc, tracking)");
+  }
+  EXPECT_NE(error_of(R"({"solver": {"hessian": "bfgs"}})")
+                .find("solver.hessian: unknown value \"bfgs\" (known: auto, exact, "
+                      "gauss_newton, quasi_newton)"),
+            std::string::npos);
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include "ppfc/problems/variants.hpp"
 #include "ppfc/sim/scenario.hpp"
 #include "ppfc/sim/variants.hpp"
+#include "ppfc/sim/world.hpp"
 
 namespace {
 
@@ -172,6 +173,52 @@ TEST(VariantScenarios, ShippedFilesLoadAndRoundTrip) {
     EXPECT_TRUE(sim::process_targets(s).any());
     EXPECT_EQ(sim::to_json(sim::parse_scenario(sim::to_json(s))), sim::to_json(s));
   }
+}
+
+// The registry is a value: a program's own term (with the process targets it declares)
+// is known to the reader, the cost-term factory and the process metrics only when its
+// registry is passed; the default registry (every built-in term) does not know it.
+TEST(OcpCosts, AUsersRegistryIsPassedNotGlobal) {
+  problems::CostTermRegistry registry = problems::builtin_term_registry();
+  registry.add(
+      "cone_copy",
+      [](const problems::TermParameters& params) {
+        return problems::builtin_term_registry().create("axis_cone", params);
+      },
+      "axis_cone under another name",
+      [](const problems::TermParameters& params, problems::ProcessTargets& t) {
+        t.cone = true;
+        t.cone_half_angle_deg = params.count("half_angle_deg") ? params.at("half_angle_deg") : 5.0;
+      });
+  const std::string text =
+      R"({"ocp": {"costs": [{"term": "cone_copy", "params": {"half_angle_deg": 3}}]}})";
+  EXPECT_TRUE(contains(error_of(text), "ocp.costs[0].term: unknown cost term \"cone_copy\""));
+  const auto s = sim::parse_scenario(text, "t.json", {}, registry);
+  ASSERT_EQ(sim::make_cost_terms(s, registry).size(), 1u);
+  EXPECT_THROW((void)sim::make_cost_terms(s), sim::ScenarioError);
+  const auto t = sim::process_targets(s, registry);
+  EXPECT_TRUE(t.cone);
+  EXPECT_EQ(t.cone_half_angle_deg, 3.0);
+  EXPECT_FALSE(sim::process_targets(s).any());  // unknown to the default registry
+}
+
+TEST(OcpCosts, EachVariantTermDeclaresItsProcessTargets) {
+  const auto registry = problems::builtin_term_registry();
+  problems::ProcessTargets t;
+  registry.add_process_targets("lateral_error", {}, t);
+  EXPECT_FALSE(t.any());
+  registry.add_process_targets("torch_angles", {{"work_angle_deg", 40.0}}, t);
+  EXPECT_TRUE(t.torch);
+  EXPECT_EQ(t.work_angle_deg, 40.0);
+  EXPECT_EQ(t.travel_angle_deg, 0.0);
+  registry.add_process_targets("weave_lateral", {{"amplitude_mm", 1.0}}, t);
+  EXPECT_TRUE(t.weave);
+  EXPECT_EQ(t.weave_amplitude_mm, 1.0);
+  EXPECT_EQ(t.weave_wavelength_mm, 10.0);
+  registry.add_process_targets("axis_cone", {}, t);
+  EXPECT_TRUE(t.cone);
+  EXPECT_EQ(t.cone_half_angle_deg, 5.0);
+  EXPECT_FALSE(t.force);
 }
 
 }  // namespace

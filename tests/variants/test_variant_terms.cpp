@@ -25,8 +25,7 @@ using Eigen::VectorXd;
 constexpr double kDeg = std::numbers::pi / 180.0;
 
 std::vector<WeightedResidual> variant_terms(const OcpWeights& w) {
-  register_variant_terms();
-  auto& reg = CostTermRegistry::global();
+  const CostTermRegistry reg = builtin_term_registry();
   auto terms = paper_cost_terms(w);
   terms.push_back(
       {reg.create("torch_angles", {{"work_angle_deg", 5.0}, {"travel_angle_deg", 15.0}}), 1e5});
@@ -103,9 +102,10 @@ TEST(VariantTerms, PassTheDerivativeCheckerInTheSparseOcp) {
 }
 
 TEST(VariantTerms, RegisteredWithTheirParametersAndRefuseBadOnes) {
-  register_variant_terms();
-  register_variant_terms();  // idempotent
-  auto& reg = CostTermRegistry::global();
+  CostTermRegistry reg = letter_term_registry();
+  EXPECT_FALSE(reg.contains("torch_angles"));
+  register_variant_terms(reg);
+  register_variant_terms(reg);  // idempotent
   for (const char* name : {"torch_angles", "weave_lateral", "axis_cone"}) {
     ASSERT_TRUE(reg.contains(name)) << name;
     EXPECT_EQ(reg.create(name)->name(), name);

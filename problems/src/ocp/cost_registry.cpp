@@ -7,48 +7,45 @@
 
 namespace ppfc::problems {
 
-CostTermRegistry& CostTermRegistry::global() {
-  static CostTermRegistry registry = [] {
-    CostTermRegistry r;
-    auto simple = [&r](const std::string& name, auto make, const char* what) {
-      r.add(
-          name,
-          [name, make](const TermParameters& params) -> std::shared_ptr<const StageResidual> {
-            check_parameters(name, params, {});
-            return make();
-          },
-          what);
-    };
-    simple(
-        "lateral_error", [] { return std::make_shared<LateralErrorResidual>(); },
-        "w_k . (p - p_d,k): distance to the path in the local plane (eq. 12)");
-    simple(
-        "axis_alignment", [] { return std::make_shared<AxisAlignmentResidual>(); },
-        "1 - n . n_d(p): tool axis against the interpolated desired axis (eq. 12)");
-    simple(
-        "tangential_speed", [] { return std::make_shared<TangentialSpeedResidual>(); },
-        "e_k . J_p q' - v_d: progress speed (eq. 13)");
-    simple(
-        "input", [] { return std::make_shared<InputResidual>(); },
-        "u_i: joint accelerations (eq. 4)");
-    simple(
-        "input_rate", [] { return std::make_shared<InputRateResidual>(); },
-        "u_i - u_{i-1}: change of joint accelerations (eq. 4)");
-    simple(
-        "joint_velocity", [] { return std::make_shared<JointVelocityResidual>(); },
-        "q'_i: joint velocities (eq. 4)");
-    return r;
-  }();
-  return registry;
+CostTermRegistry letter_term_registry() {
+  CostTermRegistry r;
+  auto simple = [&r](const std::string& name, auto make, const char* what) {
+    r.add(
+        name,
+        [name, make](const TermParameters& params) -> std::shared_ptr<const StageResidual> {
+          CostTermRegistry::check_parameters(name, params, {});
+          return make();
+        },
+        what);
+  };
+  simple(
+      "lateral_error", [] { return std::make_shared<LateralErrorResidual>(); },
+      "w_k . (p - p_d,k): distance to the path in the local plane (eq. 12)");
+  simple(
+      "axis_alignment", [] { return std::make_shared<AxisAlignmentResidual>(); },
+      "1 - n . n_d(p): tool axis against the interpolated desired axis (eq. 12)");
+  simple(
+      "tangential_speed", [] { return std::make_shared<TangentialSpeedResidual>(); },
+      "e_k . J_p q' - v_d: progress speed (eq. 13)");
+  simple(
+      "input", [] { return std::make_shared<InputResidual>(); },
+      "u_i: joint accelerations (eq. 4)");
+  simple(
+      "input_rate", [] { return std::make_shared<InputRateResidual>(); },
+      "u_i - u_{i-1}: change of joint accelerations (eq. 4)");
+  simple(
+      "joint_velocity", [] { return std::make_shared<JointVelocityResidual>(); },
+      "q'_i: joint velocities (eq. 4)");
+  return r;
 }
 
 void CostTermRegistry::add(const std::string& name, ResidualFactory factory,
-                           std::string description) {
+                           std::string description, ProcessTargetsHook targets) {
   if (name.empty() || !factory) throw std::invalid_argument("cost term registry: empty entry");
   if (contains(name)) {
     throw std::invalid_argument("cost term '" + name + "' is already registered");
   }
-  entries_[name] = Entry{std::move(factory), std::move(description)};
+  entries_[name] = Entry{std::move(factory), std::move(description), std::move(targets)};
 }
 
 std::shared_ptr<const StageResidual> CostTermRegistry::create(const std::string& name,
@@ -74,6 +71,13 @@ const std::string& CostTermRegistry::description(const std::string& name) const 
   auto it = entries_.find(name);
   if (it == entries_.end()) throw std::invalid_argument("unknown cost term '" + name + "'");
   return it->second.description;
+}
+
+void CostTermRegistry::add_process_targets(const std::string& name, const TermParameters& params,
+                                           ProcessTargets& targets) const {
+  auto it = entries_.find(name);
+  if (it == entries_.end()) throw std::invalid_argument("unknown cost term '" + name + "'");
+  if (it->second.targets) it->second.targets(params, targets);
 }
 
 void CostTermRegistry::check_parameters(const std::string& term, const TermParameters& params,

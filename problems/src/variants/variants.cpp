@@ -38,7 +38,12 @@ void register_variant_terms(CostTermRegistry& registry) {
           return std::make_shared<ToolSpaceResidual<TorchAngles>>("torch_angles", f, false);
         },
         "n - R(e_k, work) R(w_k, travel) n_d(p): torch work and travel (lead/lag) angles "
-        "in the path frame (3 residuals)");
+        "in the path frame (3 residuals)",
+        [](const TermParameters& params, ProcessTargets& t) {
+          t.torch = true;
+          t.work_angle_deg = parameter(params, "work_angle_deg", 0.0);
+          t.travel_angle_deg = parameter(params, "travel_angle_deg", 0.0);
+        });
   }
   if (!registry.contains("weave_lateral")) {
     registry.add(
@@ -55,7 +60,12 @@ void register_variant_terms(CostTermRegistry& registry) {
           return std::make_shared<ToolSpaceResidual<WeaveLateral>>("weave_lateral", f, false);
         },
         "w_k . (p - p_d,k) - A sin(2 pi s / lambda_w): lateral error against a weave "
-        "pattern along the arc length s");
+        "pattern along the arc length s",
+        [](const TermParameters& params, ProcessTargets& t) {
+          t.weave = true;
+          t.weave_amplitude_mm = parameter(params, "amplitude_mm", 0.0);
+          t.weave_wavelength_mm = parameter(params, "wavelength_mm", 10.0);
+        });
   }
   if (!registry.contains("axis_cone")) {
     registry.add(
@@ -70,8 +80,18 @@ void register_variant_terms(CostTermRegistry& registry) {
           f.cos_half_angle = std::cos(kDeg * half);
           return std::make_shared<ToolSpaceResidual<AxisCone>>("axis_cone", f, false);
         },
-        "max(0, cos(half_angle) - n . n_d(p)): tool tilt free inside a cone around n_d");
+        "max(0, cos(half_angle) - n . n_d(p)): tool tilt free inside a cone around n_d",
+        [](const TermParameters& params, ProcessTargets& t) {
+          t.cone = true;
+          t.cone_half_angle_deg = parameter(params, "half_angle_deg", 5.0);
+        });
   }
+}
+
+CostTermRegistry builtin_term_registry() {
+  CostTermRegistry registry = letter_term_registry();
+  register_variant_terms(registry);
+  return registry;
 }
 
 Eigen::Vector3d torch_axis(const Eigen::Vector3d& n_d, const Eigen::Vector3d& e,

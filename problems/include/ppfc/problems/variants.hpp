@@ -1,7 +1,8 @@
 #pragma once
 // Cost terms of the process variants (docs/variants.md), each written once as a
-// ToolSpaceResidual function (automatic derivatives) and registered by name in the
-// CostTermRegistry by register_variant_terms():
+// ToolSpaceResidual function (automatic derivatives) and registered by name in a
+// CostTermRegistry by register_variant_terms(), each with the process metrics it implies
+// (ProcessTargets: torch angles, weave fit, tilt vs the cone):
 //
 //   torch_angles  {work_angle_deg, travel_angle_deg}         welding, 3 residuals
 //       n_w(p) = R(e_k, work) R(w_k, travel) n_d(p),   r = n - n_w
@@ -68,9 +69,12 @@ struct AxisCone {
   }
 };
 
-/// Registers torch_angles, weave_lateral and axis_cone in `registry` (the global one by
-/// default). Idempotent: names already present are left alone.
-void register_variant_terms(CostTermRegistry& registry = CostTermRegistry::global());
+/// Registers torch_angles, weave_lateral and axis_cone in `registry`. Idempotent: names
+/// already present are left alone.
+void register_variant_terms(CostTermRegistry& registry);
+
+/// Every built-in term: the letter's six (letter_term_registry()) and the variants'.
+[[nodiscard]] CostTermRegistry builtin_term_registry();
 
 /// The desired torch axis of torch_angles at a tracked point: n_d rotated by the
 /// travel angle about w and the work angle about e (angles in radians).

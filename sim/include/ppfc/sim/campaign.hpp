@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <functional>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -26,8 +27,9 @@ struct CampaignOptions {
   std::string solver = "gpsqp";
   double max_translation_mm = 3.0;  // calibration error bounds
   double max_rotation_deg = 2.0;
-  bool faults = true;             // also inject random fault windows (sim/faults.hpp)
-  std::string segment_switching;  // path.segment_switching; empty: the scenario default
+  bool faults = true;  // also inject random fault windows (sim/faults.hpp)
+  // path.segment_switching; empty: the scenario default.
+  std::optional<problems::SegmentSwitching> segment_switching;
 };
 
 // What was drawn for one run, and how it went.

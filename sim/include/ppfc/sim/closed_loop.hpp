@@ -10,13 +10,16 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "ppfc/control/controller.hpp"
+#include "ppfc/problems/cost_registry.hpp"
 #include "ppfc/sim/robot.hpp"
 #include "ppfc/sim/scenario.hpp"
 #include "ppfc/sim/sensor.hpp"
+#include "ppfc/sim/world.hpp"
 
 namespace ppfc::sim {
 
@@ -82,8 +85,8 @@ struct RunSummary {
 
 struct RunOptions {
   // Overrides of the scenario (empty: as in the scenario).
-  std::string solver;      // "gpsqp" | "ipopt"
-  std::string controller;  // "ppfc" | "tracking"
+  std::string solver;                        // a registered backend (nlp::solver_names())
+  std::optional<ControllerKind> controller;  // ppfc | tracking
   bool external_off = false;
   // Fault injection (tests, reliability runs): called with every OCP solution.
   control::SolutionHook solution_hook;
@@ -99,6 +102,10 @@ struct RunOptions {
 
 class ClosedLoop {
  public:
+  /// The world is built at once (throws ScenarioError); ocp.costs are created with
+  /// `registry` (kept: a copy) when the run starts.
+  ClosedLoop(Scenario scenario, RunOptions options, const problems::CostTermRegistry& registry);
+  /// With every built-in term (problems::builtin_term_registry()).
   explicit ClosedLoop(Scenario scenario, RunOptions options = {});
   ~ClosedLoop();
   RunSummary run();
@@ -109,11 +116,12 @@ class ClosedLoop {
  private:
   Scenario scenario_;
   RunOptions options_;
+  problems::CostTermRegistry registry_;
   World world_;
   std::vector<PeriodRecord> records_;
 };
 
-// Converts the scenario's solver section (throws ScenarioError for a bad value).
+// Converts the scenario's solver section.
 nlp::SolverOptions solver_options(const SolverConfig& config);
 
 // Output of a run (each file written to a temporary name and renamed, so a failed run

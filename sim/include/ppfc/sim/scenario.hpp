@@ -8,29 +8,31 @@
 // Missing keys take their defaults; to_json() writes every field of the resolved
 // scenario (defaults filled in, relative files made absolute, random calibration
 // directions drawn, the calibration transform and the tool offset written out).
+//
+// The scenario is data only; ppfc/sim/world.hpp builds the world (chain, surfaces, path,
+// cost terms, start configuration) from it.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
 #include <cstdint>
 #include <filesystem>
 #include <map>
-#include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <string_view>
 #include <variant>
 #include <vector>
 
-#include "ppfc/kinematics/chain.hpp"
+#include "ppfc/control/controller.hpp"
+#include "ppfc/nlp/solver.hpp"
 #include "ppfc/problems/cost_registry.hpp"
 #include "ppfc/problems/ocp_options.hpp"
 #include "ppfc/problems/path.hpp"
+#include "ppfc/problems/variants.hpp"
 #include "ppfc/sim/faults.hpp"
-#include "ppfc/sim/ik.hpp"
 #include "ppfc/sim/raster.hpp"
-#include "ppfc/sim/robot.hpp"
 #include "ppfc/sim/sensor.hpp"
-#include "ppfc/sim/surface.hpp"
 #include "ppfc/sim/variants.hpp"
 
 namespace ppfc::sim {
@@ -62,8 +64,34 @@ struct RobotConfig {
   bool saturate_velocity = true;
 };
 
+// ---- the enum-like fields ---------------------------------------------------------
 enum class SurfaceShape { kCylinder, kEllipsoid, kPlane, kFillet };
+enum class PathSource { kRaster, kCsv, kFillet };  // "raster" | "csv" | "fillet"
+enum class ExternalControllerKind { kLayerHeight, kContactForce, kNone };
+enum class ControllerKind { kPpfc, kTracking };  // "tracking": the time-parameterised baseline
+enum class StartMode { kAuto, kExplicit };
 const char* to_string(SurfaceShape shape);
+const char* to_string(PathSource source);
+const char* to_string(ExternalControllerKind kind);
+const char* to_string(ControllerKind kind);
+const char* to_string(StartMode mode);
+
+// The JSON names of every enum-like field: the types above and the lower layers' enums
+// the scenario uses (problems::SegmentSwitching, problems::AxisInterpolation,
+// nlp::HessianChoice, control::NormalProjection), in the order errors list them.
+/// The name of `value` as written in a scenario.
+template <class E>
+[[nodiscard]] const char* enum_name(E value);
+/// The value named `name`; empty if there is none.
+template <class E>
+[[nodiscard]] std::optional<E> enum_from_name(std::string_view name);
+/// The valid names, ", "-separated.
+template <class E>
+[[nodiscard]] std::string enum_names();
+/// The value named `name`; throws ScenarioError "<key>: unknown value "<name>" (known:
+/// <names>)".
+template <class E>
+[[nodiscard]] E parse_enum(std::string_view name, std::string_view key);
 
 struct CylinderParams {
   double radius = 0.04;
@@ -110,31 +138,31 @@ struct CalibrationConfig {
 };
 
 struct PathConfig {
-  std::string source = "raster";  // "raster" | "csv" | "fillet" (surface.shape "fillet")
-  std::string csv_file;           // for "csv" (relative: to the scenario file)
-  // Algorithm 1's switching rule (problems::SegmentSwitching): "bisector" (ppfc's
-  // default: the letter's rule can stall at corners turning by more than 90 degrees,
-  // docs/path.md) or "end_plane" (the letter's).
-  std::string segment_switching = "bisector";
+  PathSource source = PathSource::kRaster;  // kFillet needs surface.shape "fillet"
+  std::string csv_file;                     // for kCsv (relative: to the scenario file)
+  // Algorithm 1's switching rule: "bisector" (ppfc's default: the letter's rule can
+  // stall at corners turning by more than 90 degrees, docs/path.md) or "end_plane" (the
+  // letter's).
+  problems::SegmentSwitching segment_switching = problems::SegmentSwitching::kBisector;
   RasterOptions raster;
   FilletPathOptions fillet;  // for "fillet" (written only then)
 };
 
 using BackendValue = std::variant<int, double, std::string>;
 struct SolverConfig {
-  std::string name = "gpsqp";
+  std::string name = "gpsqp";  // a registered backend (nlp::solver_names())
   double tolerance = 1e-6;
   int max_iterations = 50;
-  double time_budget = 0.0;      // [s] per solve; <= 0: none
-  std::string hessian = "auto";  // auto | exact | gauss_newton | quasi_newton
+  double time_budget = 0.0;  // [s] per solve; <= 0: none
+  nlp::HessianChoice hessian = nlp::HessianChoice::kAuto;
   int print_level = 0;
   std::map<std::string, BackendValue> backend;
 };
 
 struct ExternalControllerConfig {
-  std::string kind = "layer_height";  // "layer_height" | "contact_force" | "none"
-  double k_h = 5.0;                   // [1/s] gain of eq. 22
-  double h_d = 0.0008;                // [m] desired layer height
+  ExternalControllerKind kind = ExternalControllerKind::kLayerHeight;
+  double k_h = 5.0;     // [1/s] gain of eq. 22
+  double h_d = 0.0008;  // [m] desired layer height
   // contact_force (polishing, docs/variants.md): v_n = gain (desired_force - F_m), the
   // force F_m = stiffness * penetration + noise from a simulated contact. Written only
   // when kind is "contact_force".
@@ -148,7 +176,7 @@ struct ExternalControllerConfig {
   double outlier_gate = 0.001;   // [m] jumps beyond are rejected as outliers
 };
 
-/// One entry of ocp.costs: a registered cost term (problems::CostTermRegistry), its
+/// One entry of ocp.costs: a cost term by its name in a problems::CostTermRegistry, its
 /// weight and its parameters.
 struct CostTermConfig {
   std::string term;
@@ -158,9 +186,9 @@ struct CostTermConfig {
 
 // Which controller runs the loop, and its own parameters.
 struct ControllerConfig {
-  std::string kind = "ppfc";  // "ppfc" | "tracking" (the time-parameterised baseline)
-  std::string projection =
-      "task_space";                // block (c): task_space | joint_space (the letter's) | none
+  ControllerKind kind = ControllerKind::kPpfc;
+  // Block (c): task_space | joint_space (the letter's) | none.
+  control::NormalProjection projection = control::NormalProjection::kTaskSpace;
   double external_damping = 1e-3;  // damped pseudo-inverse of the external controller
   double brake_fraction = 0.5;     // braking acceleration / acceleration limit
   double stop_time = 0.5;          // [s] speed ramp before the path end
@@ -171,7 +199,7 @@ struct ControllerConfig {
 };
 
 struct StartConfig {
-  std::string mode = "auto";              // "auto": IK onto the path start (+ offset) | "explicit"
+  StartMode mode = StartMode::kAuto;      // kAuto: IK onto the path start (+ offset)
   Eigen::VectorXd q;                      // explicit start [rad] (default: the home posture)
   Eigen::Vector3d offset{0.0, 0.0, 0.0};  // [m] world offset of the IK target point
   Eigen::VectorXd seed;                   // IK seed (default: home)
@@ -209,30 +237,20 @@ struct Scenario {
 /// The embedded bio-printing case on the embedded Panda (docs/scenario.md).
 [[nodiscard]] Scenario default_scenario();
 /// Reads a scenario file; relative file names inside are resolved against its folder.
-[[nodiscard]] Scenario load_scenario(const std::filesystem::path& file);
+/// ocp.costs are checked against `registry` (default: every built-in term).
+[[nodiscard]] Scenario load_scenario(
+    const std::filesystem::path& file,
+    const problems::CostTermRegistry& registry = problems::builtin_term_registry());
 /// Parses JSON text; `source` names it in error messages; relative file names are
 /// resolved against `base_directory` (empty: the current directory).
-[[nodiscard]] Scenario parse_scenario(std::string_view text, std::string_view source = "<text>",
-                                      const std::filesystem::path& base_directory = {});
+[[nodiscard]] Scenario parse_scenario(
+    std::string_view text, std::string_view source = "<text>",
+    const std::filesystem::path& base_directory = {},
+    const problems::CostTermRegistry& registry = problems::builtin_term_registry());
 /// The resolved scenario as JSON (every field; 2-space indented).
 [[nodiscard]] std::string to_json(const Scenario& scenario);
 /// Writes to_json(scenario) to a file; throws ScenarioError if it cannot.
 void write_scenario(const Scenario& scenario, const std::filesystem::path& file);
-
-// ---- building the world of a scenario --------------------------------------------
-/// The chain with the tool offset and acceleration limits applied.
-[[nodiscard]] kinematics::Chain make_chain(const Scenario& scenario);
-[[nodiscard]] std::shared_ptr<const Surface> make_nominal_surface(const Scenario& scenario);
-/// The nominal surface moved by the calibration error.
-[[nodiscard]] std::shared_ptr<const Surface> make_true_surface(const Scenario& scenario);
-/// The raster on the nominal surface, or the CSV file.
-[[nodiscard]] problems::Path make_path(const Scenario& scenario);
-[[nodiscard]] RobotOptions make_robot_options(const Scenario& scenario);
-/// The OCP's cost terms: ocp.costs created with CostTermRegistry::global() (after
-/// problems::register_variant_terms()), or paper_cost_terms(ocp.weights) when empty.
-[[nodiscard]] std::vector<problems::WeightedResidual> make_cost_terms(const Scenario& scenario);
-/// The metrics a run of this scenario reports (RunSummary::process_metrics).
-[[nodiscard]] ProcessTargets process_targets(const Scenario& scenario);
 
 /// An `ppfc ocp eval` problem file (docs/ocp-eval.md): the robot, path and ocp sections
 /// of a scenario plus one OCP state and a decision vector.
@@ -242,24 +260,12 @@ struct OcpProblemFile {
   std::size_t k0 = 0;
   Eigen::VectorXd mu;  // empty: zeros
 };
-[[nodiscard]] OcpProblemFile parse_ocp_problem(std::string_view text, std::string_view source,
-                                               const std::filesystem::path& base_directory = {});
-[[nodiscard]] OcpProblemFile load_ocp_problem(const std::filesystem::path& file);
-
-/// Everything a closed-loop run starts from.
-struct World {
-  kinematics::Chain chain;
-  std::shared_ptr<const Surface> nominal_surface;
-  std::shared_ptr<const Surface> true_surface;
-  problems::Path path;
-  Eigen::VectorXd q0;  // start configuration (auto: the IK solution)
-  IkResult start_ik;   // the IK result (mode "auto"); success = true for "explicit"
-};
-/// Builds the world; throws ScenarioError (naming simulation.start) if the start IK
-/// fails or an explicit q is outside the limits.
-[[nodiscard]] World build_world(const Scenario& scenario);
-/// The start configuration alone.
-[[nodiscard]] IkResult solve_start(const Scenario& scenario, const kinematics::Chain& chain,
-                                   const problems::Path& path);
+[[nodiscard]] OcpProblemFile parse_ocp_problem(
+    std::string_view text, std::string_view source,
+    const std::filesystem::path& base_directory = {},
+    const problems::CostTermRegistry& registry = problems::builtin_term_registry());
+[[nodiscard]] OcpProblemFile load_ocp_problem(
+    const std::filesystem::path& file,
+    const problems::CostTermRegistry& registry = problems::builtin_term_registry());
 
 }  // namespace ppfc::sim

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "ppfc/problems/cost_registry.hpp"
 #include "ppfc/problems/path.hpp"
 #include "ppfc/sim/sensor.hpp"
 #include "ppfc/sim/surface.hpp"
@@ -96,20 +97,10 @@ class ContactForceSensor {
 };
 
 /// Accumulates the process metrics of a run. Which ones are filled depends on the
-/// variant: "welding" (torch angles, weave fit) when torch_angles / weave_lateral terms
-/// are given, "polishing" (force, contact, tilt vs the cone) when a contact force is
-/// simulated or an axis_cone term is given. All angles in degrees, lengths in mm.
-struct ProcessTargets {
-  bool torch = false;
-  double work_angle_deg = 0.0, travel_angle_deg = 0.0;
-  bool weave = false;
-  double weave_amplitude_mm = 0.0, weave_wavelength_mm = 10.0;
-  bool force = false;
-  double desired_force = 0.0;
-  bool cone = false;
-  double cone_half_angle_deg = 0.0;
-  [[nodiscard]] bool any() const { return torch || weave || force || cone; }
-};
+/// targets (problems::ProcessTargets): the cost terms declare theirs in their registry
+/// entry (torch angles, weave fit, tilt vs the cone), a simulated contact force adds the
+/// force figures. All angles in degrees, lengths in mm.
+using ProcessTargets = problems::ProcessTargets;
 
 class ProcessMonitor {
  public:

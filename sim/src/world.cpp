@@ -1,0 +1,158 @@
+// The world factory: the objects of a closed-loop run made from a scenario.
+#include "ppfc/sim/world.hpp"
+
+#include <exception>
+#include <string>
+#include <utility>
+
+#include "ppfc/kinematics/evaluate.hpp"
+#include "ppfc/kinematics/panda.hpp"
+#include "ppfc/problems/residuals.hpp"
+#include "ppfc/sim/raster.hpp"
+
+namespace ppfc::sim {
+
+kinematics::Chain make_chain(const Scenario& s) {
+  kinematics::Chain chain = [&]() {
+    if (s.robot.urdf == "embedded:panda") {
+      if (s.robot.base_link == kinematics::kPandaBaseLink &&
+          s.robot.tip_link == kinematics::kPandaFlangeLink) {
+        return kinematics::panda_chain();
+      }
+      return kinematics::Chain::from_urdf_string(std::string(kinematics::panda_urdf()),
+                                                 s.robot.base_link, s.robot.tip_link);
+    }
+    return kinematics::Chain::from_urdf_file(s.robot.urdf, s.robot.base_link, s.robot.tip_link);
+  }();
+  chain.set_tool(s.robot.tool.transform());
+  if (!s.robot.acceleration_limits.empty()) {
+    if (static_cast<int>(s.robot.acceleration_limits.size()) != chain.num_joints()) {
+      throw ScenarioError("robot.acceleration_limits: expected " +
+                          std::to_string(chain.num_joints()) + " values");
+    }
+    chain.set_acceleration_limits(Eigen::Map<const Eigen::VectorXd>(
+        s.robot.acceleration_limits.data(),
+        static_cast<Eigen::Index>(s.robot.acceleration_limits.size())));
+  }
+  return chain;
+}
+
+std::shared_ptr<const Surface> make_nominal_surface(const Scenario& s) {
+  const SurfaceConfig& c = s.surface;
+  switch (c.shape) {
+    case SurfaceShape::kCylinder:
+      return std::make_shared<Cylinder>(c.cylinder.radius, c.cylinder.axis_point,
+                                        c.cylinder.axis_direction, c.cylinder.reference_direction);
+    case SurfaceShape::kEllipsoid:
+      return std::make_shared<Ellipsoid>(
+          c.ellipsoid.center, c.ellipsoid.semi_axes,
+          kinematics::rotation_from_rpy(c.ellipsoid.rpy.x(), c.ellipsoid.rpy.y(),
+                                        c.ellipsoid.rpy.z()));
+    case SurfaceShape::kPlane:
+      return std::make_shared<Plane>(c.plane.origin, c.plane.normal, c.plane.u_direction);
+    case SurfaceShape::kFillet:
+      return std::make_shared<Fillet>(c.fillet.origin, c.fillet.joint_direction, c.fillet.bisector);
+  }
+  throw ScenarioError("surface.shape: unknown shape");
+}
+
+std::shared_ptr<const Surface> make_true_surface(const Scenario& s) {
+  return std::make_shared<TransformedSurface>(make_nominal_surface(s), s.calibration.transform());
+}
+
+namespace {
+
+problems::Path make_path_points(const Scenario& s) {
+  switch (s.path.source) {
+    case PathSource::kCsv:
+      return problems::load_path_csv(s.path.csv_file);
+    case PathSource::kFillet: {
+      const auto surface = make_nominal_surface(s);
+      const auto* fillet = dynamic_cast<const Fillet*>(surface.get());
+      if (fillet == nullptr) throw ScenarioError("path.source: \"fillet\" needs a fillet surface");
+      return generate_fillet_path(*fillet, s.path.fillet);
+    }
+    case PathSource::kRaster:
+      break;
+  }
+  return generate_raster_path(*make_nominal_surface(s), s.path.raster);
+}
+
+}  // namespace
+
+problems::Path make_path(const Scenario& s) {
+  problems::Path path = make_path_points(s);
+  path.set_segment_switching(s.path.segment_switching);
+  return path;
+}
+
+std::vector<problems::WeightedResidual> make_cost_terms(
+    const Scenario& s, const problems::CostTermRegistry& registry) {
+  if (s.costs.empty()) return problems::paper_cost_terms(s.ocp.weights);
+  std::vector<problems::WeightedResidual> terms;
+  for (std::size_t i = 0; i < s.costs.size(); ++i) {
+    const CostTermConfig& c = s.costs[i];
+    try {
+      terms.push_back({registry.create(c.term, c.params), c.weight});
+    } catch (const std::exception& e) {
+      throw ScenarioError("ocp.costs[" + std::to_string(i) + "]: " + e.what());
+    }
+  }
+  return terms;
+}
+
+ProcessTargets process_targets(const Scenario& s, const problems::CostTermRegistry& registry) {
+  ProcessTargets t;
+  // Each term declares its own targets (its registry entry); a term the registry does
+  // not know (a tracking run needs no terms) implies none.
+  for (const CostTermConfig& c : s.costs) {
+    if (registry.contains(c.term)) registry.add_process_targets(c.term, c.params, t);
+  }
+  if (s.external_controller.kind == ExternalControllerKind::kContactForce) {
+    t.force = true;
+    t.desired_force = s.external_controller.desired_force;
+  }
+  return t;
+}
+
+RobotOptions make_robot_options(const Scenario& s) {
+  RobotOptions o;
+  o.dt = s.simulation.dt;
+  o.time_constant = s.robot.time_constant;
+  o.saturate = s.robot.saturate_velocity;
+  return o;
+}
+
+IkResult solve_start(const Scenario& s, const kinematics::Chain& chain,
+                     const problems::Path& path) {
+  const StartConfig& st = s.simulation.start;
+  if (st.mode == StartMode::kExplicit) {
+    IkResult r;
+    r.q = st.q;
+    r.success = st.q.size() == chain.num_joints() &&
+                (st.q.array() >= chain.position_lower().array()).all() &&
+                (st.q.array() <= chain.position_upper().array()).all();
+    r.message = r.success ? "explicit start" : "explicit start outside the joint limits";
+    return r;
+  }
+  IkOptions o;
+  o.nominal = st.nominal;
+  o.limit_margin = st.limit_margin;
+  return solve_ik(chain, path.point(0) + st.offset, path.axis(0), st.seed, o);
+}
+
+World build_world(const Scenario& s) {
+  kinematics::Chain chain = make_chain(s);
+  auto nominal = make_nominal_surface(s);
+  auto truth = make_true_surface(s);
+  problems::Path path = make_path(s);
+  IkResult ik = solve_start(s, chain, path);
+  if (!ik.success) {
+    throw ScenarioError(s.name + ": simulation.start: " + ik.message);
+  }
+  Eigen::VectorXd q0 = ik.q;
+  return World{std::move(chain), std::move(nominal), std::move(truth),
+               std::move(path),  std::move(q0),      std::move(ik)};
+}
+
+}  // namespace ppfc::sim
