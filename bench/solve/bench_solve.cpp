@@ -80,7 +80,7 @@ const Trajectory& trajectory() {
     const auto clock = std::chrono::steady_clock::now();
     sim::Scenario sc = sim::default_scenario();
     sc.solver.name = "gpsqp";
-    sc.controller.kind = "ppfc";
+    sc.controller.kind = sim::ControllerKind::kPpfc;
     sc.simulation.duration = env_double("PPFC_BENCH_RECORD_S", 6.0);
     sc.simulation.settling_time =
         std::min(sc.simulation.settling_time, 0.5 * sc.simulation.duration);

@@ -85,7 +85,7 @@ TEST(ToolSpaceResidual, ReproducesTheHandDerivedTermsAndTheirGradients) {
 }
 
 TEST(CostTermRegistry, CreatesTheLettersTermsByNameAndRefusesUnknownOnes) {
-  auto& reg = CostTermRegistry::global();
+  const CostTermRegistry reg = letter_term_registry();
   for (const char* name : {"lateral_error", "axis_alignment", "tangential_speed", "input",
                            "input_rate", "joint_velocity"}) {
     ASSERT_TRUE(reg.contains(name)) << name;
