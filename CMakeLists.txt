@@ -39,7 +39,14 @@ include(PpfcDependencies)
 
 # Areas in dependency order. PPFC_SKIP_AREAS (a developer's switch) leaves some out.
 set(PPFC_SKIP_AREAS "" CACHE STRING "Areas not to build (e.g. one under construction)")
-foreach(area nlp kinematics solvers problems control sim)
+# testing/ (ppfc::testing: test problems and fixtures) only with the tests or benchmarks;
+# it is not installed.
+set(_ppfc_areas nlp kinematics solvers problems)
+if(PPFC_BUILD_TESTS OR PPFC_BUILD_BENCH)
+  list(APPEND _ppfc_areas testing)
+endif()
+list(APPEND _ppfc_areas control sim)
+foreach(area ${_ppfc_areas})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt AND NOT area IN_LIST PPFC_SKIP_AREAS)
     add_subdirectory(${area})
   endif()

@@ -1,4 +1,4 @@
-// gpsqp vs Ipopt on a PPFC-shaped QP (tests/gpsqp/ppfc_qp.hpp: 56 variables, 7 blocks of
+// gpsqp vs Ipopt on a PPFC-shaped QP (ppfc/testing/ppfc_qp.hpp: 56 variables, 7 blocks of
 // 16 two-sided joint-limit rows x 8 variables, acceleration bounds, dense SPD Hessian),
 // solved cold (from mu = 0, no multipliers) and warm (from the previous solution with
 // its multipliers, the primal part perturbed). Before the Google Benchmark cases run,
@@ -12,7 +12,7 @@
 
 #include "ppfc/nlp/solver.hpp"
 #include "ppfc/solvers/gpsqp.hpp"
-#include "ppfc_qp.hpp"
+#include "ppfc/testing/ppfc_qp.hpp"
 
 namespace {
 
@@ -21,7 +21,7 @@ using nlp::Index;
 using nlp::Vector;
 
 struct Fixture {
-  test::QpProblem qp = test::ppfc_qp();
+  ppfc::testing::QpProblem qp = ppfc::testing::ppfc_qp();
   nlp::SolveResult optimum;
   std::vector<Vector> starts;  // perturbed optima
   Fixture() {

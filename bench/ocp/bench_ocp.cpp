@@ -5,59 +5,47 @@
 //   build/bench/ocp/bench_ocp --benchmark_min_time=0.5 --benchmark_repetitions=5
 #include <benchmark/benchmark.h>
 
-#include <random>
-
-#include "malloc_counter.hpp"  // the hot paths must not allocate: counted
-#include "ocp_fixture.hpp"
 #include "ppfc/problems/ocp.hpp"
+#include "ppfc/testing/allocation_counter.hpp"  // the hot paths must not allocate: counted
+#include "ppfc/testing/ocp_fixture.hpp"
 
 namespace {
 
 using namespace ppfc;
 using Eigen::VectorXd;
 
-struct OcpFixture {
-  std::unique_ptr<problems::PpfcOcp> ocp;
-  VectorXd x0, x1, grad;
+// The OCP at point 3 of a four-line raster, moving slowly, at segment 2.
+ppfc::testing::OcpEvaluationPoint evaluation_point(
+    int hp, problems::Formulation f = problems::Formulation::kCondensed) {
+  problems::OcpOptions o;
+  o.hp = hp;
+  o.formulation = f;
+  auto chain = ppfc::testing::printing_panda();
+  auto path = ppfc::testing::cylinder_raster(4);
+  auto ocp = std::make_unique<problems::PpfcOcp>(chain, path, o);
+  problems::OcpState st;
+  st.q = ppfc::testing::solve_ik(chain, path.point(3), path.axis(3));
+  st.qd = VectorXd::Constant(7, 0.01);
+  st.u0 = VectorXd::Zero(7);
+  st.k0 = 2;
+  return {std::move(ocp), st};
+}
 
-  explicit OcpFixture(int hp, problems::Formulation f = problems::Formulation::kCondensed) {
-    problems::OcpOptions o;
-    o.hp = hp;
-    o.formulation = f;
-    auto chain = ppfc::testing::printing_panda();
-    auto path = ppfc::testing::cylinder_raster(4);
-    ocp = std::make_unique<problems::PpfcOcp>(chain, path, o);
-    problems::OcpState st;
-    st.q = ppfc::testing::solve_ik(chain, path.point(3), path.axis(3));
-    st.qd = VectorXd::Constant(7, 0.01);
-    st.u0 = VectorXd::Zero(7);
-    st.k0 = 2;
-    ocp->set_state(st);
-    std::mt19937 rng(1);
-    std::normal_distribution<double> g(0.0, 0.2);
-    VectorXd mu = VectorXd::NullaryExpr(ocp->num_inputs(), [&] { return g(rng); });
-    std::vector<std::size_t> K;
-    ocp->track(mu, K);
-    ocp->freeze_segments(K);
-    ocp->variables_from_mu(mu, x0);
-    x1 = x0;
-    x1[0] += 1e-3;  // alternate two points so nothing is served from a cache
-    grad.setZero(x0.size());
-  }
-};
+long malloc_calls() {
+  return ppfc::testing::allocation_count().malloc;
+}
 
 void report_allocations(benchmark::State& state, long before) {
-  state.counters["allocs_per_iter"] =
-      benchmark::Counter(static_cast<double>(ppfc::testing::malloc_calls() - before),
-                         benchmark::Counter::kAvgIterations);
+  state.counters["allocs_per_iter"] = benchmark::Counter(
+      static_cast<double>(malloc_calls() - before), benchmark::Counter::kAvgIterations);
 }
 
 void BM_CostGradient_Analytic(benchmark::State& state) {
-  OcpFixture fx(static_cast<int>(state.range(0)));
+  auto fx = evaluation_point(static_cast<int>(state.range(0)));
   auto& p = fx.ocp->problem();
   p.objective(fx.x0);  // warm the caches
   bool flip = false;
-  const long before = ppfc::testing::malloc_calls();
+  const long before = malloc_calls();
   for (auto _ : state) {
     const VectorXd& x = flip ? fx.x1 : fx.x0;
     flip = !flip;
@@ -69,10 +57,10 @@ void BM_CostGradient_Analytic(benchmark::State& state) {
 }
 
 void BM_CostGradient_ForwardDifferences(benchmark::State& state) {
-  OcpFixture fx(static_cast<int>(state.range(0)));
+  auto fx = evaluation_point(static_cast<int>(state.range(0)));
   auto& p = fx.ocp->problem();
   VectorXd xp = fx.x0;
-  const long before = ppfc::testing::malloc_calls();
+  const long before = malloc_calls();
   for (auto _ : state) {
     const double f0 = p.objective(fx.x0);
     for (Eigen::Index j = 0; j < xp.size(); ++j) {
@@ -87,12 +75,12 @@ void BM_CostGradient_ForwardDifferences(benchmark::State& state) {
 }
 
 void BM_GaussNewtonHessian(benchmark::State& state) {
-  OcpFixture fx(static_cast<int>(state.range(0)));
+  auto fx = evaluation_point(static_cast<int>(state.range(0)));
   auto& p = fx.ocp->problem();
   VectorXd values(p.structure().hessian_gauss_newton.nnz());
   const VectorXd lambda = VectorXd::Zero(p.num_constraints());
   bool flip = false;
-  const long before = ppfc::testing::malloc_calls();
+  const long before = malloc_calls();
   for (auto _ : state) {
     const VectorXd& x = flip ? fx.x1 : fx.x0;
     flip = !flip;
@@ -104,12 +92,12 @@ void BM_GaussNewtonHessian(benchmark::State& state) {
 
 // The dense assembly gpsqp's dense path reads (n x n, both triangles, in place).
 void BM_GaussNewtonHessianDense(benchmark::State& state) {
-  OcpFixture fx(static_cast<int>(state.range(0)));
+  auto fx = evaluation_point(static_cast<int>(state.range(0)));
   auto& p = fx.ocp->problem();
   nlp::Matrix h(p.num_variables(), p.num_variables());
   const VectorXd lambda = VectorXd::Zero(p.num_constraints());
   bool flip = false;
-  const long before = ppfc::testing::malloc_calls();
+  const long before = malloc_calls();
   for (auto _ : state) {
     const VectorXd& x = flip ? fx.x1 : fx.x0;
     flip = !flip;
@@ -122,12 +110,12 @@ void BM_GaussNewtonHessianDense(benchmark::State& state) {
 // Both at the same point, as in one SQP iteration: gradient, then the Hessian from the
 // residual Jacobians cached for it.
 void BM_GradientThenDenseHessian(benchmark::State& state) {
-  OcpFixture fx(static_cast<int>(state.range(0)));
+  auto fx = evaluation_point(static_cast<int>(state.range(0)));
   auto& p = fx.ocp->problem();
   nlp::Matrix h(p.num_variables(), p.num_variables());
   const VectorXd lambda = VectorXd::Zero(p.num_constraints());
   bool flip = false;
-  const long before = ppfc::testing::malloc_calls();
+  const long before = malloc_calls();
   for (auto _ : state) {
     const VectorXd& x = flip ? fx.x1 : fx.x0;
     flip = !flip;

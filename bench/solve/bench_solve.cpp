@@ -44,12 +44,13 @@
 
 #include "ppfc/control/ocp_driver.hpp"
 #include "ppfc/nlp/solver.hpp"
-#include "ppfc/problems/hs.hpp"
 #include "ppfc/problems/ocp.hpp"
 #include "ppfc/problems/residuals.hpp"
 #include "ppfc/problems/tool_residual.hpp"
 #include "ppfc/sim/closed_loop.hpp"
 #include "ppfc/sim/scenario.hpp"
+#include "ppfc/testing/hs.hpp"
+#include "ppfc/testing/ocp_fixture.hpp"
 
 namespace {
 
@@ -345,31 +346,17 @@ std::vector<problems::WeightedResidual> ad_terms(const problems::OcpWeights& w) 
   return terms;
 }
 
-struct EvalFixture {
-  std::unique_ptr<problems::PpfcOcp> ocp;
-  VectorXd x0, x1, grad;
-  EvalFixture(int hp, Formulation f, bool tool_ad) {
-    const Trajectory& t = trajectory();
-    const auto o = ocp_options(hp, f);
-    ocp = std::make_unique<problems::PpfcOcp>(
-        t.chain, t.path, o,
-        tool_ad ? ad_terms(o.weights) : std::vector<problems::WeightedResidual>{});
-    ocp->set_state(t.states[t.states.size() / 2]);
-    std::mt19937 rng(1);
-    std::normal_distribution<double> g(0.0, 0.2);
-    VectorXd mu = VectorXd::NullaryExpr(ocp->num_inputs(), [&] { return g(rng); });
-    std::vector<std::size_t> K;
-    ocp->track(mu, K);
-    ocp->freeze_segments(K);
-    ocp->variables_from_mu(mu, x0);
-    x1 = x0;
-    x1[0] += 1e-3;  // alternate two points so nothing is served from a cache
-    grad.setZero(x0.size());
-  }
-};
+ppfc::testing::OcpEvaluationPoint evaluation_point(int hp, Formulation f, bool tool_ad) {
+  const Trajectory& t = trajectory();
+  const auto o = ocp_options(hp, f);
+  auto ocp = std::make_unique<problems::PpfcOcp>(
+      t.chain, t.path, o,
+      tool_ad ? ad_terms(o.weights) : std::vector<problems::WeightedResidual>{});
+  return {std::move(ocp), t.states[t.states.size() / 2]};
+}
 
 void BM_Gradient(benchmark::State& state, Formulation f, int hp, bool tool_ad) {
-  EvalFixture fx(hp, f, tool_ad);
+  auto fx = evaluation_point(hp, f, tool_ad);
   auto& p = fx.ocp->problem();
   bool flip = false;
   for (auto _ : state) {
@@ -383,7 +370,7 @@ void BM_Gradient(benchmark::State& state, Formulation f, int hp, bool tool_ad) {
 }
 
 void BM_GradientFd(benchmark::State& state, Formulation f, int hp) {
-  EvalFixture fx(hp, f, false);
+  auto fx = evaluation_point(hp, f, false);
   auto& p = fx.ocp->problem();
   VectorXd xp = fx.x0;
   for (auto _ : state) {
@@ -400,7 +387,7 @@ void BM_GradientFd(benchmark::State& state, Formulation f, int hp) {
 }
 
 void BM_GaussNewton(benchmark::State& state, Formulation f, int hp) {
-  EvalFixture fx(hp, f, false);
+  auto fx = evaluation_point(hp, f, false);
   auto& p = fx.ocp->problem();
   VectorXd values(p.structure().hessian_gauss_newton.nnz());
   const VectorXd lambda = VectorXd::Zero(p.num_constraints());
@@ -417,7 +404,8 @@ void BM_GaussNewton(benchmark::State& state, Formulation f, int hp) {
 
 // ---- Hock-Schittkowski -----------------------------------------------------------
 
-void BM_Hs(benchmark::State& state, std::string solver_name, const problems::hs::HsProblem* hs) {
+void BM_Hs(benchmark::State& state, std::string solver_name,
+           const ppfc::testing::hs::HsProblem* hs) {
   auto problem = hs->build();
   auto solver = nlp::make_solver(solver_name, nlp::SolverOptions{});
   nlp::SolveResult r;
@@ -499,7 +487,7 @@ void register_all(bool full) {
     }
   }
   for (const std::string solver : {"ipopt", "gpsqp"}) {
-    for (const auto& hs : problems::hs::hs_problems()) {
+    for (const auto& hs : ppfc::testing::hs::hs_problems()) {
       benchmark::RegisterBenchmark(("HS/" + solver + "/" + hs.name).c_str(), BM_Hs, solver, &hs)
           ->MinTime(0.05)
           ->Unit(benchmark::kMicrosecond);

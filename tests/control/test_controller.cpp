@@ -4,9 +4,9 @@
 
 #include <cmath>
 
-#include "ocp_fixture.hpp"
 #include "ppfc/control/controller.hpp"
 #include "ppfc/control/external.hpp"
+#include "ppfc/testing/ocp_fixture.hpp"
 
 namespace {
 

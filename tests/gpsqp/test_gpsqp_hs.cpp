@@ -1,4 +1,4 @@
-// gpsqp on every Hock-Schittkowski problem of ppfc::problems, with the exact Hessian and
+// gpsqp on every Hock-Schittkowski problem of ppfc::testing, with the exact Hessian and
 // with damped BFGS, from the standard starting point: the published optimal value within
 // 1e-6 (relative; absolute where |f*| < 1), except the documented local optima below.
 // Run the executable directly to see the iteration table.
@@ -6,31 +6,21 @@
 
 #include <algorithm>
 #include <cmath>
-#include <iomanip>
-#include <iostream>
-#include <map>
 #include <sstream>
 #include <string>
-#include <tuple>
 
 #include "ppfc/nlp/solver.hpp"
-#include "ppfc/problems/hs.hpp"
 #include "ppfc/solvers/gpsqp.hpp"
+#include "ppfc/testing/hs_harness.hpp"
 
-namespace hs = ppfc::problems::hs;
+namespace hs = ppfc::testing::hs;
 namespace nlp = ppfc::nlp;
 namespace solvers = ppfc::solvers;
 using nlp::HessianChoice;
 
 namespace {
 
-struct KnownException {
-  const char* problem;
-  HessianChoice hessian;
-  double reached;
-  const char* reason;
-};
-constexpr KnownException kKnownExceptions[] = {
+constexpr hs::KnownException kKnownExceptions[] = {
     {"HS2", HessianChoice::kExact, 4.9412293508,
      "from x0 = (-2, 1) the Newton steps (as Ipopt's) go to the other local minimizer of "
      "Rosenbrock's function on the bound x2 = 1.5, x = (-1.2210263, 1.5), f = 4.94123; the "
@@ -44,52 +34,11 @@ bool flat_minimum(const std::string& problem) {
   return problem == "HS49";
 }
 
-const KnownException* known_exception(const std::string& problem, HessianChoice hessian) {
-  for (const auto& e : kKnownExceptions) {
-    if (problem == e.problem && hessian == e.hessian) return &e;
-  }
-  return nullptr;
-}
+hs::ResultTable& g_table = hs::add_result_table(
+    "gpsqp on the Hock-Schittkowski problems (tol 1e-8): SQP iterations / QP iterations", "bfgs",
+    34);
 
-struct Row {
-  std::string exact = "-", bfgs = "-";
-};
-std::map<int, std::pair<std::string, Row>>& table() {
-  static std::map<int, std::pair<std::string, Row>> t;
-  return t;
-}
-
-class IterationTable : public testing::Environment {
- public:
-  void TearDown() override {
-    if (table().empty()) return;
-    std::cout << "\ngpsqp on the Hock-Schittkowski problems (tol 1e-8): SQP iterations / QP "
-                 "iterations\n"
-              << std::left << std::setw(8) << "problem" << std::right << std::setw(34) << "exact"
-              << std::setw(34) << "bfgs"
-              << "\n";
-    for (const auto& [number, entry] : table()) {
-      std::cout << std::left << std::setw(8) << entry.first << std::right << std::setw(34)
-                << entry.second.exact << std::setw(34) << entry.second.bfgs << "\n";
-    }
-  }
-};
-const auto* const kTableEnvironment = testing::AddGlobalTestEnvironment(new IterationTable);
-
-using Param = std::tuple<std::string, HessianChoice>;
-
-std::string param_name(const testing::TestParamInfo<Param>& info) {
-  return std::get<0>(info.param) +
-         (std::get<1>(info.param) == HessianChoice::kExact ? "_exact" : "_bfgs");
-}
-
-std::vector<std::string> problem_names() {
-  std::vector<std::string> names;
-  for (const auto& p : hs::hs_problems()) names.push_back(p.name);
-  return names;
-}
-
-class HsGpsqp : public testing::TestWithParam<Param> {};
+class HsGpsqp : public testing::TestWithParam<hs::HsParam> {};
 
 }  // namespace
 
@@ -97,37 +46,17 @@ TEST_P(HsGpsqp, ReachesThePublishedOptimum) {
   const auto& [name, hessian] = GetParam();
   const auto& info = hs::find_hs_problem(name);
   auto problem = info.build();
-
-  nlp::SolverOptions options;
-  options.tolerance = 1e-8;
-  options.hessian = hessian;
-  options.max_iterations = hessian == HessianChoice::kExact ? 500 : 3000;
-  auto solver = solvers::make_gpsqp_solver(options);
+  auto solver = solvers::make_gpsqp_solver(hs::solver_options(hessian));
   const nlp::SolveResult r = solver->solve(*problem);
 
-  RecordProperty("iterations", r.iterations);
-  RecordProperty("solve_status", nlp::to_string(r.status));
-  auto& row = table()[info.number];
-  row.first = info.name;
+  const auto* exception = hs::find_exception(kKnownExceptions, name, hessian);
   std::ostringstream cell;
   cell << r.iterations << " / " << r.counters.qp_iterations;
   if (r.status != nlp::SolveStatus::kConverged) cell << " (" << nlp::to_string(r.status) << ")";
-  if (known_exception(name, hessian) != nullptr) cell << " *";
-  (hessian == HessianChoice::kExact ? row.second.exact : row.second.bfgs) = cell.str();
+  if (exception != nullptr) cell << " *";
+  g_table.set(info, hessian, cell.str());
 
-  const double tol = 1e-6 * std::max(1.0, std::abs(info.f_star));
-  if (const auto* e = known_exception(name, hessian)) {
-    RecordProperty("known_exception", e->reason);
-    EXPECT_TRUE(nlp::usable(r.status)) << name << ": " << r.message;
-    EXPECT_NEAR(r.objective, e->reached, 1e-6 * std::max(1.0, std::abs(e->reached)))
-        << name << " is a documented exception (" << e->reason
-        << ") but no longer ends where documented: update kKnownExceptions";
-    return;
-  }
-  EXPECT_TRUE(nlp::succeeded(r.status))
-      << name << ": " << nlp::to_string(r.status) << " - " << r.message;
-  EXPECT_NEAR(r.objective, info.f_star, tol) << name << " after " << r.iterations << " iterations";
-  EXPECT_LE(r.constraint_violation, 1e-6) << name;
+  if (!hs::check_published_optimum(info, r, exception)) return;
   if (info.x_star && !flat_minimum(name)) {
     EXPECT_LT((r.x - *info.x_star).lpNorm<Eigen::Infinity>(), 1e-3) << name;
   }
@@ -136,11 +65,10 @@ TEST_P(HsGpsqp, ReachesThePublishedOptimum) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(All, HsGpsqp,
-                         testing::Combine(testing::ValuesIn(problem_names()),
-                                          testing::Values(HessianChoice::kExact,
-                                                          HessianChoice::kQuasiNewton)),
-                         param_name);
+INSTANTIATE_TEST_SUITE_P(All, HsGpsqp, hs::all_params(),
+                         [](const testing::TestParamInfo<hs::HsParam>& p) {
+                           return hs::param_name(p.param, "bfgs");
+                         });
 
 // The feasible path: on every problem whose constraints are all linear, the iterate
 // after k SQP iterations (k = 0..6, stopped by the iteration cap) is feasible.
@@ -174,7 +102,7 @@ TEST(HsGpsqpSparse, EveryProblemOnTheCholmodPath) {
     o.backend["linear_solver"] = std::string("sparse");
     const auto r = solvers::make_gpsqp_solver(o)->solve(*problem);
     EXPECT_EQ(r.counters.sparse_linear_algebra, 1.0);
-    const auto* e = known_exception(info.name, HessianChoice::kExact);
+    const auto* e = hs::find_exception(kKnownExceptions, info.name, HessianChoice::kExact);
     const double target = e != nullptr ? e->reached : info.f_star;
     EXPECT_TRUE(nlp::succeeded(r.status)) << info.name << ": " << r.message;
     EXPECT_NEAR(r.objective, target, 1e-6 * std::max(1.0, std::abs(target))) << info.name;

@@ -8,7 +8,7 @@
 #include "ppfc/nlp/nlp.hpp"
 #include "ppfc/nlp/solver.hpp"
 #include "ppfc/solvers/gpsqp.hpp"
-#include "qp_problem.hpp"
+#include "ppfc/testing/qp_problem.hpp"
 
 namespace {
 
@@ -94,15 +94,15 @@ TEST(GpsqpNlp, EvaluationErrorIsAStatusWithTheComponentName) {
 }
 
 TEST(GpsqpNlp, InvalidProblemIsAStatus) {
-  test::QpProblem qp(nlp::Matrix::Identity(2, 2), Vector::Zero(2), nlp::Matrix::Ones(1, 2),
-                     Vector::Constant(1, 1.0), Vector::Constant(1, 0.0), Vector::Zero(2),
-                     Vector::Ones(2), Vector::Zero(2));  // g_lower > g_upper
+  ppfc::testing::QpProblem qp(nlp::Matrix::Identity(2, 2), Vector::Zero(2), nlp::Matrix::Ones(1, 2),
+                              Vector::Constant(1, 1.0), Vector::Constant(1, 0.0), Vector::Zero(2),
+                              Vector::Ones(2), Vector::Zero(2));  // g_lower > g_upper
   auto r = nlp::make_solver("gpsqp")->solve(qp);
   EXPECT_EQ(r.status, SolveStatus::kInvalidProblem) << r.message;
   // A warm start of the wrong size.
-  test::QpProblem ok(nlp::Matrix::Identity(2, 2), Vector::Zero(2), nlp::Matrix::Ones(1, 2),
-                     Vector::Constant(1, 0.0), Vector::Constant(1, 1.0), Vector::Zero(2),
-                     Vector::Ones(2), Vector::Zero(2));
+  ppfc::testing::QpProblem ok(nlp::Matrix::Identity(2, 2), Vector::Zero(2), nlp::Matrix::Ones(1, 2),
+                              Vector::Constant(1, 0.0), Vector::Constant(1, 1.0), Vector::Zero(2),
+                              Vector::Ones(2), Vector::Zero(2));
   nlp::SolveResult res;
   res.x = Vector::Zero(3);
   auto s = nlp::make_solver("gpsqp");
@@ -144,8 +144,8 @@ TEST(GpsqpNlp, LongBandedQpUsesTheSparsePathAutomatically) {
   }
   Vector q(n);
   for (int i = 0; i < n; ++i) q[i] = std::sin(0.05 * i) * 3.0;
-  test::QpProblem qp(h, q, a, Vector::Constant(m, -0.3), Vector::Constant(m, 0.3),
-                     Vector::Constant(n, -0.5), Vector::Constant(n, 0.6), Vector::Zero(n));
+  ppfc::testing::QpProblem qp(h, q, a, Vector::Constant(m, -0.3), Vector::Constant(m, 0.3),
+                              Vector::Constant(n, -0.5), Vector::Constant(n, 0.6), Vector::Zero(n));
   auto rs = nlp::make_solver("gpsqp")->solve(qp);
   ASSERT_EQ(rs.status, SolveStatus::kConverged) << rs.message;
   EXPECT_EQ(rs.counters.sparse_linear_algebra, 1.0);

@@ -1,5 +1,5 @@
 // gpsqp on the PPFC OCP (problems/ocp.hpp) at 60 states along the bio-printing raster of
-// tests/ocp/ocp_fixture.hpp, Gauss-Newton Hessian, both formulations: the optimum must
+// ppfc/testing/ocp_fixture.hpp, Gauss-Newton Hessian, both formulations: the optimum must
 // match Ipopt's within 1e-6 (relative) whenever both end with the same frozen segments,
 // and every gpsqp iterate stays inside the joint limits (feasible path).
 #include <gtest/gtest.h>
@@ -9,10 +9,10 @@
 #include <cstdlib>
 #include <random>
 
-#include "ocp_fixture.hpp"
 #include "ppfc/control/ocp_driver.hpp"
 #include "ppfc/nlp/solver.hpp"
 #include "ppfc/solvers/gpsqp.hpp"
+#include "ppfc/testing/ocp_fixture.hpp"
 
 namespace {
 

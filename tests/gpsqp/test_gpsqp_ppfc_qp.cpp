@@ -1,4 +1,4 @@
-// gpsqp on QPs with the PPFC's structure (tests/gpsqp/ppfc_qp.hpp): the block structure
+// gpsqp on QPs with the PPFC's structure (ppfc/testing/ppfc_qp.hpp): the block structure
 // of the joint limits, agreement with Ipopt, warm starts along a receding horizon.
 #include <gtest/gtest.h>
 
@@ -6,7 +6,7 @@
 
 #include "ppfc/nlp/solver.hpp"
 #include "ppfc/solvers/gpsqp.hpp"
-#include "ppfc_qp.hpp"
+#include "ppfc/testing/ppfc_qp.hpp"
 
 namespace {
 
@@ -32,7 +32,7 @@ int active_rows(const nlp::SolveResult& r) {
 }
 
 TEST(GpsqpPpfcQp, JointLimitsSeparateIntoSevenBlocksOfEightVariables) {
-  auto qp = test::ppfc_qp();
+  auto qp = ppfc::testing::ppfc_qp();
   ASSERT_EQ(qp.num_variables(), 56);
   ASSERT_EQ(qp.num_constraints(), 112);
   const auto b = solvers::find_constraint_blocks(qp.structure().jacobian);
@@ -55,7 +55,7 @@ TEST(GpsqpPpfcQp, JointLimitsSeparateIntoSevenBlocksOfEightVariables) {
 }
 
 TEST(GpsqpPpfcQp, MatchesIpoptWithActiveLimits) {
-  auto qp = test::ppfc_qp();
+  auto qp = ppfc::testing::ppfc_qp();
   for (const char* cauchy : {"auto", "never"}) {
     for (const char* la : {"dense", "sparse"}) {
       nlp::SolverOptions o;
@@ -77,7 +77,7 @@ TEST(GpsqpPpfcQp, MatchesIpoptWithActiveLimits) {
 }
 
 TEST(GpsqpPpfcQp, WarmStartFromPerturbedSolution) {
-  auto qp = test::ppfc_qp();
+  auto qp = ppfc::testing::ppfc_qp();
   solvers::GpsqpSolver solver;
   nlp::SolveResult r;
   solver.solve(qp, r, nlp::StartPoint::kProblemInitial);
@@ -101,7 +101,7 @@ TEST(GpsqpPpfcQp, WarmStartFromPerturbedSolution) {
 // (Without acceleration bounds, so that every period is feasible: with them a horizon of
 // 0.08 s cannot always stop a joint before its limit, and the QP becomes infeasible.)
 TEST(GpsqpPpfcQp, RecedingHorizonAgreesWithIpopt) {
-  auto spec = test::default_ppfc_spec();
+  auto spec = ppfc::testing::default_ppfc_spec();
   spec.acceleration_bounds = false;
   solvers::GpsqpSolver solver;
   auto ipopt = reference_ipopt();
@@ -109,7 +109,7 @@ TEST(GpsqpPpfcQp, RecedingHorizonAgreesWithIpopt) {
   bool first = true;
   double max_gap = 0.0;
   for (int period = 0; period < 60; ++period) {
-    auto qp = test::ppfc_qp(spec);
+    auto qp = ppfc::testing::ppfc_qp(spec);
     if (!first) {
       // Shift: u_2..u_hp, repeat u_hp.
       Vector x = r.x;

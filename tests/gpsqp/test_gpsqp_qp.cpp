@@ -11,7 +11,7 @@
 
 #include "ppfc/nlp/solver.hpp"
 #include "ppfc/solvers/gpsqp.hpp"
-#include "qp_problem.hpp"
+#include "ppfc/testing/qp_problem.hpp"
 
 namespace {
 
@@ -31,7 +31,7 @@ struct RandomQpSpec {
   double density = 1.0;  // of A
 };
 
-test::QpProblem random_qp(const RandomQpSpec& spec) {
+ppfc::testing::QpProblem random_qp(const RandomQpSpec& spec) {
   std::mt19937 rng(spec.seed);
   std::normal_distribution<double> normal;
   std::uniform_real_distribution<double> uni(0.0, 1.0);
@@ -75,11 +75,11 @@ test::QpProblem random_qp(const RandomQpSpec& spec) {
       xu[i] = xf[i] + uni(rng);
     }
   }
-  return test::QpProblem(p, q, a, gl, gu, xl, xu, Vector::Zero(n));
+  return ppfc::testing::QpProblem(p, q, a, gl, gu, xl, xu, Vector::Zero(n));
 }
 
 // Exact KKT check of a QP result (conventions of problem.hpp).
-void expect_kkt(test::QpProblem& qp, const nlp::SolveResult& r, double tol = 1e-7) {
+void expect_kkt(ppfc::testing::QpProblem& qp, const nlp::SolveResult& r, double tol = 1e-7) {
   const auto& s = qp.structure();
   const Matrix& a = qp.constraint_matrix();
   Vector grad = qp.hessian() * r.x + qp.linear_term();
@@ -210,7 +210,8 @@ TEST(GpsqpQp, DegenerateDuplicatedAndZeroMultiplierConstraints) {
   Vector gl = Vector::Constant(5, -kInf);
   Vector gu(5);
   gu << 2, 2, 4, 1, 1;
-  test::QpProblem qp(p, q, a, gl, gu, Vector::Zero(2), Vector::Constant(2, kInf), Vector::Zero(2));
+  ppfc::testing::QpProblem qp(p, q, a, gl, gu, Vector::Zero(2), Vector::Constant(2, kInf),
+                              Vector::Zero(2));
   for (const char* cauchy : {"auto", "never", "always"}) {
     auto r = solvers::make_gpsqp_solver(with_backend("cauchy_step", cauchy))->solve(qp);
     ASSERT_EQ(r.status, SolveStatus::kConverged) << cauchy << ": " << r.message;
@@ -232,9 +233,9 @@ TEST(GpsqpQp, DegenerateVertexManyActiveConstraints) {
   // Every row passes through x = 0: a x <= 0 for rows oriented so that x* = 0 is optimal.
   Vector q = Vector::Zero(n);
   for (int i = 0; i < m; ++i) q -= std::abs(normal(rng)) * a.row(i).transpose();
-  test::QpProblem qp(Matrix::Identity(n, n), -q * 0 + q, a, Vector::Constant(m, -kInf),
-                     Vector::Zero(m), Vector::Constant(n, -kInf), Vector::Constant(n, kInf),
-                     Vector::Zero(n));
+  ppfc::testing::QpProblem qp(Matrix::Identity(n, n), -q * 0 + q, a, Vector::Constant(m, -kInf),
+                              Vector::Zero(m), Vector::Constant(n, -kInf),
+                              Vector::Constant(n, kInf), Vector::Zero(n));
   auto r = solvers::make_gpsqp_solver()->solve(qp);
   ASSERT_EQ(r.status, SolveStatus::kConverged) << r.message;
   expect_kkt(qp, r);
@@ -246,8 +247,9 @@ TEST(GpsqpQp, InfeasibleQpIsReported) {
   // x1 + x2 >= 3 and x in [0, 1]^2.
   Matrix a(1, 2);
   a << 1, 1;
-  test::QpProblem qp(Matrix::Identity(2, 2), Vector::Zero(2), a, Vector::Constant(1, 3.0),
-                     Vector::Constant(1, kInf), Vector::Zero(2), Vector::Ones(2), Vector::Zero(2));
+  ppfc::testing::QpProblem qp(Matrix::Identity(2, 2), Vector::Zero(2), a, Vector::Constant(1, 3.0),
+                              Vector::Constant(1, kInf), Vector::Zero(2), Vector::Ones(2),
+                              Vector::Zero(2));
   auto r = solvers::make_gpsqp_solver()->solve(qp);
   EXPECT_EQ(r.status, SolveStatus::kInfeasible) << r.message;
   // Inconsistent equalities.
@@ -255,8 +257,9 @@ TEST(GpsqpQp, InfeasibleQpIsReported) {
   a2 << 1, 1, 2, 2;
   Vector b(2);
   b << 1, 3;
-  test::QpProblem qp2(Matrix::Identity(2, 2), Vector::Zero(2), a2, b, b, Vector::Constant(2, -kInf),
-                      Vector::Constant(2, kInf), Vector::Zero(2));
+  ppfc::testing::QpProblem qp2(Matrix::Identity(2, 2), Vector::Zero(2), a2, b, b,
+                               Vector::Constant(2, -kInf), Vector::Constant(2, kInf),
+                               Vector::Zero(2));
   auto r2 = solvers::make_gpsqp_solver()->solve(qp2);
   EXPECT_EQ(r2.status, SolveStatus::kInfeasible) << r2.message;
 }

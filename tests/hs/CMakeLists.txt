@@ -2,4 +2,4 @@
 # (exact and limited-memory Hessians) against the published optimal values.
 ppfc_add_test(ppfc_hs_tests
   SOURCES test_hs_problems.cpp test_hs_ipopt.cpp
-  LIBS ppfc::problems ppfc::solvers ppfc::nlp)
+  LIBS ppfc::testing ppfc::solvers ppfc::nlp)

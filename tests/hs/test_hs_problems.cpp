@@ -10,9 +10,9 @@
 #include <string>
 
 #include "ppfc/nlp/derivative_checker.hpp"
-#include "ppfc/problems/hs.hpp"
+#include "ppfc/testing/hs.hpp"
 
-namespace hs = ppfc::problems::hs;
+namespace hs = ppfc::testing::hs;
 namespace nlp = ppfc::nlp;
 
 namespace {

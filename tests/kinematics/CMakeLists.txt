@@ -11,7 +11,8 @@ if(TARGET ppfc_cli)
   add_dependencies(ppfc_kinematics_cli_tests ppfc_cli)
 endif()
 
-# Separate executable: it interposes malloc to prove evaluation allocates nothing.
+# Separate executable: it counts malloc (ppfc/testing/allocation_counter.hpp) to prove
+# evaluation allocates nothing.
 ppfc_add_test(ppfc_kinematics_alloc_tests
   SOURCES test_no_alloc.cpp
-  LIBS ppfc::kinematics)
+  LIBS ppfc::kinematics ppfc::testing)

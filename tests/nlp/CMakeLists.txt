@@ -8,7 +8,8 @@ ppfc_add_test(ppfc_nlp_tests
     test_derivative_checker.cpp
   LIBS ppfc::nlp)
 
-# Its own executable: it replaces the global allocation functions to count them.
+# Its own executable: it replaces the global allocation functions to count them
+# (ppfc/testing/allocation_counter.hpp).
 ppfc_add_test(ppfc_nlp_alloc_tests
   SOURCES test_no_allocation.cpp
-  LIBS ppfc::nlp)
+  LIBS ppfc::nlp ppfc::testing)

@@ -3,147 +3,16 @@
 // problem made of least-squares terms (hand-written and AutoDiff), an AutoDiff cost, an
 // AutoDiff constraint set and a linear constraint set.
 //
-// This executable (and only this one) replaces the global operator new/delete with
-// counting versions. Eigen's dynamic matrices do not use operator new but malloc, so
-// malloc is counted as well: through glibc's documented malloc interposition (forwarding
-// to __libc_malloc & co.) in a normal build, and through the sanitizer allocator's hooks
-// under AddressSanitizer (which owns malloc there).
+// This executable replaces the global allocation functions with counting ones
+// (ppfc/testing/allocation_counter.hpp). Eigen's dynamic matrices do not use operator new
+// but malloc, so both are counted.
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
+#include <functional>
 #include <memory>
-#include <new>
 
 #include "nlp_test_components.hpp"
-
-#if defined(__SANITIZE_ADDRESS__)
-#define PPFC_TEST_ASAN 1
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-#define PPFC_TEST_ASAN 1
-#endif
-#endif
-
-namespace {
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_allocations{0};
-
-void note_allocation() {
-  if (g_counting.load(std::memory_order_relaxed)) {
-    g_allocations.fetch_add(1, std::memory_order_relaxed);
-  }
-}
-
-void* counted_new(std::size_t size) {
-  note_allocation();
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-
-void* counted_new_aligned(std::size_t size, std::align_val_t align) {
-  note_allocation();
-  const auto a = static_cast<std::size_t>(align);
-  void* p = std::aligned_alloc(a, (size + a - 1) / a * a);
-  if (p == nullptr) throw std::bad_alloc();
-  return p;
-}
-}  // namespace
-
-void* operator new(std::size_t size) {
-  return counted_new(size);
-}
-void* operator new[](std::size_t size) {
-  return counted_new(size);
-}
-void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
-  note_allocation();
-  return std::malloc(size == 0 ? 1 : size);
-}
-void* operator new[](std::size_t size, const std::nothrow_t&) noexcept {
-  note_allocation();
-  return std::malloc(size == 0 ? 1 : size);
-}
-void* operator new(std::size_t size, std::align_val_t a) {
-  return counted_new_aligned(size, a);
-}
-void* operator new[](std::size_t size, std::align_val_t a) {
-  return counted_new_aligned(size, a);
-}
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, std::size_t) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::align_val_t) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, std::align_val_t) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, const std::nothrow_t&) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, const std::nothrow_t&) noexcept {
-  std::free(p);
-}
-
-#if defined(PPFC_TEST_ASAN)
-extern "C" int __sanitizer_install_malloc_and_free_hooks(void (*malloc_hook)(const volatile void*,
-                                                                             std::size_t),
-                                                         void (*free_hook)(const volatile void*));
-namespace {
-void malloc_hook(const volatile void*, std::size_t) {
-  note_allocation();
-}
-void free_hook(const volatile void*) {}
-const bool kHooksInstalled = __sanitizer_install_malloc_and_free_hooks(malloc_hook, free_hook) != 0;
-}  // namespace
-#elif defined(__GLIBC__)
-// glibc allows an executable to replace malloc, free, calloc and realloc; forwarding to
-// the __libc_ entry points keeps one heap for every allocation function.
-extern "C" {
-void* __libc_malloc(std::size_t);
-void* __libc_calloc(std::size_t, std::size_t);
-void* __libc_realloc(void*, std::size_t);
-void __libc_free(void*);
-void* malloc(std::size_t size) {
-  note_allocation();
-  return __libc_malloc(size);
-}
-void* calloc(std::size_t n, std::size_t size) {
-  note_allocation();
-  return __libc_calloc(n, size);
-}
-void* realloc(void* p, std::size_t size) {
-  note_allocation();
-  return __libc_realloc(p, size);
-}
-void free(void* p) {
-  __libc_free(p);
-}
-}
-namespace {
-const bool kHooksInstalled = true;
-}  // namespace
-#else
-namespace {
-const bool kHooksInstalled = false;  // operator new only
-}  // namespace
-#endif
+#include "ppfc/testing/allocation_counter.hpp"  // this executable's allocator: counted
 
 using namespace ppfc::nlp;
 using namespace ppfc::nlp::testing;
@@ -182,11 +51,8 @@ struct LinearFn {
 };
 
 long allocations_during(const std::function<void()>& fn) {
-  g_allocations = 0;
-  g_counting = true;
-  fn();
-  g_counting = false;
-  return g_allocations.load();
+  const auto count = ppfc::testing::count_allocations(fn);
+  return count.operator_new + count.malloc;
 }
 
 }  // namespace
@@ -194,7 +60,7 @@ long allocations_during(const std::function<void()>& fn) {
 TEST(NoAllocation, CounterSeesAllocations) {
   // The counter works: a std::vector and an Eigen vector are both seen.
   EXPECT_GT(allocations_during([] { std::make_unique<std::vector<int>>(10)->push_back(1); }), 0);
-  if (kHooksInstalled) {
+  if (ppfc::testing::kMallocCounted) {
     EXPECT_GT(allocations_during([] {
                 Vector v(100);
                 v.setZero();

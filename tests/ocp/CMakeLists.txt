@@ -1,2 +1,2 @@
 ppfc_add_test(test_ocp SOURCES test_ocp.cpp test_tool_residual.cpp
-  LIBS ppfc::control ppfc::problems ppfc::solvers ppfc::kinematics)
+  LIBS ppfc::control ppfc::problems ppfc::solvers ppfc::kinematics ppfc::testing)

@@ -6,11 +6,11 @@
 #include <random>
 #include <sstream>
 
-#include "ocp_fixture.hpp"
 #include "ppfc/control/ocp_driver.hpp"
 #include "ppfc/nlp/derivative_checker.hpp"
 #include "ppfc/nlp/solver.hpp"
 #include "ppfc/problems/residuals.hpp"
+#include "ppfc/testing/ocp_fixture.hpp"
 
 namespace {
 
@@ -66,12 +66,7 @@ TEST_P(OcpFormulation, EveryTermGradientMatchesFiniteDifferencesAtRandomStates) 
   const auto names = ocp.term_names();
   for (int trial = 0; trial < 20; ++trial) {
     const auto s = random_state(ocp, rng);
-    ocp.set_state(s.state);
-    std::vector<std::size_t> K;
-    ocp.track(s.mu, K);
-    ocp.freeze_segments(K);
-    VectorXd x;
-    ocp.variables_from_mu(s.mu, x);
+    const VectorXd x = ppfc::testing::frozen_variables(ocp, s.state, s.mu);
     // Each term alone, then all together.
     for (std::size_t t = 0; t <= names.size(); ++t) {
       for (std::size_t u = 0; u < names.size(); ++u) {
@@ -104,12 +99,7 @@ TEST_P(OcpFormulation, GaussNewtonHessianIsTwiceJTransposeWJOfTheStackedResidual
   auto& problem = ocp.problem();
   for (int trial = 0; trial < 5; ++trial) {
     const auto s = random_state(ocp, rng);
-    ocp.set_state(s.state);
-    std::vector<std::size_t> K;
-    ocp.track(s.mu, K);
-    ocp.freeze_segments(K);
-    VectorXd x;
-    ocp.variables_from_mu(s.mu, x);
+    const VectorXd x = ppfc::testing::frozen_variables(ocp, s.state, s.mu);
     const auto nx = static_cast<int>(x.size());
     // Reference: 2 sum_t w_t J_t^T J_t with J_t by central differences of the residuals.
     Eigen::MatrixXd H = Eigen::MatrixXd::Zero(nx, nx);

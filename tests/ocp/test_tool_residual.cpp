@@ -5,11 +5,11 @@
 
 #include <random>
 
-#include "ocp_fixture.hpp"
 #include "ppfc/nlp/derivative_checker.hpp"
 #include "ppfc/problems/cost_registry.hpp"
 #include "ppfc/problems/residuals.hpp"
 #include "ppfc/problems/tool_residual.hpp"
+#include "ppfc/testing/ocp_fixture.hpp"
 
 namespace {
 

@@ -1,3 +1,3 @@
 ppfc_add_test(test_path
   SOURCES test_path_geometry.cpp test_path_tracker.cpp test_path_csv.cpp
-  LIBS ppfc::problems)
+  LIBS ppfc::problems ppfc::testing)

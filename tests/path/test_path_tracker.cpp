@@ -3,43 +3,14 @@
 // allocation.
 #include <gtest/gtest.h>
 
-#include <atomic>
 #include <cmath>
-#include <cstdlib>
-#include <new>
 #include <numbers>
 #include <random>
 #include <stdexcept>
 #include <vector>
 
 #include "ppfc/problems/path.hpp"
-
-// Counting global allocator (only counts while g_count_allocations is set).
-namespace {
-std::atomic<bool> g_count_allocations{false};
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-// GCC at -O1 (the sanitizer build) inlines these replacements into gtest's `new
-// TestClass` and then flags free() as mismatched with operator new: a false positive,
-// since operator new here is malloc.
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-#endif
-
-void* operator new(std::size_t size) {
-  if (g_count_allocations.load(std::memory_order_relaxed)) {
-    g_allocations.fetch_add(1, std::memory_order_relaxed);
-  }
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t /*size*/) noexcept {
-  std::free(p);
-}
+#include "ppfc/testing/allocation_counter.hpp"  // this executable's operator new: counted
 
 namespace {
 
@@ -281,19 +252,18 @@ TEST(SegmentTracker, TrackingAndGeometryDoNotAllocate) {
   const Path path = Eight{}.path();
   SegmentTracker tracker(path);
   double sink = 0.0;
-  g_allocations = 0;
-  g_count_allocations = true;
-  for (std::size_t k = 0; k < path.num_segments(); ++k) {
-    const Segment& s = path.segment(k);
-    const Vector3d p = s.p + 0.5 * s.length * s.e;
-    const TrackedPoint t = tracker.update(p);
-    const auto g = path.local_geometry(t.k, p);
-    sink += g.n_d.sum() + g.dn_d_dp.sum() + g.lateral_error + t.lambda;
-    sink += path.desired_axis_at(t.k, p).sum() + path.desired_axis_jacobian(t.k, p).sum();
-    sink += path.arc_length(t.k, t.lambda) + path.desired_point(t.k, t.lambda).sum();
-  }
-  g_count_allocations = false;
-  EXPECT_EQ(g_allocations.load(), 0);
+  const auto count = ppfc::testing::count_allocations([&] {
+    for (std::size_t k = 0; k < path.num_segments(); ++k) {
+      const Segment& s = path.segment(k);
+      const Vector3d p = s.p + 0.5 * s.length * s.e;
+      const TrackedPoint t = tracker.update(p);
+      const auto g = path.local_geometry(t.k, p);
+      sink += g.n_d.sum() + g.dn_d_dp.sum() + g.lateral_error + t.lambda;
+      sink += path.desired_axis_at(t.k, p).sum() + path.desired_axis_jacobian(t.k, p).sum();
+      sink += path.arc_length(t.k, t.lambda) + path.desired_point(t.k, t.lambda).sum();
+    }
+  });
+  EXPECT_EQ(count.operator_new, 0);
   EXPECT_TRUE(std::isfinite(sink));
 }
 

@@ -3,5 +3,6 @@
 # and polishing closed loops.
 ppfc_add_test(ppfc_variant_tests
   SOURCES test_variant_terms.cpp test_variant_scenarios.cpp test_variant_runs.cpp
-  LIBS ppfc::sim ppfc::control ppfc::problems ppfc::solvers ppfc::kinematics)
-target_include_directories(ppfc_variant_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/ocp)
+  LIBS ppfc::sim ppfc::control ppfc::problems ppfc::solvers ppfc::kinematics ppfc::testing)
+# The OCP fixture moved to ppfc::testing (ppfc/testing/ocp_fixture.hpp).
+target_include_directories(ppfc_variant_tests PRIVATE ${PROJECT_SOURCE_DIR}/testing/include/ppfc/testing)

@@ -5,7 +5,7 @@
 
 #include "hs_common.hpp"
 
-namespace ppfc::problems::hs::detail {
+namespace ppfc::testing::hs::detail {
 namespace {
 
 // Rosenbrock's residuals r = (10 (x2 - x1^2), 1 - x1), differentiated by hand, with the
@@ -206,4 +206,4 @@ void add_unconstrained(std::vector<HsProblem>& out) {
                  1.0, vec({1.0, 2.0, 3.0, 4.0, 5.0})});
 }
 
-}  // namespace ppfc::problems::hs::detail
+}  // namespace ppfc::testing::hs::detail

@@ -4,7 +4,7 @@
 #include <cctype>
 #include <stdexcept>
 
-namespace ppfc::problems::hs::detail {
+namespace ppfc::testing::hs::detail {
 
 std::unique_ptr<nlp::CompositeProblem> make_problem(Vector lower, Vector upper, Vector x0) {
   auto p = std::make_unique<nlp::CompositeProblem>();
@@ -152,11 +152,11 @@ void AffineResidual::residual_jacobian_values(const ConstVectorRef&, VectorRef v
   }
 }
 
-}  // namespace ppfc::problems::hs::detail
+}  // namespace ppfc::testing::hs::detail
 
 // --- registry ----------------------------------------------------------------------------
 
-namespace ppfc::problems::hs {
+namespace ppfc::testing::hs {
 
 const std::vector<HsProblem>& hs_problems() {
   static const std::vector<HsProblem> problems = [] {
@@ -192,4 +192,4 @@ const HsProblem& find_hs_problem(std::string_view name) {
                               "'; known: " + known);
 }
 
-}  // namespace ppfc::problems::hs
+}  // namespace ppfc::testing::hs

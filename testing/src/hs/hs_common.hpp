@@ -1,5 +1,5 @@
 #pragma once
-// Building blocks shared by the Hock-Schittkowski problems (private to problems/src/hs).
+// Building blocks shared by the Hock-Schittkowski problems (private to testing/src/hs).
 #include <cmath>
 #include <initializer_list>
 #include <memory>
@@ -10,9 +10,9 @@
 #include "ppfc/nlp/autodiff.hpp"
 #include "ppfc/nlp/components.hpp"
 #include "ppfc/nlp/composite_problem.hpp"
-#include "ppfc/problems/hs.hpp"
+#include "ppfc/testing/hs.hpp"
 
-namespace ppfc::problems::hs::detail {
+namespace ppfc::testing::hs::detail {
 
 using nlp::ConstVectorRef;
 using nlp::Index;
@@ -125,4 +125,4 @@ void add_equality(std::vector<HsProblem>& out);       // HS6, 7, 26, 27, 39, 40
 void add_linear(std::vector<HsProblem>& out);         // HS21, 28, 35-37, 44, 48-52, 76
 void add_mixed(std::vector<HsProblem>& out);          // HS10-12, 14, 43, 65, 71, 100
 
-}  // namespace ppfc::problems::hs::detail
+}  // namespace ppfc::testing::hs::detail

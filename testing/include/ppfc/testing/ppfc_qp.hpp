@@ -9,9 +9,9 @@
 #include <array>
 #include <random>
 
-#include "qp_problem.hpp"
+#include "ppfc/testing/qp_problem.hpp"
 
-namespace ppfc::test {
+namespace ppfc::testing {
 
 struct PpfcQpSpec {
   int joints = 7;
@@ -96,4 +96,4 @@ inline QpProblem ppfc_qp(const PpfcQpSpec& spec = default_ppfc_spec()) {
   return QpProblem(p, q, a, gl, gu, xl, xu, nlp::Vector::Zero(n));
 }
 
-}  // namespace ppfc::test
+}  // namespace ppfc::testing

@@ -1,31 +1,19 @@
-#pragma once
-// A small bio-printing-like setup for OCP tests: the embedded Panda with a 10 cm print
-// head, a raster path at print height over a horizontal cylinder ("forearm") whose
-// normals vary by 40 degrees, and a start configuration on the path found by damped
-// least-squares inverse kinematics. Kept independent of the simulation code on purpose.
-#include <Eigen/Dense>
+#include "ppfc/testing/ocp_fixture.hpp"
 
-#include <cmath>
+#include <random>
+#include <utility>
 #include <vector>
-
-#include "ppfc/kinematics/kinematics.hpp"
-#include "ppfc/problems/ocp.hpp"
-#include "ppfc/problems/path.hpp"
 
 namespace ppfc::testing {
 
-inline kinematics::Chain printing_panda() {
+kinematics::Chain printing_panda() {
   auto chain = kinematics::panda_chain();
   chain.set_tool(0.0, 0.0, 0.10, 0.0, 0.0, 0.0);
   return chain;
 }
 
-// Raster over a cylinder of radius R along y, centred at (xc, ., zc); lines along the
-// circumference (angle -phi..phi), `lines` of them spaced `spacing` apart in y.
-inline problems::Path cylinder_raster(int lines = 4, double spacing = 0.002,
-                                      double point_step = 0.001, double R = 0.04,
-                                      double phi = 20.0 * M_PI / 180.0, double xc = 0.40,
-                                      double zc = 0.36, double height = 0.0008) {
+problems::Path cylinder_raster(int lines, double spacing, double point_step, double R, double phi,
+                               double xc, double zc, double height) {
   std::vector<Eigen::Vector3d> pts, axes;
   for (int l = 0; l < lines; ++l) {
     const double y = (l - 0.5 * (lines - 1)) * spacing;
@@ -41,9 +29,8 @@ inline problems::Path cylinder_raster(int lines = 4, double spacing = 0.002,
   return problems::Path::from_points(pts, axes);
 }
 
-// q with the tool at `p` and its axis along `n` (5 DoF), from a nominal elbow-up posture.
-inline Eigen::VectorXd solve_ik(const kinematics::Chain& chain, const Eigen::Vector3d& p,
-                                const Eigen::Vector3d& n) {
+Eigen::VectorXd solve_ik(const kinematics::Chain& chain, const Eigen::Vector3d& p,
+                         const Eigen::Vector3d& n) {
   Eigen::VectorXd q(7);
   q << 0.0, 0.0, 0.0, -2.2, 0.0, 2.2, 0.785;
   kinematics::ChainData d(chain);
@@ -59,6 +46,30 @@ inline Eigen::VectorXd solve_ik(const kinematics::Chain& chain, const Eigen::Vec
     q = q.cwiseMax(chain.position_lower()).cwiseMin(chain.position_upper());
   }
   return q;
+}
+
+Eigen::VectorXd frozen_variables(problems::PpfcOcp& ocp, const problems::OcpState& state,
+                                 const Eigen::VectorXd& mu) {
+  ocp.set_state(state);
+  std::vector<std::size_t> segments;
+  ocp.track(mu, segments);
+  ocp.freeze_segments(segments);
+  Eigen::VectorXd x;
+  ocp.variables_from_mu(mu, x);
+  return x;
+}
+
+OcpEvaluationPoint::OcpEvaluationPoint(std::unique_ptr<problems::PpfcOcp> ocp_in,
+                                       const problems::OcpState& state)
+    : ocp(std::move(ocp_in)) {
+  std::mt19937 rng(1);
+  std::normal_distribution<double> g(0.0, 0.2);
+  const Eigen::VectorXd mu =
+      Eigen::VectorXd::NullaryExpr(ocp->num_inputs(), [&] { return g(rng); });
+  x0 = frozen_variables(*ocp, state, mu);
+  x1 = x0;
+  x1[0] += 1e-3;
+  grad.setZero(x0.size());
 }
 
 }  // namespace ppfc::testing

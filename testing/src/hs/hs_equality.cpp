@@ -4,7 +4,7 @@
 
 #include "hs_common.hpp"
 
-namespace ppfc::problems::hs::detail {
+namespace ppfc::testing::hs::detail {
 namespace {
 
 struct Hs6Constraint {
@@ -171,4 +171,4 @@ void add_equality(std::vector<HsProblem>& out) {
                       std::pow(2.0, -0.25)})});
 }
 
-}  // namespace ppfc::problems::hs::detail
+}  // namespace ppfc::testing::hs::detail

@@ -4,7 +4,7 @@
 
 #include "hs_common.hpp"
 
-namespace ppfc::problems::hs::detail {
+namespace ppfc::testing::hs::detail {
 namespace {
 
 // Row-wise lower triangle of a dense 4 x 4 block, Ipopt's hs071 order:
@@ -338,4 +338,4 @@ void add_mixed(std::vector<HsProblem>& out) {
                  vec({2.330499, 1.951372, -0.4775414, 4.365726, -0.6244870, 1.038131, 1.594227})});
 }
 
-}  // namespace ppfc::problems::hs::detail
+}  // namespace ppfc::testing::hs::detail

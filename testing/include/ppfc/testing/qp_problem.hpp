@@ -7,7 +7,7 @@
 #include "ppfc/nlp/problem.hpp"
 #include "ppfc/nlp/sparsity.hpp"
 
-namespace ppfc::test {
+namespace ppfc::testing {
 
 class QpProblem final : public nlp::Problem {
  public:
@@ -84,4 +84,4 @@ class QpProblem final : public nlp::Problem {
   nlp::ProblemStructure s_;
 };
 
-}  // namespace ppfc::test
+}  // namespace ppfc::testing

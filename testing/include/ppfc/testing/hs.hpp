@@ -24,7 +24,7 @@
 
 #include "ppfc/nlp/composite_problem.hpp"
 
-namespace ppfc::problems::hs {
+namespace ppfc::testing::hs {
 
 struct HsProblem {
   std::string name;  // "HS71"
@@ -47,4 +47,4 @@ const std::vector<HsProblem>& hs_problems();
 // Throws std::invalid_argument listing the known names if there is none.
 const HsProblem& find_hs_problem(std::string_view name);
 
-}  // namespace ppfc::problems::hs
+}  // namespace ppfc::testing::hs

@@ -7,7 +7,7 @@
 
 #include "hs_common.hpp"
 
-namespace ppfc::problems::hs::detail {
+namespace ppfc::testing::hs::detail {
 namespace {
 
 Matrix mat(Index rows, Index cols, std::initializer_list<double> values) {
@@ -302,4 +302,4 @@ void add_linear(std::vector<HsProblem>& out) {
                  -103.0 / 22.0, vec({3.0 / 11.0, 23.0 / 11.0, 0.0, 6.0 / 11.0})});
 }
 
-}  // namespace ppfc::problems::hs::detail
+}  // namespace ppfc::testing::hs::detail
