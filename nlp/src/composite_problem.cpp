@@ -28,6 +28,43 @@ void check_variable_bounds(const std::string& set, const ConstVectorRef& lower,
     }
   }
 }
+// The one traversal of the Hessian's blocks behind hessian_values and hessian_dense: every
+// constraint set's (weighted by its multipliers) and, unless sigma is 0, every active cost
+// term's (weighted by sigma). `gather(b)` loads a binding's local x; `add_whole(b, term)`
+// may add a cost term's block itself (returns true: done); every other block's values are
+// evaluated into the binding's buffer and handed to `add(b, pos, values)`.
+template <class Binding, class Gather, class AddWhole, class Add>
+void visit_hessian_blocks(std::vector<Binding>& constraint_bindings,
+                          std::vector<Binding>& cost_bindings, bool exact, double sigma,
+                          const ConstVectorRef& lambda, Gather&& gather, AddWhole&& add_whole,
+                          Add&& add) {
+  for (auto& b : constraint_bindings) {
+    auto* set = static_cast<ConstraintSet*>(b.component);
+    auto& pos = exact ? b.hess_exact_pos : b.hess_gn_pos;
+    if (pos.empty()) continue;
+    auto& local = exact ? b.hess_exact_local : b.hess_gn_local;
+    gather(b);
+    b.lambda_local = lambda.segment(b.row_offset, set->rows());
+    set->hessian_values(b.x_local, b.lambda_local, local);
+    add(b, pos, local);
+  }
+  if (sigma == 0.0) return;
+  for (auto& b : cost_bindings) {
+    auto* term = static_cast<CostTerm*>(b.component);
+    auto& pos = exact ? b.hess_exact_pos : b.hess_gn_pos;
+    if (!term->active() || pos.empty()) continue;
+    gather(b);
+    if (add_whole(b, *term)) continue;
+    auto& local = exact ? b.hess_exact_local : b.hess_gn_local;
+    if (exact) {
+      term->hessian_values(b.x_local, sigma, local);
+    } else {
+      term->gauss_newton_values(b.x_local, sigma, local);
+    }
+    add(b, pos, local);
+  }
+}
+
 }  // namespace
 
 void CompositeProblem::require_finalized(const char* what) const {
@@ -526,33 +563,13 @@ void CompositeProblem::hessian_values(HessianMode mode, const ConstVectorRef& x,
   }
   begin_point(x);
   values.setZero();
-  const bool exact = mode == HessianMode::kExact;
-  for (auto& b : constraint_bindings_) {
-    auto* set = static_cast<ConstraintSet*>(b.component);
-    auto& pos = exact ? b.hess_exact_pos : b.hess_gn_pos;
-    if (pos.empty()) continue;
-    auto& local = exact ? b.hess_exact_local : b.hess_gn_local;
-    gather(b, x);
-    b.lambda_local = lambda.segment(b.row_offset, set->rows());
-    set->hessian_values(b.x_local, b.lambda_local, local);
-    check_finite(b, local, "Hessian");
-    for (std::size_t k = 0; k < pos.size(); ++k) values[pos[k]] += local[static_cast<Index>(k)];
-  }
-  if (sigma == 0.0) return;
-  for (auto& b : cost_bindings_) {
-    auto* term = static_cast<CostTerm*>(b.component);
-    auto& pos = exact ? b.hess_exact_pos : b.hess_gn_pos;
-    if (!term->active() || pos.empty()) continue;
-    auto& local = exact ? b.hess_exact_local : b.hess_gn_local;
-    gather(b, x);
-    if (exact) {
-      term->hessian_values(b.x_local, sigma, local);
-    } else {
-      term->gauss_newton_values(b.x_local, sigma, local);
-    }
-    check_finite(b, local, "Hessian");
-    for (std::size_t k = 0; k < pos.size(); ++k) values[pos[k]] += local[static_cast<Index>(k)];
-  }
+  visit_hessian_blocks(
+      constraint_bindings_, cost_bindings_, mode == HessianMode::kExact, sigma, lambda,
+      [&](Binding& b) { gather(b, x); }, [](Binding&, CostTerm&) { return false; },
+      [&](const Binding& b, const std::vector<Index>& pos, const Vector& local) {
+        check_finite(b, local, "Hessian");
+        for (std::size_t k = 0; k < pos.size(); ++k) values[pos[k]] += local[static_cast<Index>(k)];
+      });
 }
 
 bool CompositeProblem::hessian_dense(HessianMode mode, const ConstVectorRef& x, double sigma,
@@ -571,43 +588,20 @@ bool CompositeProblem::hessian_dense(HessianMode mode, const ConstVectorRef& x, 
   const SparsityPattern& global = structure_.hessian(mode);
   // Lower triangle first; a component without a dense form is scattered from its values.
   H.setZero();
-  auto scatter = [&](const std::vector<Index>& pos, const Vector& local) {
-    for (std::size_t k = 0; k < pos.size(); ++k) {
-      const auto p = static_cast<std::size_t>(pos[k]);
-      H(global.row[p], global.col[p]) += local[static_cast<Index>(k)];
-    }
-  };
-  for (auto& b : constraint_bindings_) {
-    auto* set = static_cast<ConstraintSet*>(b.component);
-    auto& pos = exact ? b.hess_exact_pos : b.hess_gn_pos;
-    if (pos.empty()) continue;
-    auto& local = exact ? b.hess_exact_local : b.hess_gn_local;
-    gather(b, x);
-    b.lambda_local = lambda.segment(b.row_offset, set->rows());
-    set->hessian_values(b.x_local, b.lambda_local, local);
-    scatter(pos, local);
-  }
-  if (sigma != 0.0) {
-    for (auto& b : cost_bindings_) {
-      auto* term = static_cast<CostTerm*>(b.component);
-      auto& pos = exact ? b.hess_exact_pos : b.hess_gn_pos;
-      if (!term->active() || pos.empty()) continue;
-      gather(b, x);
-      const Index ls = term->local_size();
-      if (!exact && b.contiguous &&
-          term->add_gauss_newton_dense(b.x_local, sigma,
-                                       H.block(b.dense_offset, b.dense_offset, ls, ls))) {
-        continue;
-      }
-      auto& local = exact ? b.hess_exact_local : b.hess_gn_local;
-      if (exact) {
-        term->hessian_values(b.x_local, sigma, local);
-      } else {
-        term->gauss_newton_values(b.x_local, sigma, local);
-      }
-      scatter(pos, local);
-    }
-  }
+  visit_hessian_blocks(
+      constraint_bindings_, cost_bindings_, exact, sigma, lambda, [&](Binding& b) { gather(b, x); },
+      [&](const Binding& b, CostTerm& term) {
+        const Index ls = term.local_size();
+        return !exact && b.contiguous &&
+               term.add_gauss_newton_dense(b.x_local, sigma,
+                                           H.block(b.dense_offset, b.dense_offset, ls, ls));
+      },
+      [&](const Binding&, const std::vector<Index>& pos, const Vector& local) {
+        for (std::size_t k = 0; k < pos.size(); ++k) {
+          const auto p = static_cast<std::size_t>(pos[k]);
+          H(global.row[p], global.col[p]) += local[static_cast<Index>(k)];
+        }
+      });
   if (!H.allFinite()) {
     // Rare: let the sparse assembly name the component (it throws); allocating is fine here.
     Vector values(global.nnz());
