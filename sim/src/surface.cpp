@@ -8,6 +8,8 @@
 #include <string>
 #include <utility>
 
+#include "basic_surface.hpp"
+
 namespace ppfc::sim {
 namespace {
 
@@ -52,8 +54,8 @@ bool smallest_nonnegative_root(double A, double B, double C, double& t) {
 }  // namespace
 
 // ---------------------------------------------------------------------------- Plane
-Plane::Plane(const Eigen::Vector3d& origin, const Eigen::Vector3d& normal,
-             const Eigen::Vector3d& u_direction)
+PlaneShape::PlaneShape(const Eigen::Vector3d& origin, const Eigen::Vector3d& normal,
+                       const Eigen::Vector3d& u_direction)
     : origin_(origin), normal_(unit_or_throw(normal, "plane normal")) {
   check_point(origin, "plane origin");
   Eigen::Vector3d u = u_direction - u_direction.dot(normal_) * normal_;
@@ -66,40 +68,41 @@ Plane::Plane(const Eigen::Vector3d& origin, const Eigen::Vector3d& normal,
   e_v_ = normal_.cross(e_u_);
 }
 
-Eigen::Vector3d Plane::point(double u, double v) const {
-  return origin_ + u * e_u_ + v * e_v_;
-}
-Eigen::Vector3d Plane::normal(double /*u*/, double /*v*/) const {
-  return normal_;
-}
-Eigen::Vector3d Plane::normal_at(const Eigen::Vector3d& /*p*/) const {
-  return normal_;
-}
-double Plane::signed_distance(const Eigen::Vector3d& p) const {
-  return normal_.dot(p - origin_);
-}
-
-bool Plane::intersect_ray(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
-                          double& t, Eigen::Vector3d& point, Eigen::Vector3d& normal) const {
-  const double den = normal_.dot(direction);
-  const double num = normal_.dot(origin_ - origin);
-  if (std::abs(den) < 1e-300) return false;
-  const double tt = num / den;
-  if (!(tt >= 0.0) || !std::isfinite(tt)) return false;
-  t = tt;
-  point = origin + tt * direction;
-  normal = normal_;
-  return true;
-}
-
-std::unique_ptr<Surface> Plane::clone() const {
-  return std::make_unique<Plane>(*this);
-}
+template <>
+struct SurfaceGeometry<PlaneShape> {
+  static Eigen::Vector3d point(const PlaneShape& s, double u, double v) {
+    return s.origin_ + u * s.e_u_ + v * s.e_v_;
+  }
+  static Eigen::Vector3d normal(const PlaneShape& s, double /*u*/, double /*v*/) {
+    return s.normal_;
+  }
+  static Eigen::Vector3d normal_at(const PlaneShape& s, const Eigen::Vector3d& /*p*/) {
+    return s.normal_;
+  }
+  static double signed_distance(const PlaneShape& s, const Eigen::Vector3d& p) {
+    return s.normal_.dot(p - s.origin_);
+  }
+  static bool intersect_ray(const PlaneShape& s, const Eigen::Vector3d& origin,
+                            const Eigen::Vector3d& direction, double& t, Eigen::Vector3d& point,
+                            Eigen::Vector3d& normal) {
+    const double den = s.normal_.dot(direction);
+    const double num = s.normal_.dot(s.origin_ - origin);
+    if (std::abs(den) < 1e-300) return false;
+    const double tt = num / den;
+    if (!(tt >= 0.0) || !std::isfinite(tt)) return false;
+    t = tt;
+    point = origin + tt * direction;
+    normal = s.normal_;
+    return true;
+  }
+  static ParameterDomain domain(const PlaneShape& /*s*/) { return {}; }
+};
+template class BasicSurface<PlaneShape>;
 
 // ------------------------------------------------------------------------- Cylinder
-Cylinder::Cylinder(double radius, const Eigen::Vector3d& axis_point,
-                   const Eigen::Vector3d& axis_direction,
-                   const Eigen::Vector3d& reference_direction)
+CylinderShape::CylinderShape(double radius, const Eigen::Vector3d& axis_point,
+                             const Eigen::Vector3d& axis_direction,
+                             const Eigen::Vector3d& reference_direction)
     : radius_(radius),
       c_(axis_point),
       a_(unit_or_throw(axis_direction, "cylinder axis direction")) {
@@ -115,51 +118,53 @@ Cylinder::Cylinder(double radius, const Eigen::Vector3d& axis_point,
   b_ = a_.cross(r_);
 }
 
-Eigen::Vector3d Cylinder::point(double u, double v) const {
-  return c_ + v * a_ + radius_ * normal(u, v);
-}
-Eigen::Vector3d Cylinder::normal(double u, double /*v*/) const {
-  const double phi = u / radius_;
-  return std::cos(phi) * r_ + std::sin(phi) * b_;
-}
-ParameterDomain Cylinder::domain() const {
-  const double half = std::numbers::pi * radius_;
-  return {-half, half, -1e300, 1e300};
-}
-Eigen::Vector3d Cylinder::normal_at(const Eigen::Vector3d& p) const {
-  const Eigen::Vector3d w = p - c_;
-  const Eigen::Vector3d radial = w - w.dot(a_) * a_;
-  const double n = radial.norm();
-  if (n < 1e-300) return r_;  // on the axis: any radial direction; the reference one
-  return radial / n;
-}
-double Cylinder::signed_distance(const Eigen::Vector3d& p) const {
-  const Eigen::Vector3d w = p - c_;
-  return (w - w.dot(a_) * a_).norm() - radius_;
-}
-bool Cylinder::intersect_ray(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
-                             double& t, Eigen::Vector3d& point, Eigen::Vector3d& normal) const {
-  const Eigen::Vector3d w = origin - c_;
-  const Eigen::Vector3d wp = w - w.dot(a_) * a_;
-  const Eigen::Vector3d dp = direction - direction.dot(a_) * a_;
-  const double A = dp.squaredNorm();
-  if (!(A > 1e-300)) return false;  // parallel to the axis (or zero direction)
-  const double B = 2.0 * wp.dot(dp);
-  const double C = wp.squaredNorm() - radius_ * radius_;
-  double tt = 0.0;
-  if (!smallest_nonnegative_root(A, B, C, tt)) return false;
-  t = tt;
-  point = origin + tt * direction;
-  normal = normal_at(point);
-  return true;
-}
-std::unique_ptr<Surface> Cylinder::clone() const {
-  return std::make_unique<Cylinder>(*this);
-}
+template <>
+struct SurfaceGeometry<CylinderShape> {
+  static Eigen::Vector3d point(const CylinderShape& s, double u, double v) {
+    return s.c_ + v * s.a_ + s.radius_ * normal(s, u, v);
+  }
+  static Eigen::Vector3d normal(const CylinderShape& s, double u, double /*v*/) {
+    const double phi = u / s.radius_;
+    return std::cos(phi) * s.r_ + std::sin(phi) * s.b_;
+  }
+  static ParameterDomain domain(const CylinderShape& s) {
+    const double half = std::numbers::pi * s.radius_;
+    return {-half, half, -1e300, 1e300};
+  }
+  static Eigen::Vector3d normal_at(const CylinderShape& s, const Eigen::Vector3d& p) {
+    const Eigen::Vector3d w = p - s.c_;
+    const Eigen::Vector3d radial = w - w.dot(s.a_) * s.a_;
+    const double n = radial.norm();
+    if (n < 1e-300) return s.r_;  // on the axis: any radial direction; the reference one
+    return radial / n;
+  }
+  static double signed_distance(const CylinderShape& s, const Eigen::Vector3d& p) {
+    const Eigen::Vector3d w = p - s.c_;
+    return (w - w.dot(s.a_) * s.a_).norm() - s.radius_;
+  }
+  static bool intersect_ray(const CylinderShape& s, const Eigen::Vector3d& origin,
+                            const Eigen::Vector3d& direction, double& t, Eigen::Vector3d& point,
+                            Eigen::Vector3d& normal) {
+    const Eigen::Vector3d w = origin - s.c_;
+    const Eigen::Vector3d wp = w - w.dot(s.a_) * s.a_;
+    const Eigen::Vector3d dp = direction - direction.dot(s.a_) * s.a_;
+    const double A = dp.squaredNorm();
+    if (!(A > 1e-300)) return false;  // parallel to the axis (or zero direction)
+    const double B = 2.0 * wp.dot(dp);
+    const double C = wp.squaredNorm() - s.radius_ * s.radius_;
+    double tt = 0.0;
+    if (!smallest_nonnegative_root(A, B, C, tt)) return false;
+    t = tt;
+    point = origin + tt * direction;
+    normal = normal_at(s, point);
+    return true;
+  }
+};
+template class BasicSurface<CylinderShape>;
 
 // ------------------------------------------------------------------------ Ellipsoid
-Ellipsoid::Ellipsoid(const Eigen::Vector3d& center, const Eigen::Vector3d& semi_axes,
-                     const Eigen::Matrix3d& orientation)
+EllipsoidShape::EllipsoidShape(const Eigen::Vector3d& center, const Eigen::Vector3d& semi_axes,
+                               const Eigen::Matrix3d& orientation)
     : c_(center), s_(semi_axes), R_(orientation) {
   check_point(center, "ellipsoid center");
   if (!semi_axes.allFinite() || !(semi_axes.minCoeff() > 0.0)) {
@@ -172,52 +177,55 @@ Ellipsoid::Ellipsoid(const Eigen::Vector3d& center, const Eigen::Vector3d& semi_
   }
 }
 
-Eigen::Vector3d Ellipsoid::point(double u, double v) const {
-  const double r2 = u * u / (s_.x() * s_.x()) + v * v / (s_.y() * s_.y());
-  if (r2 > 1.0) return Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
-  const double z = s_.z() * std::sqrt(1.0 - r2);
-  return c_ + R_ * Eigen::Vector3d(u, v, z);
-}
-Eigen::Vector3d Ellipsoid::normal(double u, double v) const {
-  return normal_at(point(u, v));
-}
-ParameterDomain Ellipsoid::domain() const {
-  return {-s_.x() * (1 - 1e-9), s_.x() * (1 - 1e-9), -s_.y() * (1 - 1e-9), s_.y() * (1 - 1e-9)};
-}
-Eigen::Vector3d Ellipsoid::normal_at(const Eigen::Vector3d& p) const {
-  const Eigen::Vector3d x = R_.transpose() * (p - c_);
-  const Eigen::Vector3d g = x.cwiseQuotient(s_.cwiseProduct(s_));
-  const double n = g.norm();
-  if (n < 1e-300) return R_.col(2);  // at the centre
-  return R_ * (g / n);
-}
-double Ellipsoid::signed_distance(const Eigen::Vector3d& p) const {
-  const Eigen::Vector3d x = R_.transpose() * (p - c_);
-  const double k0 = x.cwiseQuotient(s_).norm();
-  const double k1 = x.cwiseQuotient(s_.cwiseProduct(s_)).norm();
-  if (k1 < 1e-300) return -s_.minCoeff();
-  return k0 * (k0 - 1.0) / k1;
-}
-bool Ellipsoid::intersect_ray(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
-                              double& t, Eigen::Vector3d& point, Eigen::Vector3d& normal) const {
-  const Eigen::Vector3d xs = (R_.transpose() * (origin - c_)).cwiseQuotient(s_);
-  const Eigen::Vector3d ds = (R_.transpose() * direction).cwiseQuotient(s_);
-  const double A = ds.squaredNorm();
-  if (!(A > 1e-300)) return false;
-  double tt = 0.0;
-  if (!smallest_nonnegative_root(A, 2.0 * xs.dot(ds), xs.squaredNorm() - 1.0, tt)) return false;
-  t = tt;
-  point = origin + tt * direction;
-  normal = normal_at(point);
-  return true;
-}
-std::unique_ptr<Surface> Ellipsoid::clone() const {
-  return std::make_unique<Ellipsoid>(*this);
-}
+template <>
+struct SurfaceGeometry<EllipsoidShape> {
+  static Eigen::Vector3d point(const EllipsoidShape& s, double u, double v) {
+    const double r2 = u * u / (s.s_.x() * s.s_.x()) + v * v / (s.s_.y() * s.s_.y());
+    if (r2 > 1.0) return Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+    const double z = s.s_.z() * std::sqrt(1.0 - r2);
+    return s.c_ + s.R_ * Eigen::Vector3d(u, v, z);
+  }
+  static Eigen::Vector3d normal(const EllipsoidShape& s, double u, double v) {
+    return normal_at(s, point(s, u, v));
+  }
+  static ParameterDomain domain(const EllipsoidShape& s) {
+    return {-s.s_.x() * (1 - 1e-9), s.s_.x() * (1 - 1e-9), -s.s_.y() * (1 - 1e-9),
+            s.s_.y() * (1 - 1e-9)};
+  }
+  static Eigen::Vector3d normal_at(const EllipsoidShape& s, const Eigen::Vector3d& p) {
+    const Eigen::Vector3d x = s.R_.transpose() * (p - s.c_);
+    const Eigen::Vector3d g = x.cwiseQuotient(s.s_.cwiseProduct(s.s_));
+    const double n = g.norm();
+    if (n < 1e-300) return s.R_.col(2);  // at the centre
+    return s.R_ * (g / n);
+  }
+  static double signed_distance(const EllipsoidShape& s, const Eigen::Vector3d& p) {
+    const Eigen::Vector3d x = s.R_.transpose() * (p - s.c_);
+    const double k0 = x.cwiseQuotient(s.s_).norm();
+    const double k1 = x.cwiseQuotient(s.s_.cwiseProduct(s.s_)).norm();
+    if (k1 < 1e-300) return -s.s_.minCoeff();
+    return k0 * (k0 - 1.0) / k1;
+  }
+  static bool intersect_ray(const EllipsoidShape& s, const Eigen::Vector3d& origin,
+                            const Eigen::Vector3d& direction, double& t, Eigen::Vector3d& point,
+                            Eigen::Vector3d& normal) {
+    const Eigen::Vector3d xs = (s.R_.transpose() * (origin - s.c_)).cwiseQuotient(s.s_);
+    const Eigen::Vector3d ds = (s.R_.transpose() * direction).cwiseQuotient(s.s_);
+    const double A = ds.squaredNorm();
+    if (!(A > 1e-300)) return false;
+    double tt = 0.0;
+    if (!smallest_nonnegative_root(A, 2.0 * xs.dot(ds), xs.squaredNorm() - 1.0, tt)) return false;
+    t = tt;
+    point = origin + tt * direction;
+    normal = normal_at(s, point);
+    return true;
+  }
+};
+template class BasicSurface<EllipsoidShape>;
 
 // --------------------------------------------------------------- TransformedSurface
-TransformedSurface::TransformedSurface(std::shared_ptr<const Surface> base,
-                                       const Eigen::Isometry3d& transform)
+TransformedSurfaceShape::TransformedSurfaceShape(std::shared_ptr<const Surface> base,
+                                                 const Eigen::Isometry3d& transform)
     : base_(std::move(base)), T_(transform) {
   if (!base_) throw SurfaceError("TransformedSurface needs a base surface");
   const Eigen::Matrix3d R = T_.linear();
@@ -227,33 +235,36 @@ TransformedSurface::TransformedSurface(std::shared_ptr<const Surface> base,
   }
   T_inv_ = T_.inverse(Eigen::Isometry);
 }
-Eigen::Vector3d TransformedSurface::point(double u, double v) const {
-  return T_ * base_->point(u, v);
-}
-Eigen::Vector3d TransformedSurface::normal(double u, double v) const {
-  return T_.linear() * base_->normal(u, v);
-}
-Eigen::Vector3d TransformedSurface::normal_at(const Eigen::Vector3d& p) const {
-  return T_.linear() * base_->normal_at(T_inv_ * p);
-}
-double TransformedSurface::signed_distance(const Eigen::Vector3d& p) const {
-  return base_->signed_distance(T_inv_ * p);
-}
-bool TransformedSurface::intersect_ray(const Eigen::Vector3d& origin,
-                                       const Eigen::Vector3d& direction, double& t,
-                                       Eigen::Vector3d& point, Eigen::Vector3d& normal) const {
-  double tt = 0.0;
-  Eigen::Vector3d p;
-  Eigen::Vector3d n;
-  if (!base_->intersect_ray(T_inv_ * origin, T_inv_.linear() * direction, tt, p, n)) return false;
-  t = tt;
-  point = T_ * p;
-  normal = T_.linear() * n;
-  return true;
-}
-std::unique_ptr<Surface> TransformedSurface::clone() const {
-  return std::make_unique<TransformedSurface>(*this);
-}
+template <>
+struct SurfaceGeometry<TransformedSurfaceShape> {
+  static Eigen::Vector3d point(const TransformedSurfaceShape& s, double u, double v) {
+    return s.T_ * s.base_->point(u, v);
+  }
+  static Eigen::Vector3d normal(const TransformedSurfaceShape& s, double u, double v) {
+    return s.T_.linear() * s.base_->normal(u, v);
+  }
+  static Eigen::Vector3d normal_at(const TransformedSurfaceShape& s, const Eigen::Vector3d& p) {
+    return s.T_.linear() * s.base_->normal_at(s.T_inv_ * p);
+  }
+  static double signed_distance(const TransformedSurfaceShape& s, const Eigen::Vector3d& p) {
+    return s.base_->signed_distance(s.T_inv_ * p);
+  }
+  static bool intersect_ray(const TransformedSurfaceShape& s, const Eigen::Vector3d& origin,
+                            const Eigen::Vector3d& direction, double& t, Eigen::Vector3d& point,
+                            Eigen::Vector3d& normal) {
+    double tt = 0.0;
+    Eigen::Vector3d p;
+    Eigen::Vector3d n;
+    if (!s.base_->intersect_ray(s.T_inv_ * origin, s.T_inv_.linear() * direction, tt, p, n))
+      return false;
+    t = tt;
+    point = s.T_ * p;
+    normal = s.T_.linear() * n;
+    return true;
+  }
+  static ParameterDomain domain(const TransformedSurfaceShape& s) { return s.base_->domain(); }
+};
+template class BasicSurface<TransformedSurfaceShape>;
 
 // ------------------------------------------------------------------- calibration
 Eigen::Isometry3d calibration_error(double translation_mm, double rotation_deg,

@@ -8,6 +8,7 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "basic_surface.hpp"
 #include "ppfc/problems/variants.hpp"
 #include "ppfc/sim/closed_loop.hpp"
 
@@ -27,8 +28,8 @@ Eigen::Vector3d unit(const Eigen::Vector3d& v, const char* what) {
 }  // namespace
 
 // --------------------------------------------------------------------------- Fillet
-Fillet::Fillet(const Eigen::Vector3d& origin, const Eigen::Vector3d& joint_direction,
-               const Eigen::Vector3d& bisector)
+FilletShape::FilletShape(const Eigen::Vector3d& origin, const Eigen::Vector3d& joint_direction,
+                         const Eigen::Vector3d& bisector)
     : o_(origin), a_(unit(joint_direction, "fillet joint_direction")) {
   if (!origin.allFinite()) throw SurfaceError("fillet origin must be finite");
   const Eigen::Vector3d b = bisector - bisector.dot(a_) * a_;
@@ -45,45 +46,48 @@ Fillet::Fillet(const Eigen::Vector3d& origin, const Eigen::Vector3d& joint_direc
   if (t2_.dot(b_) < 0.0) t2_ = -t2_;
 }
 
-Eigen::Vector3d Fillet::point(double u, double v) const {
-  return o_ + u * a_ + (v >= 0.0 ? v * t1_ : -v * t2_);
-}
-Eigen::Vector3d Fillet::normal(double /*u*/, double v) const {
-  return v >= 0.0 ? n1_ : n2_;
-}
-Eigen::Vector3d Fillet::normal_at(const Eigen::Vector3d& p) const {
-  return n1_.dot(p - o_) <= n2_.dot(p - o_) ? n1_ : n2_;
-}
-double Fillet::signed_distance(const Eigen::Vector3d& p) const {
-  return std::min(n1_.dot(p - o_), n2_.dot(p - o_));
-}
-bool Fillet::intersect_ray(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
-                           double& t, Eigen::Vector3d& point, Eigen::Vector3d& normal) const {
-  double best = std::numeric_limits<double>::infinity();
-  Eigen::Vector3d best_normal = n1_;
-  const Eigen::Vector3d* normals[2] = {&n1_, &n2_};
-  for (int i = 0; i < 2; ++i) {
-    const Eigen::Vector3d& ni = *normals[i];
-    const Eigen::Vector3d& nj = *normals[1 - i];
-    const double denom = ni.dot(direction);
-    if (std::abs(denom) < 1e-15) continue;
-    const double ti = -ni.dot(origin - o_) / denom;
-    if (!(ti >= 0.0) || ti >= best) continue;
-    const Eigen::Vector3d hit = origin + ti * direction;
-    // On the boundary of the union of the two plates: outside (or on) the other one.
-    if (nj.dot(hit - o_) < -1e-12 * std::max(1.0, (hit - o_).norm())) continue;
-    best = ti;
-    best_normal = ni;
+template <>
+struct SurfaceGeometry<FilletShape> {
+  static Eigen::Vector3d point(const FilletShape& s, double u, double v) {
+    return s.o_ + u * s.a_ + (v >= 0.0 ? v * s.t1_ : -v * s.t2_);
   }
-  if (!std::isfinite(best)) return false;
-  t = best;
-  point = origin + best * direction;
-  normal = best_normal;
-  return true;
-}
-std::unique_ptr<Surface> Fillet::clone() const {
-  return std::make_unique<Fillet>(*this);
-}
+  static Eigen::Vector3d normal(const FilletShape& s, double /*u*/, double v) {
+    return v >= 0.0 ? s.n1_ : s.n2_;
+  }
+  static Eigen::Vector3d normal_at(const FilletShape& s, const Eigen::Vector3d& p) {
+    return s.n1_.dot(p - s.o_) <= s.n2_.dot(p - s.o_) ? s.n1_ : s.n2_;
+  }
+  static double signed_distance(const FilletShape& s, const Eigen::Vector3d& p) {
+    return std::min(s.n1_.dot(p - s.o_), s.n2_.dot(p - s.o_));
+  }
+  static bool intersect_ray(const FilletShape& s, const Eigen::Vector3d& origin,
+                            const Eigen::Vector3d& direction, double& t, Eigen::Vector3d& point,
+                            Eigen::Vector3d& normal) {
+    double best = std::numeric_limits<double>::infinity();
+    Eigen::Vector3d best_normal = s.n1_;
+    const Eigen::Vector3d* normals[2] = {&s.n1_, &s.n2_};
+    for (int i = 0; i < 2; ++i) {
+      const Eigen::Vector3d& ni = *normals[i];
+      const Eigen::Vector3d& nj = *normals[1 - i];
+      const double denom = ni.dot(direction);
+      if (std::abs(denom) < 1e-15) continue;
+      const double ti = -ni.dot(origin - s.o_) / denom;
+      if (!(ti >= 0.0) || ti >= best) continue;
+      const Eigen::Vector3d hit = origin + ti * direction;
+      // On the boundary of the union of the two plates: outside (or on) the other one.
+      if (nj.dot(hit - s.o_) < -1e-12 * std::max(1.0, (hit - s.o_).norm())) continue;
+      best = ti;
+      best_normal = ni;
+    }
+    if (!std::isfinite(best)) return false;
+    t = best;
+    point = origin + best * direction;
+    normal = best_normal;
+    return true;
+  }
+  static ParameterDomain domain(const FilletShape& /*s*/) { return {}; }
+};
+template class BasicSurface<FilletShape>;
 
 void FilletPathOptions::validate() const {
   auto bad = [](const char* what) { throw std::invalid_argument(what); };

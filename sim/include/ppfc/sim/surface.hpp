@@ -67,45 +67,19 @@ class Surface {
   [[nodiscard]] virtual std::unique_ptr<Surface> clone() const = 0;
 };
 
-/// The plane through `origin` with unit normal `normal` (outward = the side it points
-/// to). Parameters: point(u, v) = origin + u e_u + v e_v with (e_u, e_v, normal) right
-/// handed, e_u = the unit projection of `u_direction` onto the plane (default x; y if x
-/// is (nearly) along the normal). u, v are arc lengths in metres. Exact distance.
-class Plane final : public Surface {
+/// The geometry of a shape (its point, normals, domain, distance and ray intersection),
+/// specialised in the source file that implements the shape.
+template <class Shape>
+struct SurfaceGeometry;
+
+/// The Surface of every shape: `Shape` holds the parameters, their accessors and its
+/// `kKind`, SurfaceGeometry<Shape> the geometry. Each shape is instantiated once, in its
+/// source file (extern template below).
+template <class Shape>
+class BasicSurface final : public Surface, public Shape {
  public:
-  Plane(const Eigen::Vector3d& origin, const Eigen::Vector3d& normal,
-        const Eigen::Vector3d& u_direction = Eigen::Vector3d::UnitX());
-  [[nodiscard]] std::string_view kind() const override { return "plane"; }
-  [[nodiscard]] Eigen::Vector3d point(double u, double v) const override;
-  [[nodiscard]] Eigen::Vector3d normal(double u, double v) const override;
-  [[nodiscard]] ParameterDomain domain() const override { return {}; }
-  [[nodiscard]] Eigen::Vector3d normal_at(const Eigen::Vector3d& p) const override;
-  [[nodiscard]] double signed_distance(const Eigen::Vector3d& p) const override;
-  [[nodiscard]] bool intersect_ray(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
-                                   double& t, Eigen::Vector3d& point,
-                                   Eigen::Vector3d& normal) const override;
-  [[nodiscard]] std::unique_ptr<Surface> clone() const override;
-
-  [[nodiscard]] const Eigen::Vector3d& origin() const { return origin_; }
-  [[nodiscard]] const Eigen::Vector3d& unit_normal() const { return normal_; }
-  [[nodiscard]] const Eigen::Vector3d& e_u() const { return e_u_; }
-  [[nodiscard]] const Eigen::Vector3d& e_v() const { return e_v_; }
-
- private:
-  Eigen::Vector3d origin_, normal_, e_u_, e_v_;
-};
-
-/// An infinite circular cylinder ("forearm"): radius R, axis through `axis_point` with
-/// unit direction a = `axis_direction`; `reference_direction` r (projected
-/// perpendicular to a) is the direction of u = 0 (default +z: the top of a horizontal
-/// arm). With b = a x r: point(u, v) = c + v a + R (cos(u/R) r + sin(u/R) b), so u is
-/// the arc length around the circumference and v the position along the axis (both
-/// metres, an isometric parametrisation). Outside = away from the axis; exact distance.
-class Cylinder final : public Surface {
- public:
-  Cylinder(double radius, const Eigen::Vector3d& axis_point, const Eigen::Vector3d& axis_direction,
-           const Eigen::Vector3d& reference_direction = Eigen::Vector3d::UnitZ());
-  [[nodiscard]] std::string_view kind() const override { return "cylinder"; }
+  using Shape::Shape;
+  [[nodiscard]] std::string_view kind() const override { return Shape::kKind; }
   [[nodiscard]] Eigen::Vector3d point(double u, double v) const override;
   [[nodiscard]] Eigen::Vector3d normal(double u, double v) const override;
   [[nodiscard]] ParameterDomain domain() const override;
@@ -114,16 +88,57 @@ class Cylinder final : public Surface {
   [[nodiscard]] bool intersect_ray(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
                                    double& t, Eigen::Vector3d& point,
                                    Eigen::Vector3d& normal) const override;
-  [[nodiscard]] std::unique_ptr<Surface> clone() const override;
+  [[nodiscard]] std::unique_ptr<Surface> clone() const override {
+    return std::make_unique<BasicSurface>(*this);
+  }
+};
+
+/// The plane through `origin` with unit normal `normal` (outward = the side it points
+/// to). Parameters: point(u, v) = origin + u e_u + v e_v with (e_u, e_v, normal) right
+/// handed, e_u = the unit projection of `u_direction` onto the plane (default x; y if x
+/// is (nearly) along the normal). u, v are arc lengths in metres. Exact distance.
+class PlaneShape {
+ public:
+  static constexpr std::string_view kKind = "plane";
+  PlaneShape(const Eigen::Vector3d& origin, const Eigen::Vector3d& normal,
+             const Eigen::Vector3d& u_direction = Eigen::Vector3d::UnitX());
+
+  [[nodiscard]] const Eigen::Vector3d& origin() const { return origin_; }
+  [[nodiscard]] const Eigen::Vector3d& unit_normal() const { return normal_; }
+  [[nodiscard]] const Eigen::Vector3d& e_u() const { return e_u_; }
+  [[nodiscard]] const Eigen::Vector3d& e_v() const { return e_v_; }
+
+ private:
+  friend struct SurfaceGeometry<PlaneShape>;
+  Eigen::Vector3d origin_, normal_, e_u_, e_v_;
+};
+using Plane = BasicSurface<PlaneShape>;
+extern template class BasicSurface<PlaneShape>;
+
+/// An infinite circular cylinder ("forearm"): radius R, axis through `axis_point` with
+/// unit direction a = `axis_direction`; `reference_direction` r (projected
+/// perpendicular to a) is the direction of u = 0 (default +z: the top of a horizontal
+/// arm). With b = a x r: point(u, v) = c + v a + R (cos(u/R) r + sin(u/R) b), so u is
+/// the arc length around the circumference and v the position along the axis (both
+/// metres, an isometric parametrisation). Outside = away from the axis; exact distance.
+class CylinderShape {
+ public:
+  static constexpr std::string_view kKind = "cylinder";
+  CylinderShape(double radius, const Eigen::Vector3d& axis_point,
+                const Eigen::Vector3d& axis_direction,
+                const Eigen::Vector3d& reference_direction = Eigen::Vector3d::UnitZ());
 
   [[nodiscard]] double radius() const { return radius_; }
   [[nodiscard]] const Eigen::Vector3d& axis_point() const { return c_; }
   [[nodiscard]] const Eigen::Vector3d& axis_direction() const { return a_; }
 
  private:
+  friend struct SurfaceGeometry<CylinderShape>;
   double radius_;
   Eigen::Vector3d c_, a_, r_, b_;
 };
+using Cylinder = BasicSurface<CylinderShape>;
+extern template class BasicSurface<CylinderShape>;
 
 /// An ellipsoid (skin-like patch): centre c, semi-axes (s_x, s_y, s_z) along the columns
 /// of `orientation` (a rotation; identity by default). The patch is the upper half
@@ -136,53 +151,41 @@ class Cylinder final : public Surface {
 /// signed_distance is the first-order approximation k0 (k0 - 1) / k1 with
 /// k0 = |x / s|, k1 = |x / s^2| (x local): exact on the surface, correct in sign
 /// everywhere, with a relative error O(d / min s) near it; exact for a sphere.
-class Ellipsoid final : public Surface {
+class EllipsoidShape {
  public:
-  Ellipsoid(const Eigen::Vector3d& center, const Eigen::Vector3d& semi_axes,
-            const Eigen::Matrix3d& orientation = Eigen::Matrix3d::Identity());
-  [[nodiscard]] std::string_view kind() const override { return "ellipsoid"; }
-  [[nodiscard]] Eigen::Vector3d point(double u, double v) const override;
-  [[nodiscard]] Eigen::Vector3d normal(double u, double v) const override;
-  [[nodiscard]] ParameterDomain domain() const override;
-  [[nodiscard]] Eigen::Vector3d normal_at(const Eigen::Vector3d& p) const override;
-  [[nodiscard]] double signed_distance(const Eigen::Vector3d& p) const override;
-  [[nodiscard]] bool intersect_ray(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
-                                   double& t, Eigen::Vector3d& point,
-                                   Eigen::Vector3d& normal) const override;
-  [[nodiscard]] std::unique_ptr<Surface> clone() const override;
+  static constexpr std::string_view kKind = "ellipsoid";
+  EllipsoidShape(const Eigen::Vector3d& center, const Eigen::Vector3d& semi_axes,
+                 const Eigen::Matrix3d& orientation = Eigen::Matrix3d::Identity());
 
   [[nodiscard]] const Eigen::Vector3d& center() const { return c_; }
   [[nodiscard]] const Eigen::Vector3d& semi_axes() const { return s_; }
 
  private:
+  friend struct SurfaceGeometry<EllipsoidShape>;
   Eigen::Vector3d c_, s_;
   Eigen::Matrix3d R_;
 };
+using Ellipsoid = BasicSurface<EllipsoidShape>;
+extern template class BasicSurface<EllipsoidShape>;
 
 /// `base` moved by the rigid transform T (world <- base frame): point = T base.point,
 /// normals rotated, rays and distances mapped through T^-1 (distances are preserved).
-class TransformedSurface final : public Surface {
+class TransformedSurfaceShape {
  public:
-  TransformedSurface(std::shared_ptr<const Surface> base, const Eigen::Isometry3d& transform);
-  [[nodiscard]] std::string_view kind() const override { return "transformed"; }
-  [[nodiscard]] Eigen::Vector3d point(double u, double v) const override;
-  [[nodiscard]] Eigen::Vector3d normal(double u, double v) const override;
-  [[nodiscard]] ParameterDomain domain() const override { return base_->domain(); }
-  [[nodiscard]] Eigen::Vector3d normal_at(const Eigen::Vector3d& p) const override;
-  [[nodiscard]] double signed_distance(const Eigen::Vector3d& p) const override;
-  [[nodiscard]] bool intersect_ray(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
-                                   double& t, Eigen::Vector3d& point,
-                                   Eigen::Vector3d& normal) const override;
-  [[nodiscard]] std::unique_ptr<Surface> clone() const override;
+  static constexpr std::string_view kKind = "transformed";
+  TransformedSurfaceShape(std::shared_ptr<const Surface> base, const Eigen::Isometry3d& transform);
 
   [[nodiscard]] const Surface& base() const { return *base_; }
   [[nodiscard]] const Eigen::Isometry3d& transform() const { return T_; }
 
  private:
+  friend struct SurfaceGeometry<TransformedSurfaceShape>;
   std::shared_ptr<const Surface> base_;
   Eigen::Isometry3d T_;
   Eigen::Isometry3d T_inv_;
 };
+using TransformedSurface = BasicSurface<TransformedSurfaceShape>;
+extern template class BasicSurface<TransformedSurfaceShape>;
 
 /// The rigid camera-to-robot calibration error (docs/scenario.md "calibration"): a
 /// rotation of `rotation_deg` degrees about the unit axis `rotation_axis` through the

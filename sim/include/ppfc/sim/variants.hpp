@@ -29,28 +29,22 @@ namespace ppfc::sim {
 /// joint on the plate [m], v >= 0 on plate 1 (direction t_1 = n_1 x a... chosen with
 /// t_1 . b > 0), v < 0 on plate 2. signed_distance = min(n_1.(x - o), n_2.(x - o)):
 /// exact in the free space, correct in sign inside.
-class Fillet final : public Surface {
+class FilletShape {
  public:
-  Fillet(const Eigen::Vector3d& origin, const Eigen::Vector3d& joint_direction,
-         const Eigen::Vector3d& bisector);
-  [[nodiscard]] std::string_view kind() const override { return "fillet"; }
-  [[nodiscard]] Eigen::Vector3d point(double u, double v) const override;
-  [[nodiscard]] Eigen::Vector3d normal(double u, double v) const override;
-  [[nodiscard]] ParameterDomain domain() const override { return {}; }
-  [[nodiscard]] Eigen::Vector3d normal_at(const Eigen::Vector3d& p) const override;
-  [[nodiscard]] double signed_distance(const Eigen::Vector3d& p) const override;
-  [[nodiscard]] bool intersect_ray(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
-                                   double& t, Eigen::Vector3d& point,
-                                   Eigen::Vector3d& normal) const override;
-  [[nodiscard]] std::unique_ptr<Surface> clone() const override;
+  static constexpr std::string_view kKind = "fillet";
+  FilletShape(const Eigen::Vector3d& origin, const Eigen::Vector3d& joint_direction,
+              const Eigen::Vector3d& bisector);
 
   [[nodiscard]] const Eigen::Vector3d& origin() const { return o_; }
   [[nodiscard]] const Eigen::Vector3d& joint_direction() const { return a_; }
   [[nodiscard]] const Eigen::Vector3d& bisector() const { return b_; }
 
  private:
+  friend struct SurfaceGeometry<FilletShape>;
   Eigen::Vector3d o_, a_, b_, n1_, n2_, t1_, t2_;
 };
+using Fillet = BasicSurface<FilletShape>;
+extern template class BasicSurface<FilletShape>;
 
 /// The weld path along the joint of a Fillet: from origin + start a to origin +
 /// (start + length) a, points at most point_spacing apart (both ends included), each
