@@ -246,6 +246,7 @@ void BM_OcpSolve(benchmark::State& state, std::string kind, Formulation f, int h
   std::vector<double> times, errors;
   times.reserve(static_cast<std::size_t>(state.max_iterations));
   double inner = 0.0, outer = 0.0, cost = 0.0, violation = 0.0;
+  nlp::SolveTimers phases;  // summed over the timed solves (acados-style split)
   long failures = 0, solves = 0, unconverged = 0;
   std::size_t k = 1;
   for (auto _ : state) {
@@ -271,6 +272,7 @@ void BM_OcpSolve(benchmark::State& state, std::string kind, Formulation f, int h
     times.push_back(seconds);
     ++solves;
     inner += sol.inner_iterations;
+    phases.add(sol.timers);
     if (!nlp::succeeded(sol.status)) ++unconverged;
     outer += sol.outer_iterations;
     if (nlp::usable(sol.status) && sol.mu.allFinite()) {
@@ -291,6 +293,11 @@ void BM_OcpSolve(benchmark::State& state, std::string kind, Formulation f, int h
   state.counters["t_p95_ms"] = 1e3 * quantile(times, 0.95);
   state.counters["t_max_ms"] = 1e3 * quantile(times, 1.0);
   state.counters["inner_iterations"] = inner / static_cast<double>(std::max<long>(1, solves));
+  // Mean time per solve of each solver phase [us] (what the backend reports).
+  phases.for_each([&](const char* name, double seconds) {
+    state.counters[std::string("phase_") + name + "_us"] =
+        1e6 * seconds / static_cast<double>(std::max<long>(1, solves));
+  });
   state.counters["outer_iterations"] = outer / static_cast<double>(std::max<long>(1, solves));
   state.counters["cost"] = cost / good;
   state.counters["violation"] = violation;

@@ -149,6 +149,8 @@ const VectorXd& PpfcController::update(const Measurement& m) {
     status_.solve_time = solution_.solve_time;
     status_.iterations = solution_.inner_iterations;
     status_.outer_iterations = solution_.outer_iterations;
+    status_.counters = solution_.counters;
+    status_.timers = solution_.timers;
     status_.solve_late =
         options_.solve_deadline > 0.0 && !(solution_.solve_time <= options_.solve_deadline);
     if (nlp::usable(solution_.status) && !status_.solve_late && solution_.mu.size() == n_ * hp_ &&

@@ -8,29 +8,8 @@ namespace {
 
 void accumulate(const nlp::SolveResult& inner, OcpSolution& sol) {
   sol.inner_iterations += inner.iterations;
-  auto& c = sol.counters;
-  const auto& d = inner.counters;
-  c.qp_solves += d.qp_solves;
-  c.qp_iterations += d.qp_iterations;
-  c.active_set_changes += d.active_set_changes;
-  c.cauchy_steps += d.cauchy_steps;
-  c.elastic_qps += d.elastic_qps;
-  c.projections += d.projections;
-  c.regularizations += d.regularizations;
-  c.convexifications += d.convexifications;
-  c.line_search_backtracks += d.line_search_backtracks;
-  c.second_order_corrections += d.second_order_corrections;
-  c.factorizations += d.factorizations;
-  c.eliminated_equalities = d.eliminated_equalities;
-  c.constraint_blocks = d.constraint_blocks;
-  c.sparse_linear_algebra = d.sparse_linear_algebra;
-  c.function_evaluations += d.function_evaluations;
-  c.derivative_evaluations += d.derivative_evaluations;
-  sol.timers.evaluation += inner.timers.evaluation;
-  sol.timers.assembly += inner.timers.assembly;
-  sol.timers.factorization += inner.timers.factorization;
-  sol.timers.qp += inner.timers.qp;
-  sol.timers.line_search += inner.timers.line_search;
+  sol.counters.add(inner.counters);
+  sol.timers.add(inner.timers);
 }
 
 }  // namespace

@@ -169,6 +169,8 @@ RunSummary ClosedLoop::run() {
   sum.machine = machine_description();
 
   std::vector<double> lateral, axis, height, speed, solve_ms, iters, outers;
+  nlp::SolveTimers timer_sum;  // over the solved periods
+  nlp::SolveCounters counter_sum;
   const int substeps = std::max(1, static_cast<int>(std::ceil(dt / sc.simulation.dt - 1e-9)));
   VectorXd previous_cmd = robot.qd(), ramp = robot.qd();
   const long max_periods = static_cast<long>(std::floor(sc.simulation.duration / dt)) + 1;
@@ -281,6 +283,8 @@ RunSummary ClosedLoop::run() {
       solve_ms.push_back(options_.record_timing ? 1e3 * st.solve_time : 0.0);
       iters.push_back(st.iterations);
       outers.push_back(st.outer_iterations);
+      if (options_.record_timing) timer_sum.add(st.timers);
+      counter_sum.add(st.counters);
     }
     if (monitor.targets().any()) {
       monitor.add(dt, t >= sc.simulation.settling_time && moving, kin.axis,
@@ -314,6 +318,14 @@ RunSummary ClosedLoop::run() {
   sum.solve_time_ms = statistic(solve_ms);
   sum.iterations = statistic(iters);
   sum.outer_iterations = statistic(outers);
+  const double solved = std::max<double>(1.0, static_cast<double>(solve_ms.size()));
+  if (kind == ControllerKind::kPpfc) {
+    timer_sum.for_each(
+        [&](const char* name, double v) { sum.solve_phase_ms[name] = 1e3 * v / solved; });
+    counter_sum.for_each([&](const char* name, int v, bool structural) {
+      sum.solver_counters[name] = structural ? v : v / solved;
+    });
+  }
   sum.min_joint_margin = robot.min_limit_margin();
   sum.joint_limit_violations = robot.violations();
   sum.saturated_commands = robot.saturated_steps();

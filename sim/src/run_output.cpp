@@ -109,6 +109,8 @@ std::string summary_json(const RunSummary& s) {
   j["solve_time_ms"] = stat_json(s.solve_time_ms);
   j["iterations"] = stat_json(s.iterations);
   j["outer_iterations"] = stat_json(s.outer_iterations);
+  if (!s.solve_phase_ms.empty()) j["solve_phase_ms_mean"] = s.solve_phase_ms;
+  if (!s.solver_counters.empty()) j["solver_counters_mean"] = s.solver_counters;
   j["solver_failures"] = s.solver_failures;
   j["modes"] = s.modes;
   j["limited_commands"] = s.limited_commands;
@@ -161,6 +163,12 @@ std::string summary_table(const RunSummary& s) {
        << std::setprecision(0) << s.iterations.max_abs << "; Algorithm 2 outer iterations: mean "
        << std::setprecision(2) << s.outer_iterations.mean << ", max " << std::setprecision(0)
        << s.outer_iterations.max_abs << "\n";
+    if (!s.solve_phase_ms.empty()) {
+      os << "solve time by phase [ms, mean]:";
+      for (const auto& [name, v] : s.solve_phase_ms)
+        os << " " << name << " " << std::setprecision(3) << v;
+      os << "\n";
+    }
     os << "solver failures: " << s.solver_failures;
     if (s.late_solves > 0) os << " (late: " << s.late_solves << ")";
     os << "\n";

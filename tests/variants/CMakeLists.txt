@@ -4,5 +4,3 @@
 ppfc_add_test(ppfc_variant_tests
   SOURCES test_variant_terms.cpp test_variant_scenarios.cpp test_variant_runs.cpp
   LIBS ppfc::sim ppfc::control ppfc::problems ppfc::solvers ppfc::kinematics ppfc::testing)
-# The OCP fixture moved to ppfc::testing (ppfc/testing/ocp_fixture.hpp).
-target_include_directories(ppfc_variant_tests PRIVATE ${PROJECT_SOURCE_DIR}/testing/include/ppfc/testing)

@@ -8,12 +8,12 @@
 #include <random>
 #include <sstream>
 
-#include "ocp_fixture.hpp"
 #include "ppfc/control/force.hpp"
 #include "ppfc/nlp/derivative_checker.hpp"
 #include "ppfc/problems/cost_registry.hpp"
 #include "ppfc/problems/residuals.hpp"
 #include "ppfc/problems/variants.hpp"
+#include "ppfc/testing/ocp_fixture.hpp"
 
 namespace {
 

@@ -79,29 +79,38 @@ class TnlpAdapter final : public Ipopt::TNLP {
     return true;
   }
 
+  // Every callback goes through here: errors become a failed evaluation (Ipopt then
+  // backtracks or stops), and the time and the count go to the result's statistics.
   template <class F>
-  bool guarded(F&& f) {
+  bool guarded(bool derivative, F&& f) {
+    const Stopwatch watch;
+    int& count = derivative ? result->counters.derivative_evaluations
+                            : result->counters.function_evaluations;
+    ++count;
     try {
       f();
+      result->timers.evaluation += watch.seconds();
       return true;
     } catch (const std::exception& e) {
+      result->timers.evaluation += watch.seconds();
       if (callback_error.empty()) callback_error = e.what();
       return false;
     }
   }
 
   bool eval_f(IpIndex n, const Number* x, bool, Number& obj_value) override {
-    return guarded([&] { obj_value = problem->objective(Eigen::Map<const nlp::Vector>(x, n)); });
+    return guarded(false,
+                   [&] { obj_value = problem->objective(Eigen::Map<const nlp::Vector>(x, n)); });
   }
 
   bool eval_grad_f(IpIndex n, const Number* x, bool, Number* grad_f) override {
-    return guarded([&] {
+    return guarded(true, [&] {
       problem->gradient(Eigen::Map<const nlp::Vector>(x, n), Eigen::Map<nlp::Vector>(grad_f, n));
     });
   }
 
   bool eval_g(IpIndex n, const Number* x, bool, IpIndex m, Number* g) override {
-    return guarded([&] {
+    return guarded(false, [&] {
       problem->constraints(Eigen::Map<const nlp::Vector>(x, n), Eigen::Map<nlp::Vector>(g, m));
     });
   }
@@ -114,7 +123,7 @@ class TnlpAdapter final : public Ipopt::TNLP {
       std::copy(p.col.begin(), p.col.end(), jCol);
       return true;
     }
-    return guarded([&] {
+    return guarded(true, [&] {
       problem->jacobian_values(Eigen::Map<const nlp::Vector>(x, n),
                                Eigen::Map<nlp::Vector>(values, nele_jac));
     });
@@ -128,7 +137,7 @@ class TnlpAdapter final : public Ipopt::TNLP {
       std::copy(p.col.begin(), p.col.end(), jCol);
       return true;
     }
-    return guarded([&] {
+    return guarded(true, [&] {
       problem->hessian_values(mode, Eigen::Map<const nlp::Vector>(x, n), obj_factor,
                               Eigen::Map<const nlp::Vector>(lambda, m),
                               Eigen::Map<nlp::Vector>(values, nele_hess));

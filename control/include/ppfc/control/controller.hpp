@@ -56,6 +56,8 @@ struct ControlStatus {
   double solve_time = 0.0;  // seconds (OCP solve only)
   int iterations = 0;       // inner solver iterations, summed over Algorithm 2
   int outer_iterations = 0;
+  nlp::SolveCounters counters;      // what the inner solves did, summed over Algorithm 2
+  nlp::SolveTimers timers;          // where their time went [s]
   problems::TrackedPoint tracked;   // Algorithm 1 at the measured tool position
   double normal_velocity = 0.0;     // external controller output [m/s]
   std::string_view external_event;  // the external controller's event (empty: none)

@@ -88,24 +88,39 @@ struct SolveCounters {
   int function_evaluations = 0;      // objective + constraint evaluations
   int derivative_evaluations = 0;    // gradient + Jacobian + Hessian evaluations
 
+  // Adds the counts of `other` (a later solve); the three structural fields
+  // (eliminated_equalities, constraint_blocks, sparse_linear_algebra) describe a solve's
+  // structure, not events, and are taken from `other`.
+  void add(const SolveCounters& other) {
+    for_each_field([&](const char*, int SolveCounters::*field, bool structural) {
+      this->*field = structural ? other.*field : this->*field + other.*field;
+    });
+  }
+  // f(name, value, structural) for every field, in declaration order.
   template <class F>
   void for_each(F&& f) const {
-    f("qp_solves", qp_solves);
-    f("qp_iterations", qp_iterations);
-    f("active_set_changes", active_set_changes);
-    f("cauchy_steps", cauchy_steps);
-    f("elastic_qps", elastic_qps);
-    f("projections", projections);
-    f("regularizations", regularizations);
-    f("convexifications", convexifications);
-    f("line_search_backtracks", line_search_backtracks);
-    f("second_order_corrections", second_order_corrections);
-    f("factorizations", factorizations);
-    f("eliminated_equalities", eliminated_equalities);
-    f("constraint_blocks", constraint_blocks);
-    f("sparse_linear_algebra", sparse_linear_algebra);
-    f("function_evaluations", function_evaluations);
-    f("derivative_evaluations", derivative_evaluations);
+    for_each_field([&](const char* name, int SolveCounters::*field, bool structural) {
+      f(name, this->*field, structural);
+    });
+  }
+  template <class F>
+  static void for_each_field(F&& f) {
+    f("qp_solves", &SolveCounters::qp_solves, false);
+    f("qp_iterations", &SolveCounters::qp_iterations, false);
+    f("active_set_changes", &SolveCounters::active_set_changes, false);
+    f("cauchy_steps", &SolveCounters::cauchy_steps, false);
+    f("elastic_qps", &SolveCounters::elastic_qps, false);
+    f("projections", &SolveCounters::projections, false);
+    f("regularizations", &SolveCounters::regularizations, false);
+    f("convexifications", &SolveCounters::convexifications, false);
+    f("line_search_backtracks", &SolveCounters::line_search_backtracks, false);
+    f("second_order_corrections", &SolveCounters::second_order_corrections, false);
+    f("factorizations", &SolveCounters::factorizations, false);
+    f("eliminated_equalities", &SolveCounters::eliminated_equalities, true);
+    f("constraint_blocks", &SolveCounters::constraint_blocks, true);
+    f("sparse_linear_algebra", &SolveCounters::sparse_linear_algebra, true);
+    f("function_evaluations", &SolveCounters::function_evaluations, false);
+    f("derivative_evaluations", &SolveCounters::derivative_evaluations, false);
   }
 };
 
@@ -118,6 +133,13 @@ struct SolveTimers {
   double qp = 0.0;             // solving the QP subproblems (without their factorisations)
   double line_search = 0.0;    // globalisation: merit evaluations, backtracking, SOC
 
+  void add(const SolveTimers& other) {
+    evaluation += other.evaluation;
+    assembly += other.assembly;
+    factorization += other.factorization;
+    qp += other.qp;
+    line_search += other.line_search;
+  }
   template <class F>
   void for_each(F&& f) const {
     f("evaluation", evaluation);

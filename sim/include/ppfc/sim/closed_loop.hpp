@@ -64,6 +64,9 @@ struct RunSummary {
   double path_length = 0.0, progress = 0.0;  // [m] arc length reached
   Statistic lateral_error_mm, axis_error_deg, height_error_mm, speed_mm_s, solve_time_ms;
   Statistic iterations, outer_iterations;
+  // Per solved period (the periods of solve_time_ms): mean time of each solver phase
+  // [ms] (zero with RunOptions::record_timing off) and mean of each solver counter.
+  std::map<std::string, double> solve_phase_ms, solver_counters;
   double v_d_mm_s = 0.0;
   double desired_height_mm = 0.0;
   long solver_failures = 0;           // periods whose solve was not usable
