@@ -8,13 +8,6 @@
 
 namespace ppfc::solvers::gpsqp {
 
-namespace {
-constexpr double kInf = std::numeric_limits<double>::infinity();
-bool finite(double v) {
-  return std::abs(v) < kInf;
-}
-}  // namespace
-
 void ConvergenceTest::setup(Index n) {
   stationarity_.setZero(n);
   violation_gradient_.setZero(n);

@@ -8,12 +8,6 @@
 
 namespace ppfc::solvers::gpsqp {
 
-namespace {
-bool finite(double v) {
-  return std::abs(v) < std::numeric_limits<double>::infinity();
-}
-}  // namespace
-
 // H + rho sum_A a a', with c - rho sum_A a b, leaves the QP solution unchanged while A
 // stays active, and makes H positive definite for a large enough rho at points
 // satisfying the second-order sufficient conditions (Debreu).

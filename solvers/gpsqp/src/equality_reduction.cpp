@@ -11,9 +11,6 @@
 namespace ppfc::solvers::gpsqp {
 
 namespace {
-bool finite(double v) {
-  return std::abs(v) < std::numeric_limits<double>::infinity();
-}
 bool is_linear_equality(const nlp::ProblemStructure& s, const QpModel& model, Index r) {
   return model.linear()[uz(r)] && s.g_lower[r] == s.g_upper[r] && finite(s.g_lower[r]);
 }

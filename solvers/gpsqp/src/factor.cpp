@@ -141,17 +141,29 @@ bool SpdFactor::factor(double shift) {
   return factor_ok_;
 }
 
+namespace {
+
+// The arrays of CHOLMOD's simplicial factor L (int indices, double values): the
+// permutation, column pointers, row indices, column counts and values.
+struct SimplicialView {
+  const int *perm, *p, *i, *nz;
+  const double* x;
+};
+SimplicialView simplicial_view(const cholmod_factor& f) {
+  return {static_cast<const int*>(f.Perm), static_cast<const int*>(f.p),
+          static_cast<const int*>(f.i), static_cast<const int*>(f.nz),
+          static_cast<const double*>(f.x)};
+}
+
+}  // namespace
+
 void SpdFactor::lsolve(double* v) const {
   if (!sparse_) {
     Eigen::Map<Vector> m(v, n_);
     hs_.triangularView<Eigen::Lower>().solveInPlace(m);
     return;
   }
-  const auto* perm = static_cast<const int*>(factor_->Perm);
-  const auto* lp = static_cast<const int*>(factor_->p);
-  const auto* li = static_cast<const int*>(factor_->i);
-  const auto* lnz = static_cast<const int*>(factor_->nz);
-  const auto* lx = static_cast<const double*>(factor_->x);
+  const auto [perm, lp, li, lnz, lx] = simplicial_view(*factor_);
   double* y = tmp_.data();
   for (Index i = 0; i < n_; ++i) y[i] = v[perm[i]];
   const bool ll = factor_->is_ll != 0;
@@ -176,11 +188,7 @@ void SpdFactor::ltsolve(double* v) const {
     hs_.triangularView<Eigen::Lower>().transpose().solveInPlace(m);
     return;
   }
-  const auto* perm = static_cast<const int*>(factor_->Perm);
-  const auto* lp = static_cast<const int*>(factor_->p);
-  const auto* li = static_cast<const int*>(factor_->i);
-  const auto* lnz = static_cast<const int*>(factor_->nz);
-  const auto* lx = static_cast<const double*>(factor_->x);
+  const auto [perm, lp, li, lnz, lx] = simplicial_view(*factor_);
   double* y = tmp_.data();
   for (Index i = 0; i < n_; ++i) y[i] = v[i];
   const bool ll = factor_->is_ll != 0;

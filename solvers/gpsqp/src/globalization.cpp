@@ -9,13 +9,6 @@
 
 namespace ppfc::solvers::gpsqp {
 
-namespace {
-constexpr double kInf = std::numeric_limits<double>::infinity();
-bool finite(double v) {
-  return std::abs(v) < kInf;
-}
-}  // namespace
-
 // --- elastic QP ------------------------------------------------------------------------------
 
 void ElasticQp::setup(const QpModel& model, const GpsqpOptions& o) {

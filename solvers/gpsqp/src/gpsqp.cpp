@@ -24,7 +24,6 @@ void check_options(const SolverOptions& so, const GpsqpOptions& o);
 using namespace gpsqp;  // NOLINT: internal names of this backend
 
 namespace {
-constexpr double kInf = std::numeric_limits<double>::infinity();
 using Timer = PhaseTimers::Scope;
 }  // namespace
 

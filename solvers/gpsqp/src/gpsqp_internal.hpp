@@ -7,7 +7,9 @@
 
 #include <cholmod.h>
 
+#include <cmath>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "ppfc/nlp/solver.hpp"
@@ -21,6 +23,12 @@ using nlp::Matrix;
 using nlp::SolveStatus;
 using nlp::Stopwatch;
 using nlp::Vector;
+
+inline constexpr double kInf = std::numeric_limits<double>::infinity();
+// A bound or value that is a real number (neither +-inf nor NaN).
+inline bool finite(double v) {
+  return std::abs(v) < kInf;
+}
 
 inline std::size_t uz(Index i) {
   return static_cast<std::size_t>(i);

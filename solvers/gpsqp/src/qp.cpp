@@ -10,13 +10,6 @@
 
 namespace ppfc::solvers::gpsqp {
 
-namespace {
-constexpr double kInf = std::numeric_limits<double>::infinity();
-bool finite(double v) {
-  return std::abs(v) < kInf;
-}
-}  // namespace
-
 // --- WorkingSet ------------------------------------------------------------------------
 
 void WorkingSet::setup(Index dim, Index num_ids) {

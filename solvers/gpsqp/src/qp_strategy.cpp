@@ -8,12 +8,6 @@
 
 namespace ppfc::solvers::gpsqp {
 
-namespace {
-bool finite(double v) {
-  return std::abs(v) < std::numeric_limits<double>::infinity();
-}
-}  // namespace
-
 void ActiveSetStrategy::setup(const QpData& qp) {
   const Index dim = qp.dim();
   working_set_.setup(dim, dim + qp.rows());
