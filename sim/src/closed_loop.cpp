@@ -65,272 +65,354 @@ ClosedLoop::ClosedLoop(Scenario scenario, RunOptions options)
 
 ClosedLoop::~ClosedLoop() = default;
 
+namespace {
+
+std::unique_ptr<control::ExternalController> make_external_controller(const Scenario& sc,
+                                                                      bool external_off) {
+  const ExternalControllerConfig& ec = sc.external_controller;
+  if (external_off || ec.kind == ExternalControllerKind::kNone) {
+    return std::make_unique<control::NoExternalController>();
+  }
+  if (ec.kind == ExternalControllerKind::kContactForce) {
+    return std::make_unique<control::ContactForceController>(ec.gain, ec.desired_force,
+                                                             ec.max_speed);
+  }
+  control::ReadingGuard guard;
+  guard.max_reading_age = ec.max_reading_age;
+  guard.outlier_gate = ec.outlier_gate;
+  return std::make_unique<control::LayerHeightController>(
+      ec.k_h, ec.h_d, std::numeric_limits<double>::infinity(), guard);
+}
+
+// The magnitude of an active fault window of this kind, `fallback` when none sets one.
+double fault_magnitude(const std::vector<FaultWindow>& faults, unsigned active, FaultKind fault,
+                       double fallback) {
+  for (const FaultWindow& w : faults) {
+    if (w.kind == fault && has_fault(active, fault) && w.magnitude > 0.0) return w.magnitude;
+  }
+  return fallback;
+}
+
+// Process variants: a simulated contact force replaces the distance reading of the
+// external controller (contact_force only; null otherwise).
+std::unique_ptr<ContactForceSensor> make_force_sensor(const Scenario& sc, const World& world) {
+  if (sc.external_controller.kind != ExternalControllerKind::kContactForce) return nullptr;
+  ContactForceOptions fo;
+  fo.stiffness = sc.external_controller.stiffness;
+  fo.noise_std = sc.external_controller.noise;
+  fo.seed = sc.sensor.seed + 1;
+  return std::make_unique<ContactForceSensor>(*world.true_surface, fo);
+}
+
+}  // namespace
+
+// What one run() works on: the controller, the simulated robot and sensors, the faults
+// of the current period, the record being filled and the figures being collected. Built
+// in declaration order: the controller's solution hook points at `active`, so that comes
+// first.
+struct ClosedLoop::RunState {
+  explicit RunState(const ClosedLoop& loop);
+
+  const ControllerKind kind;
+  const std::string solver_name;
+  const double dt;
+  // Fault injection (sim/faults.hpp): the windows active in the current period. Declared
+  // before the controller, whose solution hook reads them.
+  unsigned active = 0;
+  const std::shared_ptr<bool> nan_armed = std::make_shared<bool>(false);
+  std::unique_ptr<control::Controller> controller;
+  RobotSimulator robot;
+  DistanceSensor sensor;
+  kinematics::ChainData kin;
+  std::unique_ptr<ContactForceSensor> force_sensor;
+  ProcessMonitor monitor;  // the process variant's own metrics
+  // This period's readings; `held` is the one a stale_measurement fault keeps returning.
+  SensorReading reading, truth, held;
+  ContactReading contact;
+  RunSummary sum;
+  std::vector<double> lateral, axis, height, speed, solve_ms, iters, outers;
+  nlp::SolveTimers timer_sum;  // over the solved periods
+  nlp::SolveCounters counter_sum;
+  const int substeps;  // robot steps per control period
+  const long max_periods;
+  Eigen::VectorXd previous_cmd, ramp;
+  double prev_arc = 0.0;
+  PeriodRecord rec;  // reused: its vectors and strings are allocated once
+};
+
+ClosedLoop::RunState::RunState(const ClosedLoop& loop)
+    : kind(loop.options_.controller.value_or(loop.scenario_.controller.kind)),
+      solver_name(loop.options_.solver.empty() ? loop.scenario_.solver.name : loop.options_.solver),
+      dt(loop.scenario_.ocp.dt),
+      controller(loop.make_controller(*this)),
+      robot(loop.world_.chain, loop.world_.q0, make_robot_options(loop.scenario_)),
+      sensor(*loop.world_.true_surface, loop.scenario_.sensor),
+      kin(loop.world_.chain),
+      force_sensor(make_force_sensor(loop.scenario_, loop.world_)),
+      monitor(process_targets(loop.scenario_, loop.registry_)),
+      substeps(std::max(1, static_cast<int>(std::ceil(dt / loop.scenario_.simulation.dt - 1e-9)))),
+      max_periods(static_cast<long>(std::floor(loop.scenario_.simulation.duration / dt)) + 1),
+      previous_cmd(robot.qd()),
+      ramp(robot.qd()) {
+  const Scenario& sc = loop.scenario_;
+  sum.scenario = sc.name;
+  sum.controller = to_string(kind);
+  sum.solver = kind == ControllerKind::kPpfc ? solver_name : "none";
+  sum.formulation = problems::to_string(sc.ocp.formulation);
+  sum.settling_time = sc.simulation.settling_time;
+  sum.path_length = loop.world_.path.length();
+  sum.v_d_mm_s = 1e3 * sc.ocp.v_d;
+  sum.desired_height_mm = 1e3 * sc.external_controller.h_d;
+  sum.machine = machine_description();
+}
+
 RunSummary ClosedLoop::run() {
   records_.clear();
-  const Scenario& sc = scenario_;
-  const auto& chain = world_.chain;
-  const auto& path = world_.path;
-  const ControllerKind kind = options_.controller.value_or(sc.controller.kind);
-  const std::string solver_name = options_.solver.empty() ? sc.solver.name : options_.solver;
-  const double dt = sc.ocp.dt;
+  RunState state(*this);
+  const double path_length = world_.path.length();
+  for (long k = 0; k < state.max_periods; ++k) {
+    const double t = static_cast<double>(k) * state.dt;
+    activate_faults(state, t);
+    const control::Measurement m = measure(state, t);
+    VectorXd cmd = state.controller->update(m);
+    if (!cmd.allFinite()) {
+      // Never reached by the controllers (they sanitise their commands); counted so that
+      // the campaigns can prove it.
+      ++state.sum.nonfinite_commands;
+      cmd.setZero();
+    }
+    record_period(state, k, m);
+    accumulate(state, t);
+    const PeriodRecord& rec = state.rec;
+    if (options_.keep_records) records_.push_back(rec);
+    if (options_.progress && options_.progress_every > 0 && k % options_.progress_every == 0) {
+      options_.progress(std::clamp(rec.arc_length / path_length, 0.0, 1.0), rec);
+    }
+    state.sum.periods = k + 1;
+    state.sum.duration = t;
+    state.sum.progress = rec.arc_length;
+    if (state.controller->finished()) {
+      state.sum.completed = true;
+      break;
+    }
+    apply_command(state, cmd);
+  }
+  return finish_summary(state);
+}
 
-  auto make_external = [&]() -> std::unique_ptr<control::ExternalController> {
-    const ExternalControllerConfig& ec = sc.external_controller;
-    if (options_.external_off || ec.kind == ExternalControllerKind::kNone) {
-      return std::make_unique<control::NoExternalController>();
-    }
-    if (ec.kind == ExternalControllerKind::kContactForce) {
-      return std::make_unique<control::ContactForceController>(ec.gain, ec.desired_force,
-                                                               ec.max_speed);
-    }
-    control::ReadingGuard guard;
-    guard.max_reading_age = sc.external_controller.max_reading_age;
-    guard.outlier_gate = sc.external_controller.outlier_gate;
-    return std::make_unique<control::LayerHeightController>(
-        sc.external_controller.k_h, sc.external_controller.h_d,
-        std::numeric_limits<double>::infinity(), guard);
-  };
-  // Fault injection (sim/faults.hpp): the windows active in the current period.
-  unsigned active = 0;
-  const auto nan_armed = std::make_shared<bool>(false);
-  auto fault_magnitude = [&](FaultKind fault, double fallback) {
-    for (const FaultWindow& w : sc.faults) {
-      if (w.kind == fault && has_fault(active, fault) && w.magnitude > 0.0) return w.magnitude;
-    }
-    return fallback;
-  };
-  std::unique_ptr<control::Controller> controller;
-  if (kind == ControllerKind::kPpfc) {
-    auto terms = make_cost_terms(sc, registry_);
-    if (!terms.empty() && std::any_of(sc.faults.begin(), sc.faults.end(), [](const FaultWindow& w) {
-          return w.kind == FaultKind::kNanCost;
-        })) {
-      terms.front().residual =
-          std::make_shared<NanInjectingResidual>(terms.front().residual, nan_armed);
-    }
-    auto ocp = std::make_shared<problems::PpfcOcp>(chain, path, sc.ocp, std::move(terms));
-    control::ControllerOptions co;
-    co.external_damping = sc.controller.external_damping;
-    co.brake_fraction = sc.controller.brake_fraction;
-    co.stop_time = sc.controller.stop_time;
-    co.solve_deadline = sc.controller.solve_deadline;
-    co.projection = sc.controller.projection;
-    auto ppfc = std::make_unique<control::PpfcController>(
-        ocp, nlp::make_solver(solver_name, solver_options(sc.solver)), make_external(), co);
-    ppfc->set_solution_hook([&, user = options_.solution_hook](control::OcpSolution& sol) {
-      if (has_fault(active, FaultKind::kSolverFailure)) {
-        sol.status = nlp::SolveStatus::kNumericalFailure;
-        sol.message = "injected fault: solver_failure";
-      }
-      if (has_fault(active, FaultKind::kBudgetOverrun)) {
-        sol.status = nlp::SolveStatus::kTimeBudget;
-        sol.solve_time = fault_magnitude(FaultKind::kBudgetOverrun, 3.0 * dt);
-        sol.message = "injected fault: budget_overrun";
-      }
-      if (user) user(sol);
-    });
-    controller = std::move(ppfc);
-  } else {
+std::unique_ptr<control::Controller> ClosedLoop::make_controller(RunState& state) const {
+  const Scenario& sc = scenario_;
+  const double dt = state.dt;
+  if (state.kind != ControllerKind::kPpfc) {
     control::TrackingOptions to;
     to.position_gain = sc.controller.position_gain;
     to.orientation_gain = sc.controller.orientation_gain;
     to.damping = sc.controller.tracking_damping;
     to.dt = dt;
     to.v_d = sc.ocp.v_d;
-    controller = std::make_unique<control::TrackingController>(chain, path, make_external(), to);
+    return std::make_unique<control::TrackingController>(
+        world_.chain, world_.path, make_external_controller(sc, options_.external_off), to);
   }
-
-  RobotSimulator robot(chain, world_.q0, make_robot_options(sc));
-  DistanceSensor sensor(*world_.true_surface, sc.sensor);
-  kinematics::ChainData kin(chain);
-  // Process variants: a simulated contact force replaces the distance reading of the
-  // external controller; the monitor collects the variant's own metrics.
-  const bool force_contact = sc.external_controller.kind == ExternalControllerKind::kContactForce;
-  std::unique_ptr<ContactForceSensor> force_sensor;
-  if (force_contact) {
-    ContactForceOptions fo;
-    fo.stiffness = sc.external_controller.stiffness;
-    fo.noise_std = sc.external_controller.noise;
-    fo.seed = sc.sensor.seed + 1;
-    force_sensor = std::make_unique<ContactForceSensor>(*world_.true_surface, fo);
+  auto terms = make_cost_terms(sc, registry_);
+  if (!terms.empty() && std::any_of(sc.faults.begin(), sc.faults.end(), [](const FaultWindow& w) {
+        return w.kind == FaultKind::kNanCost;
+      })) {
+    terms.front().residual =
+        std::make_shared<NanInjectingResidual>(terms.front().residual, state.nan_armed);
   }
-  ProcessMonitor monitor(process_targets(sc, registry_));
-  ContactReading contact;
+  auto ocp =
+      std::make_shared<problems::PpfcOcp>(world_.chain, world_.path, sc.ocp, std::move(terms));
+  control::ControllerOptions co;
+  co.external_damping = sc.controller.external_damping;
+  co.brake_fraction = sc.controller.brake_fraction;
+  co.stop_time = sc.controller.stop_time;
+  co.solve_deadline = sc.controller.solve_deadline;
+  co.projection = sc.controller.projection;
+  auto ppfc = std::make_unique<control::PpfcController>(
+      ocp, nlp::make_solver(state.solver_name, solver_options(sc.solver)),
+      make_external_controller(sc, options_.external_off), co);
+  // The hook points into `state`, which owns the controller and so outlives it.
+  ppfc->set_solution_hook([faults = &sc.faults, active = &state.active, dt,
+                           user = options_.solution_hook](control::OcpSolution& sol) {
+    if (has_fault(*active, FaultKind::kSolverFailure)) {
+      sol.status = nlp::SolveStatus::kNumericalFailure;
+      sol.message = "injected fault: solver_failure";
+    }
+    if (has_fault(*active, FaultKind::kBudgetOverrun)) {
+      sol.status = nlp::SolveStatus::kTimeBudget;
+      sol.solve_time = fault_magnitude(*faults, *active, FaultKind::kBudgetOverrun, 3.0 * dt);
+      sol.message = "injected fault: budget_overrun";
+    }
+    if (user) user(sol);
+  });
+  return ppfc;
+}
 
-  RunSummary sum;
-  sum.scenario = sc.name;
-  sum.controller = to_string(kind);
-  sum.solver = kind == ControllerKind::kPpfc ? solver_name : "none";
-  sum.formulation = problems::to_string(sc.ocp.formulation);
-  sum.settling_time = sc.simulation.settling_time;
-  sum.path_length = path.length();
-  sum.v_d_mm_s = 1e3 * sc.ocp.v_d;
-  sum.desired_height_mm = 1e3 * sc.external_controller.h_d;
-  sum.machine = machine_description();
-
-  std::vector<double> lateral, axis, height, speed, solve_ms, iters, outers;
-  nlp::SolveTimers timer_sum;  // over the solved periods
-  nlp::SolveCounters counter_sum;
-  const int substeps = std::max(1, static_cast<int>(std::ceil(dt / sc.simulation.dt - 1e-9)));
-  VectorXd previous_cmd = robot.qd(), ramp = robot.qd();
-  const long max_periods = static_cast<long>(std::floor(sc.simulation.duration / dt)) + 1;
-  double prev_arc = 0.0;
-  PeriodRecord rec;
-  SensorReading held;  // the reading a stale_measurement fault keeps returning
-  for (long k = 0; k < max_periods; ++k) {
-    const double t = static_cast<double>(k) * dt;
-    active = active_faults(sc.faults, t);
-    *nan_armed = has_fault(active, FaultKind::kNanCost);
-    for (int f = 0; f < kNumFaultKinds; ++f) {
-      if (has_fault(active, static_cast<FaultKind>(f)))
-        ++sum.faults[to_string(static_cast<FaultKind>(f))];
-    }
-    kinematics::compute_pose(chain, kin, robot.q());
-    SensorReading reading = sensor.measure(t, kin.position, kin.axis);
-    if (has_fault(active, FaultKind::kStaleMeasurement) && held.status != ReadingStatus::kNone) {
-      reading = held;
-      reading.stale = true;
-    } else {
-      held = reading;
-    }
-    if (has_fault(active, FaultKind::kSensorOutlier) && reading.valid) {
-      reading.value += fault_magnitude(FaultKind::kSensorOutlier, 0.002);
-      reading.outlier = true;
-    }
-    if (has_fault(active, FaultKind::kSensorDropout)) {
-      reading.valid = false;
-      reading.value = std::nan("");
-      reading.status = ReadingStatus::kDropout;
-    }
-    const SensorReading truth = sensor.ideal(t, kin.position, kin.axis);
-    control::Measurement m;
-    m.time = t;
-    m.q = robot.q();
-    m.qd = robot.qd();
-    m.process.reading_valid = reading.valid;
-    m.process.reading_stale = reading.stale;
-    m.process.reading = reading.value;
-    m.process.reading_age = std::max(0.0, t - reading.time);
-    if (force_sensor) {
-      contact = force_sensor->measure(t, kin.position, kin.axis);
-      m.process.reading_valid = true;
-      m.process.reading_stale = false;
-      m.process.reading = contact.force;
-    }
-    VectorXd cmd = controller->update(m);
-    const control::ControlStatus& st = controller->status();
-    if (!cmd.allFinite()) {
-      // Never reached by the controllers (they sanitise their commands); counted so that
-      // the campaigns can prove it.
-      ++sum.nonfinite_commands;
-      cmd.setZero();
-    }
-
-    rec.time = t;
-    rec.q = m.q;
-    rec.qd = m.qd;
-    rec.position = kin.position;
-    rec.axis = kin.axis;
-    rec.segment = st.tracked.k;
-    rec.lambda = st.tracked.lambda;
-    rec.arc_length = st.tracked.arc_length;
-    const double lam = std::clamp(rec.lambda, 0.0, path.segment(rec.segment).length);
-    rec.desired_point = path.desired_point(rec.segment, lam);
-    rec.desired_axis = path.desired_axis(rec.segment, rec.lambda);
-    rec.height_valid = reading.valid;
-    rec.height_measured = reading.valid ? reading.value : std::nan("");
-    rec.height_true = truth.valid ? truth.true_distance : std::nan("");
-    rec.lateral_error = path.lateral_error(rec.segment, kin.position);
-    rec.axis_error_deg =
-        std::acos(std::clamp(kin.axis.dot(rec.desired_axis), -1.0, 1.0)) * 180.0 / M_PI;
-    rec.height_error = rec.height_true - sc.external_controller.h_d;
-    rec.speed = k == 0 ? 0.0 : (rec.arc_length - prev_arc) / dt;
-    prev_arc = rec.arc_length;
-    rec.solve_time = options_.record_timing ? st.solve_time : 0.0;
-    rec.iterations = st.iterations;
-    rec.outer_iterations = st.outer_iterations;
-    rec.solve_status = kind == ControllerKind::kPpfc ? nlp::to_string(st.solve_status) : "-";
-    rec.mode = st.mode;
-    rec.limited_joints = st.limited_joints;
-    rec.normal_velocity = st.normal_velocity;
-    rec.event = st.message;
-    if (!st.external_event.empty()) {
-      if (!rec.event.empty()) rec.event += "; ";
-      rec.event += st.external_event;
-      ++sum.external_holds;
-    }
-    rec.fault = fault_names(active);
-    rec.contact_force = force_sensor ? contact.force : std::nan("");
-
-    ++sum.modes[control::to_string(st.mode)];
-    if (st.solve_failed) ++sum.solver_failures;
-    if (st.solve_late) ++sum.late_solves;
-    if (st.limited_joints > 0) ++sum.limited_commands;
-    if (!reading.valid) ++sum.invalid_readings;
-    const bool moving =
-        st.mode == control::ControlMode::kNormal || st.mode == control::ControlMode::kReuse;
-    if (t >= sc.simulation.settling_time && st.mode != control::ControlMode::kStopped) {
-      lateral.push_back(1e3 * rec.lateral_error);
-      axis.push_back(rec.axis_error_deg);
-      if (std::isfinite(rec.height_error)) height.push_back(1e3 * rec.height_error);
-      // Progress speed away from the start and the stopping ramp at the end.
-      if (moving && rec.arc_length < path.length() - sc.ocp.v_d * 2.0 * sc.controller.stop_time) {
-        speed.push_back(1e3 * rec.speed);
-      }
-    }
-    if (kind == ControllerKind::kPpfc && st.mode != control::ControlMode::kFinishing &&
-        st.mode != control::ControlMode::kStopped) {
-      solve_ms.push_back(options_.record_timing ? 1e3 * st.solve_time : 0.0);
-      iters.push_back(st.iterations);
-      outers.push_back(st.outer_iterations);
-      if (options_.record_timing) timer_sum.add(st.timers);
-      counter_sum.add(st.counters);
-    }
-    if (monitor.targets().any()) {
-      monitor.add(dt, t >= sc.simulation.settling_time && moving, kin.axis,
-                  path.segment(rec.segment).e, rec.desired_axis, rec.lateral_error, rec.arc_length,
-                  force_sensor ? &contact : nullptr);
-    }
-    if (options_.keep_records) records_.push_back(rec);
-    if (options_.progress && options_.progress_every > 0 && k % options_.progress_every == 0) {
-      options_.progress(std::clamp(rec.arc_length / path.length(), 0.0, 1.0), rec);
-    }
-    sum.periods = k + 1;
-    sum.duration = t;
-    sum.progress = rec.arc_length;
-    if (controller->finished()) {
-      sum.completed = true;
-      break;
-    }
-    // The robot's 1 kHz loop receives the command as a linear ramp from the previous
-    // one: joint velocities are continuous, and the motion over the period is the
-    // constant-acceleration motion the OCP's model (eq. 1) predicts.
-    for (int s = 1; s <= substeps; ++s) {
-      ramp = previous_cmd + (static_cast<double>(s) / substeps) * (cmd - previous_cmd);
-      robot.step(ramp, dt / substeps);
-    }
-    previous_cmd = cmd;
+void ClosedLoop::activate_faults(RunState& state, double t) const {
+  state.active = active_faults(scenario_.faults, t);
+  *state.nan_armed = has_fault(state.active, FaultKind::kNanCost);
+  for (int f = 0; f < kNumFaultKinds; ++f) {
+    if (has_fault(state.active, static_cast<FaultKind>(f)))
+      ++state.sum.faults[to_string(static_cast<FaultKind>(f))];
   }
-  sum.lateral_error_mm = statistic(lateral);
-  sum.axis_error_deg = statistic(axis);
-  sum.height_error_mm = statistic(height);
-  sum.speed_mm_s = statistic(speed);
-  sum.solve_time_ms = statistic(solve_ms);
-  sum.iterations = statistic(iters);
-  sum.outer_iterations = statistic(outers);
-  const double solved = std::max<double>(1.0, static_cast<double>(solve_ms.size()));
-  if (kind == ControllerKind::kPpfc) {
-    timer_sum.for_each(
+}
+
+control::Measurement ClosedLoop::measure(RunState& state, double t) const {
+  const unsigned active = state.active;
+  kinematics::compute_pose(world_.chain, state.kin, state.robot.q());
+  const Eigen::Vector3d& position = state.kin.position;
+  const Eigen::Vector3d& axis = state.kin.axis;
+  SensorReading& reading = state.reading;
+  reading = state.sensor.measure(t, position, axis);
+  if (has_fault(active, FaultKind::kStaleMeasurement) &&
+      state.held.status != ReadingStatus::kNone) {
+    reading = state.held;
+    reading.stale = true;
+  } else {
+    state.held = reading;
+  }
+  if (has_fault(active, FaultKind::kSensorOutlier) && reading.valid) {
+    reading.value += fault_magnitude(scenario_.faults, active, FaultKind::kSensorOutlier, 0.002);
+    reading.outlier = true;
+  }
+  if (has_fault(active, FaultKind::kSensorDropout)) {
+    reading.valid = false;
+    reading.value = std::nan("");
+    reading.status = ReadingStatus::kDropout;
+  }
+  state.truth = state.sensor.ideal(t, position, axis);
+  control::Measurement m;
+  m.time = t;
+  m.q = state.robot.q();
+  m.qd = state.robot.qd();
+  m.process.reading_valid = reading.valid;
+  m.process.reading_stale = reading.stale;
+  m.process.reading = reading.value;
+  m.process.reading_age = std::max(0.0, t - reading.time);
+  if (state.force_sensor) {
+    state.contact = state.force_sensor->measure(t, position, axis);
+    m.process.reading_valid = true;
+    m.process.reading_stale = false;
+    m.process.reading = state.contact.force;
+  }
+  return m;
+}
+
+void ClosedLoop::record_period(RunState& state, long k, const control::Measurement& m) const {
+  const auto& path = world_.path;
+  const control::ControlStatus& st = state.controller->status();
+  PeriodRecord& rec = state.rec;
+  rec.time = m.time;
+  rec.q = m.q;
+  rec.qd = m.qd;
+  rec.position = state.kin.position;
+  rec.axis = state.kin.axis;
+  rec.segment = st.tracked.k;
+  rec.lambda = st.tracked.lambda;
+  rec.arc_length = st.tracked.arc_length;
+  const double lam = std::clamp(rec.lambda, 0.0, path.segment(rec.segment).length);
+  rec.desired_point = path.desired_point(rec.segment, lam);
+  rec.desired_axis = path.desired_axis(rec.segment, rec.lambda);
+  rec.height_valid = state.reading.valid;
+  rec.height_measured = state.reading.valid ? state.reading.value : std::nan("");
+  rec.height_true = state.truth.valid ? state.truth.true_distance : std::nan("");
+  rec.lateral_error = path.lateral_error(rec.segment, state.kin.position);
+  rec.axis_error_deg =
+      std::acos(std::clamp(state.kin.axis.dot(rec.desired_axis), -1.0, 1.0)) * 180.0 / M_PI;
+  rec.height_error = rec.height_true - scenario_.external_controller.h_d;
+  rec.speed = k == 0 ? 0.0 : (rec.arc_length - state.prev_arc) / state.dt;
+  state.prev_arc = rec.arc_length;
+  rec.solve_time = options_.record_timing ? st.solve_time : 0.0;
+  rec.iterations = st.iterations;
+  rec.outer_iterations = st.outer_iterations;
+  rec.solve_status = state.kind == ControllerKind::kPpfc ? nlp::to_string(st.solve_status) : "-";
+  rec.mode = st.mode;
+  rec.limited_joints = st.limited_joints;
+  rec.normal_velocity = st.normal_velocity;
+  rec.event = st.message;
+  if (!st.external_event.empty()) {
+    if (!rec.event.empty()) rec.event += "; ";
+    rec.event += st.external_event;
+  }
+  rec.fault = fault_names(state.active);
+  rec.contact_force = state.force_sensor ? state.contact.force : std::nan("");
+}
+
+void ClosedLoop::accumulate(RunState& state, double t) const {
+  using control::ControlMode;
+  const Scenario& sc = scenario_;
+  const auto& path = world_.path;
+  const control::ControlStatus& st = state.controller->status();
+  const PeriodRecord& rec = state.rec;
+  RunSummary& sum = state.sum;
+  ++sum.modes[control::to_string(st.mode)];
+  if (!st.external_event.empty()) ++sum.external_holds;
+  if (st.solve_failed) ++sum.solver_failures;
+  if (st.solve_late) ++sum.late_solves;
+  if (st.limited_joints > 0) ++sum.limited_commands;
+  if (!state.reading.valid) ++sum.invalid_readings;
+  const bool moving = st.mode == ControlMode::kNormal || st.mode == ControlMode::kReuse;
+  const bool settled = t >= sc.simulation.settling_time;
+  if (settled && st.mode != ControlMode::kStopped) {
+    state.lateral.push_back(1e3 * rec.lateral_error);
+    state.axis.push_back(rec.axis_error_deg);
+    if (std::isfinite(rec.height_error)) state.height.push_back(1e3 * rec.height_error);
+    // Progress speed away from the start and the stopping ramp at the end.
+    if (moving && rec.arc_length < path.length() - sc.ocp.v_d * 2.0 * sc.controller.stop_time) {
+      state.speed.push_back(1e3 * rec.speed);
+    }
+  }
+  // Solver figures only over the periods that solved an OCP (not the final braking).
+  if (state.kind == ControllerKind::kPpfc && st.mode != ControlMode::kFinishing &&
+      st.mode != ControlMode::kStopped) {
+    state.solve_ms.push_back(options_.record_timing ? 1e3 * st.solve_time : 0.0);
+    state.iters.push_back(st.iterations);
+    state.outers.push_back(st.outer_iterations);
+    if (options_.record_timing) state.timer_sum.add(st.timers);
+    state.counter_sum.add(st.counters);
+  }
+  if (state.monitor.targets().any()) {
+    state.monitor.add(state.dt, settled && moving, state.kin.axis, path.segment(rec.segment).e,
+                      rec.desired_axis, rec.lateral_error, rec.arc_length,
+                      state.force_sensor ? &state.contact : nullptr);
+  }
+}
+
+void ClosedLoop::apply_command(RunState& state, const VectorXd& cmd) const {
+  // The robot's 1 kHz loop receives the command as a linear ramp from the previous
+  // one: joint velocities are continuous, and the motion over the period is the
+  // constant-acceleration motion the OCP's model (eq. 1) predicts.
+  const int n = state.substeps;
+  for (int s = 1; s <= n; ++s) {
+    state.ramp = state.previous_cmd + (static_cast<double>(s) / n) * (cmd - state.previous_cmd);
+    state.robot.step(state.ramp, state.dt / n);
+  }
+  state.previous_cmd = cmd;
+}
+
+RunSummary ClosedLoop::finish_summary(RunState& state) const {
+  RunSummary& sum = state.sum;
+  sum.lateral_error_mm = statistic(state.lateral);
+  sum.axis_error_deg = statistic(state.axis);
+  sum.height_error_mm = statistic(state.height);
+  sum.speed_mm_s = statistic(state.speed);
+  sum.solve_time_ms = statistic(state.solve_ms);
+  sum.iterations = statistic(state.iters);
+  sum.outer_iterations = statistic(state.outers);
+  // Per solved period; structural counters (sizes) are the same every period.
+  const double solved = std::max<double>(1.0, static_cast<double>(state.solve_ms.size()));
+  if (state.kind == ControllerKind::kPpfc) {
+    state.timer_sum.for_each(
         [&](const char* name, double v) { sum.solve_phase_ms[name] = 1e3 * v / solved; });
-    counter_sum.for_each([&](const char* name, int v, bool structural) {
+    state.counter_sum.for_each([&](const char* name, int v, bool structural) {
       sum.solver_counters[name] = structural ? v : v / solved;
     });
   }
-  sum.min_joint_margin = robot.min_limit_margin();
-  sum.joint_limit_violations = robot.violations();
-  sum.saturated_commands = robot.saturated_steps();
-  sum.process_metrics = monitor.metrics();
-  return sum;
+  sum.min_joint_margin = state.robot.min_limit_margin();
+  sum.joint_limit_violations = state.robot.violations();
+  sum.saturated_commands = state.robot.saturated_steps();
+  sum.process_metrics = state.monitor.metrics();
+  return std::move(sum);
 }
 
 }  // namespace ppfc::sim

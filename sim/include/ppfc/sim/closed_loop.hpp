@@ -117,6 +117,17 @@ class ClosedLoop {
   const Scenario& scenario() const { return scenario_; }
 
  private:
+  // One run's controller, robot, sensors and collected figures (closed_loop.cpp); run()
+  // is the period loop over these steps.
+  struct RunState;
+  std::unique_ptr<control::Controller> make_controller(RunState& state) const;
+  void activate_faults(RunState& state, double t) const;  // this period's fault windows
+  control::Measurement measure(RunState& state, double t) const;
+  void record_period(RunState& state, long k, const control::Measurement& m) const;
+  void accumulate(RunState& state, double t) const;  // summary counts and statistics
+  void apply_command(RunState& state, const Eigen::VectorXd& cmd) const;
+  RunSummary finish_summary(RunState& state) const;
+
   Scenario scenario_;
   RunOptions options_;
   problems::CostTermRegistry registry_;
