@@ -12,6 +12,7 @@ int main(int argc, char** argv) {
   CLI::App app{"ppfc - predictive path following control on surfaces"};
   app.require_subcommand(1);
   app.set_help_all_flag("--help-all", "Print help for every subcommand");
+  app.set_version_flag("--version", std::string("ppfc ") + PPFC_VERSION);
 
   auto& commands = command_registry();
   std::sort(commands.begin(), commands.end(),

@@ -427,15 +427,28 @@ Chain Chain::from_urdf_string(const std::string& urdf_xml, const std::string& ba
     throw KinematicsError("malformed URDF: " + detail);
   }
 
+  // A misspelt link is the commonest mistake: name the links there are.
+  auto links = [&] {
+    std::string names;
+    std::size_t count = 0;
+    for (const auto& [name, link] : model->links_) {
+      if (++count > 30) {
+        names += ", ... (" + std::to_string(model->links_.size()) + " in all)";
+        break;
+      }
+      names += (names.empty() ? "" : ", ") + name;
+    }
+    return names;
+  };
   const urdf::LinkConstSharedPtr base = model->getLink(base_link);
   if (!base) {
     throw KinematicsError("unknown link '" + base_link + "' (base link) in robot '" +
-                          model->getName() + "'");
+                          model->getName() + "'; its links: " + links());
   }
   const urdf::LinkConstSharedPtr tip = model->getLink(tip_link);
   if (!tip) {
     throw KinematicsError("unknown link '" + tip_link + "' (tip link) in robot '" +
-                          model->getName() + "'");
+                          model->getName() + "'; its links: " + links());
   }
 
   // Walk from the tip up to the base through the parent links.

@@ -187,7 +187,8 @@ TEST(kinematicsErrors, UnknownLinks) {
   EXPECT_THAT(error_of([] { (void)Chain::from_urdf_string(kSink, "nolink", "flange"); }),
               HasSubstr("unknown link 'nolink'"));
   EXPECT_THAT(error_of([] { (void)Chain::from_urdf_string(kSink, "base", "ghost"); }),
-              HasSubstr("unknown link 'ghost'"));
+              AllOf(HasSubstr("unknown link 'ghost'"), HasSubstr("its links: "), HasSubstr("base"),
+                    HasSubstr("flange")));
 }
 
 TEST(kinematicsErrors, NoPathOrBranchingPath) {

@@ -124,6 +124,15 @@ TEST(kinematicsCli, UnknownLink) {
   const CliRun run = run_ppfc("fk --tip panda_hand_tcp --q 0,0,0,-1,0,1,0", true);
   EXPECT_NE(run.status, 0);
   EXPECT_THAT(run.output, HasSubstr("unknown link 'panda_hand_tcp'"));
+  // The chain's links are listed, so the user sees the right spelling.
+  EXPECT_THAT(run.output, HasSubstr("its links: panda_link0, panda_link1"));
+  EXPECT_THAT(run.output, HasSubstr("panda_link8"));
+}
+
+TEST(kinematicsCli, Version) {
+  const CliRun run = run_ppfc("--version", true);
+  EXPECT_EQ(run.status, 0);
+  EXPECT_THAT(run.output, HasSubstr("ppfc 0."));
 }
 
 TEST(kinematicsCli, WrongJointCount) {
