@@ -3,15 +3,39 @@
 // run), campaign.json (the totals) and run-<i>.json, the scenario of each failed run
 // for `ppfc simulate --scenario`. Exit status 0 when no run violated a joint
 // limit, produced a non-finite command or threw during the run; 4 otherwise.
+#include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <sstream>
 #include <string>
 
 #include "command.hpp"
 #include "ppfc/sim/campaign.hpp"
 
 namespace {
+
+// A CLI11 check for a finite number in [lo, hi]: CLI::Range lets nan through, and the
+// campaign then fails half-way with its files written.
+CLI::Validator finite_range(double lo, double hi) {
+  std::ostringstream os;
+  os << "[" << lo << ", " << hi << "]";
+  const std::string range = os.str();
+  return CLI::Validator(
+      [lo, hi, range](std::string& text) -> std::string {
+        char* end = nullptr;
+        const double x = std::strtod(text.c_str(), &end);
+        if (text.empty() || end != text.c_str() + text.size()) {
+          return "'" + text + "' is not a number";
+        }
+        if (!std::isfinite(x) || x < lo || x > hi) {
+          return "must be a finite number in " + range + ", got " + text;
+        }
+        return {};
+      },
+      "NUMBER in " + range);
+}
 
 struct CampaignCliOptions {
   ppfc::sim::CampaignOptions campaign;
@@ -76,10 +100,10 @@ const ppfc::app::CommandRegistration kCampaign{ppfc::app::Command{
           ->check(CLI::IsMember({"gpsqp", "ipopt"}));
       sub.add_option("--max-translation-mm", o->campaign.max_translation_mm,
                      "Calibration translation error bound [mm]")
-          ->check(CLI::Range(0.0, 50.0));
+          ->check(finite_range(0.0, 50.0));
       sub.add_option("--max-rotation-deg", o->campaign.max_rotation_deg,
                      "Calibration rotation error bound [deg]")
-          ->check(CLI::Range(0.0, 30.0));
+          ->check(finite_range(0.0, 30.0));
       sub.add_flag("--no-faults", o->no_faults, "Do not inject solver or sensor faults");
       sub.add_option("--segment-switching", o->segment_switching,
                      "Algorithm 1's switching rule (default: the scenario's)")

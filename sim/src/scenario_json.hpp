@@ -196,6 +196,8 @@ inline constexpr auto kProbability = [](double x) { return x >= 0.0 && x <= 1.0;
 
 /// The message of a JSON syntax error (with the line of a number too large for a double).
 std::string json_error(const json::exception& e, std::string_view text);
+/// `text` parsed, duplicate keys refused ("<source>: <json.path>: duplicate key ...").
+json parse_json_text(std::string_view text, const std::string& source);
 /// `name` against `base` (relative names), normalised; empty stays empty.
 std::string resolve_file(const std::string& name, const std::filesystem::path& base);
 /// {"translation": [...], "rotation": [[...], [...], [...]]} (scenario_writer.cpp).

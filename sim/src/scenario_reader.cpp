@@ -7,6 +7,7 @@
 #include <exception>
 #include <limits>
 #include <string>
+#include <unordered_set>
 #include <utility>
 #include <vector>
 
@@ -40,6 +41,78 @@ std::string json_error(const json::exception& e, std::string_view text) {
     }
   }
   return what;
+}
+
+namespace {
+// Duplicate keys, seen while parsing (the DOM keeps only the last one). One frame per open
+// object or array: the keys seen so far, or the index of the current element, which also
+// name the place of a duplicate.
+class DuplicateKeyCheck {
+ public:
+  explicit DuplicateKeyCheck(const std::string& source) : source_(&source) {}
+
+  bool operator()(int /*depth*/, json::parse_event_t event, json& parsed) {
+    switch (event) {
+      case json::parse_event_t::object_start:
+        frames_.push_back(Frame{true, {}, {}, 0});
+        break;
+      case json::parse_event_t::array_start:
+        frames_.push_back(Frame{false, {}, {}, 0});
+        break;
+      case json::parse_event_t::key: {
+        Frame& top = frames_.back();
+        top.key = parsed.get<std::string>();
+        if (!top.keys.insert(top.key).second) {
+          throw ScenarioError(*source_ + ": " + path() + ": duplicate key (each key may " +
+                              "appear once in an object)");
+        }
+        break;
+      }
+      case json::parse_event_t::object_end:
+      case json::parse_event_t::array_end:
+        frames_.pop_back();
+        next_element();
+        break;
+      case json::parse_event_t::value:
+        next_element();
+        break;
+    }
+    return true;
+  }
+
+ private:
+  struct Frame {
+    bool object;
+    std::unordered_set<std::string> keys;
+    std::string key;
+    std::size_t index;
+  };
+  void next_element() {
+    if (!frames_.empty() && !frames_.back().object) ++frames_.back().index;
+  }
+  std::string path() const {
+    std::string p;
+    for (const Frame& f : frames_) {
+      if (f.object) {
+        p += (p.empty() ? "" : ".") + f.key;
+      } else {
+        p += "[" + std::to_string(f.index) + "]";
+      }
+    }
+    return p;
+  }
+
+  const std::string* source_;
+  std::vector<Frame> frames_;
+};
+}  // namespace
+
+json parse_json_text(std::string_view text, const std::string& source) {
+  try {
+    return json::parse(text.begin(), text.end(), DuplicateKeyCheck(source));
+  } catch (const json::exception& e) {
+    throw ScenarioError(source + ": (top level): invalid JSON: " + json_error(e, text));
+  }
 }
 
 std::string resolve_file(const std::string& name, const std::filesystem::path& base) {
@@ -480,12 +553,7 @@ Scenario parse_scenario(std::string_view text, std::string_view source_view,
                         const std::filesystem::path& base_directory,
                         const problems::CostTermRegistry& registry) {
   const std::string source(source_view);
-  json root;
-  try {
-    root = json::parse(text.begin(), text.end());
-  } catch (const json::exception& e) {
-    throw ScenarioError(source + ": (top level): invalid JSON: " + json_error(e, text));
-  }
+  const json root = parse_json_text(text, source);
   Scenario s = default_scenario();
   Reader r(source, root, "");
   r.string("name", s.name);
@@ -517,12 +585,7 @@ OcpProblemFile parse_ocp_problem(std::string_view text, std::string_view source_
                                  const std::filesystem::path& base_directory,
                                  const problems::CostTermRegistry& registry) {
   const std::string source(source_view);
-  json root;
-  try {
-    root = json::parse(text.begin(), text.end());
-  } catch (const json::exception& e) {
-    throw ScenarioError(source + ": (top level): invalid JSON: " + json_error(e, text));
-  }
+  const json root = parse_json_text(text, source);
   OcpProblemFile f;
   f.scenario = default_scenario();
   Scenario& s = f.scenario;
