@@ -5,6 +5,7 @@
 #include <chrono>
 #include <filesystem>
 #include <iostream>
+#include <sstream>
 #include <string>
 
 #include "command.hpp"
@@ -34,6 +35,14 @@ int run_simulate(const SimulateOptions& o) {
                                      ? ppfc::sim::default_scenario()
                                      : ppfc::sim::load_scenario(o.scenario, registry);
   if (o.duration > 0.0) {
+    if (o.duration / scenario.ocp.dt > ppfc::sim::kMaxPeriods) {
+      std::ostringstream os;
+      os << "--duration " << o.duration
+         << ": gives --duration / ocp.dt = " << o.duration / scenario.ocp.dt
+         << " control periods, more than the limit of "
+         << static_cast<long long>(ppfc::sim::kMaxPeriods);
+      throw ppfc::app::UsageError(os.str());
+    }
     scenario.simulation.duration = o.duration;
     if (scenario.simulation.settling_time >= o.duration) {
       scenario.simulation.settling_time = 0.5 * o.duration;

@@ -124,6 +124,18 @@ void check_scenario(const Reader& r, const json& root, const std::string& source
     r.fail_at("simulation.dt", "must not exceed ocp.dt (" + Reader::repr(s.ocp.dt) + "), got " +
                                    Reader::repr(s.simulation.dt));
   }
+  if (s.ocp.dt / s.simulation.dt > kMaxSubsteps) {
+    r.fail_at("simulation.dt",
+              "gives ocp.dt / simulation.dt = " + Reader::repr(s.ocp.dt / s.simulation.dt) +
+                  " robot steps per control period, more than the limit of " +
+                  Reader::repr(kMaxSubsteps));
+  }
+  if (s.simulation.duration / s.ocp.dt > kMaxPeriods) {
+    r.fail_at(
+        "simulation.duration",
+        "gives simulation.duration / ocp.dt = " + Reader::repr(s.simulation.duration / s.ocp.dt) +
+            " control periods, more than the limit of " + Reader::repr(kMaxPeriods));
+  }
   if (s.simulation.settling_time >= s.simulation.duration) {
     r.fail_at("simulation.settling_time",
               "must be < simulation.duration (" + Reader::repr(s.simulation.duration) + ")");

@@ -207,6 +207,11 @@ struct StartConfig {
   double limit_margin = 0.1;              // [rad] the IK keeps this far from the position limits
 };
 
+/// The most robot steps per control period (ocp.dt / simulation.dt) and control periods
+/// per run (simulation.duration / ocp.dt) a scenario may ask for (docs/scenario.md).
+inline constexpr double kMaxSubsteps = 1e4;
+inline constexpr double kMaxPeriods = 1e7;
+
 struct SimulationConfig {
   double dt = 1e-3;            // [s] integration step of the robot
   double duration = 120.0;     // [s] hard limit of a run
