@@ -3,6 +3,8 @@
 // `ppfc simulate --out DIR` runs. bench/README.md documents the names and counters.
 #include <set>
 #include <stdexcept>
+#include <string>
+#include <utility>
 
 #include "report.hpp"
 
@@ -89,9 +91,64 @@ Bench pool_repetitions(const std::string& name, const std::string& exe,
   return r;
 }
 
+// Well-formed JSON of the wrong shape is refused here, naming the file and the key,
+// before the output folder exists (the field types are checked where they are read).
+[[noreturn]] void wrong_shape(const std::string& file, const std::string& key, const char* expected,
+                              const json& got) {
+  throw std::runtime_error(file + ": " + key + ": expected " + expected + ", got " +
+                           got.type_name());
+}
+
+void check_bench_shape(const std::string& file, const json& j) {
+  if (!j.is_object()) wrong_shape(file, "(top level)", "an object", j);
+  if (j.contains("context") && !j["context"].is_object()) {
+    wrong_shape(file, "context", "an object", j["context"]);
+  }
+  if (!j.contains("benchmarks")) {
+    throw std::runtime_error(file + ": benchmarks: missing (not a Google Benchmark JSON file)");
+  }
+  const json& benchmarks = j["benchmarks"];
+  if (!benchmarks.is_array()) wrong_shape(file, "benchmarks", "an array", benchmarks);
+  for (std::size_t i = 0; i < benchmarks.size(); ++i) {
+    if (!benchmarks[i].is_object()) {
+      wrong_shape(file, "benchmarks[" + std::to_string(i) + "]", "an object", benchmarks[i]);
+    }
+  }
+}
+
+// The fields the closed-loop table reads; null (a non-finite figure, as nlohmann writes
+// it) becomes NaN so that it prints as n/a.
+void check_summary_shape(const std::string& file, json& j) {
+  if (!j.is_object()) wrong_shape(file, "(top level)", "an object", j);
+  for (const char* key : {"controller", "solver"}) {
+    if (j.contains(key) && !j[key].is_string()) wrong_shape(file, key, "a string", j[key]);
+  }
+  if (j.contains("completed") && !j["completed"].is_boolean()) {
+    wrong_shape(file, "completed", "true or false", j["completed"]);
+  }
+  if (j.contains("solver_failures") && !j["solver_failures"].is_number_integer()) {
+    wrong_shape(file, "solver_failures", "an integer", j["solver_failures"]);
+  }
+  auto number = [&](json& v, const std::string& key) {
+    if (v.is_null()) v = kNaN;
+    if (!v.is_number()) wrong_shape(file, key, "a number", v);
+  };
+  if (j.contains("duration_s")) number(j["duration_s"], "duration_s");
+  for (const char* key : {"lateral_error_mm", "axis_misalignment_deg", "layer_height_error_mm",
+                          "solve_time_ms", "iterations"}) {
+    if (!j.contains(key)) continue;
+    json& stat = j[key];
+    if (!stat.is_object()) wrong_shape(file, key, "an object", stat);
+    for (const char* field : {"rms", "max", "mean", "p99"}) {
+      if (stat.contains(field)) number(stat[field], std::string(key) + "." + field);
+    }
+  }
+}
+
 void load_benchmarks(const std::string& file, std::vector<Bench>& out,
                      std::vector<BenchFile>& files) {
   const json j = json::parse(null_non_finite(read_text(file)));
+  check_bench_shape(file, j);
   files.push_back({file, j.value("context", json::object())});
   std::map<std::string, std::vector<json>> runs;
   std::vector<std::string> order;
@@ -119,11 +176,14 @@ ReportInputs read_inputs(const ReportOptions& o) {
   }
   for (const auto& dir : o.sims) {
     const fs::path file = fs::path(dir) / "summary.json";
+    json summary;
     try {
-      in.sims.push_back({dir, json::parse(read_text(file))});
+      summary = json::parse(read_text(file));
     } catch (const json::exception& e) {
       throw std::runtime_error(file.string() + ": invalid summary JSON: " + e.what());
     }
+    check_summary_shape(file.string(), summary);
+    in.sims.push_back({dir, std::move(summary)});
   }
   return in;
 }
