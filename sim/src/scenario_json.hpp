@@ -190,6 +190,9 @@ class Reader {
 
 // The most points a generated path (raster or fillet) may have.
 inline constexpr double kMaxPathPoints = 1e6;
+// The largest tool offset (robot.tool.x, y, z) [m]: far beyond any real tool.
+inline constexpr double kMaxToolOffset = 10.0;
+inline constexpr auto kToolOffset = [](double x) { return std::abs(x) <= kMaxToolOffset; };
 inline constexpr auto kPositive = [](double x) { return x > 0.0; };
 inline constexpr auto kNonNegative = [](double x) { return x >= 0.0; };
 inline constexpr auto kProbability = [](double x) { return x >= 0.0 && x <= 1.0; };

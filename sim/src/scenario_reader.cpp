@@ -143,9 +143,10 @@ void read_robot(Reader r, RobotConfig& c, const std::filesystem::path& base) {
   r.string("tip_link", c.tip_link);
   {
     Reader t = r.object("tool");
-    t.number("x", c.tool.x);
-    t.number("y", c.tool.y);
-    t.number("z", c.tool.z);
+    // A tool offset of 1e300 m overflows the forward kinematics (a nan joint angle).
+    for (auto [key, value] : {std::pair{"x", &c.tool.x}, {"y", &c.tool.y}, {"z", &c.tool.z}}) {
+      t.number(key, *value, kToolOffset, "must be within [-10, 10] m");
+    }
     t.number("roll", c.tool.roll);
     t.number("pitch", c.tool.pitch);
     t.number("yaw", c.tool.yaw);
