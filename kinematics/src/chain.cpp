@@ -328,6 +328,10 @@ std::string find_joint_loop(std::string_view x) {
   return "";
 }
 
+// The largest <origin> xyz component [m] (docs/kinematics.md): far beyond any robot,
+// small enough that sums of origins stay finite.
+constexpr double kMaxOriginOffset = 1e3;
+
 bool finite(const urdf::Vector3& v) {
   return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
 }
@@ -342,10 +346,17 @@ Eigen::Isometry3d to_isometry(const urdf::Pose& pose, const std::string& joint_n
   if (quaternion.norm() < 1e-9) {
     throw KinematicsError("joint '" + joint_name + "' has a degenerate <origin> rotation");
   }
+  const Eigen::Vector3d xyz(pose.position.x, pose.position.y, pose.position.z);
+  if (xyz.cwiseAbs().maxCoeff() > kMaxOriginOffset) {
+    std::ostringstream os;
+    os << "joint '" << joint_name << "' has an <origin> xyz [" << xyz.x() << " " << xyz.y() << " "
+       << xyz.z() << "] beyond the limit of " << kMaxOriginOffset << " m per component";
+    throw KinematicsError(os.str());
+  }
   quaternion.normalize();
   Eigen::Isometry3d iso = Eigen::Isometry3d::Identity();
   iso.linear() = quaternion.toRotationMatrix();
-  iso.translation() = Eigen::Vector3d(pose.position.x, pose.position.y, pose.position.z);
+  iso.translation() = xyz;
   return iso;
 }
 
@@ -519,6 +530,12 @@ Chain Chain::from_urdf_string(const std::string& urdf_xml, const std::string& ba
     const Eigen::Vector3d axis(joint->axis.x, joint->axis.y, joint->axis.z);
     if (axis.norm() < 1e-12) {
       throw KinematicsError("joint '" + joint->name + "' has a zero <axis>");
+    }
+    // |axis|^2 overflows above ~1e154: normalized() would give the zero vector (then a
+    // rotation about z).
+    if (!std::isfinite(axis.squaredNorm())) {
+      throw KinematicsError("joint '" + joint->name +
+                            "' has an <axis> too large to normalise (|axis|^2 overflows)");
     }
     j.axis = axis.normalized();
     j.origin = pending * origin;
