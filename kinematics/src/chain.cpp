@@ -328,7 +328,7 @@ std::string find_joint_loop(std::string_view x) {
   return "";
 }
 
-// The largest <origin> xyz component [m] (docs/kinematics.md): far beyond any robot,
+// The largest <origin> xyz component [m] (docs/scenario.md): far beyond any robot,
 // small enough that sums of origins stay finite.
 constexpr double kMaxOriginOffset = 1e3;
 

@@ -215,6 +215,22 @@ TEST(kinematicsErrors, ZeroAxis) {
   EXPECT_THAT(msg, HasSubstr("zero"));
 }
 
+// An axis whose |axis|^2 overflows (it normalised to zero, a rotation about z) and an
+// origin beyond 1e3 m (two 1e308 origins made fk print null).
+TEST(kinematicsErrors, HugeAxisAndOrigin) {
+  std::string urdf = make_urdf(
+      "h", {{"good", "revolute", "base", "l1", {0, 0, 0}, {0, 0, 0}, {0, 0, 1}},
+            {"huge_axis_joint", "revolute", "l1", "tip", {0, 0, 0}, {0, 0, 0}, {1e200, 0, 1e200}}});
+  std::string msg = error_of([&] { (void)Chain::from_urdf_string(urdf, "base", "tip"); });
+  EXPECT_THAT(msg, HasSubstr("joint 'huge_axis_joint' has an <axis> too large to normalise"));
+  urdf =
+      make_urdf("h", {{"good", "revolute", "base", "l1", {0, 0, 0}, {0, 0, 0}, {0, 0, 1}},
+                      {"far_joint", "revolute", "l1", "tip", {0, 1e308, 0}, {0, 0, 0}, {0, 0, 1}}});
+  msg = error_of([&] { (void)Chain::from_urdf_string(urdf, "base", "tip"); });
+  EXPECT_THAT(msg, HasSubstr("joint 'far_joint' has an <origin> xyz"));
+  EXPECT_THAT(msg, HasSubstr("beyond the limit of 1000 m"));
+}
+
 TEST(kinematicsErrors, NanOrigin) {
   for (const char* bad : {"nan", "inf", "1e999"}) {
     std::string urdf = make_urdf(

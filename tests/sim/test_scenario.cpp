@@ -1,5 +1,6 @@
 // Scenario JSON: defaults, round trip, the committed example, strict error reporting,
 // building the world.
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -16,6 +17,7 @@ namespace {
 
 using nlohmann::json;
 using ppfc::sim::ScenarioError;
+using ::testing::HasSubstr;
 
 std::string error_of(const std::string& text, const std::string& source = "test.json") {
   try {
@@ -231,6 +233,22 @@ TEST(Scenario, EnumLikeFieldsAreTypedAndNamedAsInTheFile) {
                 .find("solver.hessian: unknown value \"bfgs\" (known: auto, exact, "
                       "gauss_newton, quasi_newton)"),
             std::string::npos);
+}
+
+// Issue 16: a repeated key is refused (the DOM kept the last); run lengths and tool
+// offsets are bounded.
+TEST(Scenario, HostileValuesAreRefused) {
+  EXPECT_THAT(error_of(R"({"ocp": {"hp": -3, "hp": 8}})"),
+              HasSubstr("test.json: ocp.hp: duplicate key"));
+  EXPECT_THAT(error_of(R"({"ocp": {"costs": [{}, {"term": "a", "term": "b"}]}})"),
+              HasSubstr("test.json: ocp.costs[1].term: duplicate key"));
+  EXPECT_THAT(error_of(R"({"simulation": {"dt": 1e-12}})"),
+              HasSubstr("simulation.dt: gives ocp.dt / simulation.dt = 10000000000"));
+  EXPECT_THAT(error_of(R"({"simulation": {"duration": 1e300}})"),
+              HasSubstr("simulation.duration: gives simulation.duration / ocp.dt"));
+  EXPECT_THAT(error_of(R"({"robot": {"tool": {"x": -11}}})"),
+              HasSubstr("robot.tool.x: must be within [-10, 10] m, got -11"));
+  EXPECT_EQ(error_of(with("/simulation/dt", 2e-6)), "(no error)");  // 5000 substeps
 }
 
 }  // namespace
