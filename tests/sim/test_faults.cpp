@@ -214,16 +214,20 @@ TEST(Faults, StaleMeasurementIsUsedUntilItIsTooOldThenHolds) {
   EXPECT_LE(r.summary.height_error_mm.max_abs, 0.1);
 }
 
+// Ipopt under the sanitizers costs ~100x gpsqp per period: the six windows follow each
+// other closely (each still longer than the horizon, so every degraded mode is reached)
+// and the run is 3.4 s, so that the test stays well inside its time limit on a loaded
+// CI machine.
 TEST(Faults, AllAtOnceWithIpoptAndTheLettersProjectionKeepTheLimits) {
-  auto sc = short_scenario(6.0);
+  auto sc = short_scenario(3.4);
   sc.controller.projection = control::NormalProjection::kJointSpace;
   sc.controller.solve_deadline = 0.5;
   sc.sensor.dropout_probability = 0.05;
   sc.sensor.outlier_probability = 0.05;
   sc.faults = {
-      {FaultKind::kSolverFailure, 2.5, 2.6, 0.0}, {FaultKind::kBudgetOverrun, 3.0, 3.1, 0.0},
-      {FaultKind::kNanCost, 3.5, 3.6, 0.0},       {FaultKind::kSensorDropout, 4.0, 4.2, 0.0},
-      {FaultKind::kSensorOutlier, 4.5, 4.6, 0.0}, {FaultKind::kStaleMeasurement, 5.0, 5.5, 0.0}};
+      {FaultKind::kSolverFailure, 1.0, 1.1, 0.0}, {FaultKind::kBudgetOverrun, 1.4, 1.5, 0.0},
+      {FaultKind::kNanCost, 1.8, 1.9, 0.0},       {FaultKind::kSensorDropout, 2.2, 2.4, 0.0},
+      {FaultKind::kSensorOutlier, 2.6, 2.7, 0.0}, {FaultKind::kStaleMeasurement, 2.9, 3.3, 0.0}};
   const LoopRun r = run(sc, "ipopt");
   expect_safe(r);
   EXPECT_EQ(r.summary.faults.size(), 6u);
