@@ -15,7 +15,11 @@ function(ppfc_add_test name)
   target_compile_definitions(${name} PRIVATE
     PPFC_SHARED_DIR="${PPFC_SHARED_DIR}"
     PPFC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 600)
+  # Cases are listed when ctest starts (PRE_TEST), not right after linking: a listing run
+  # during a parallel build can hit "Text file busy" on a just-written executable, and a
+  # list taken at link time goes stale when a data file (the corpus manifest) changes.
+  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 120
+    PROPERTIES TIMEOUT 600)
 endfunction()
 
 file(GLOB _areas LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)

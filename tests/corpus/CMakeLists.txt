@@ -4,10 +4,6 @@
 if(TARGET ppfc_cli)
   ppfc_add_test(ppfc_corpus_tests SOURCES test_corpus.cpp LIBS nlohmann_json::nlohmann_json)
   add_dependencies(ppfc_corpus_tests ppfc_cli)
-  # The cases are discovered from the manifest when the executable is linked: relink it
-  # when the manifest changes, so ctest never runs a stale list.
-  set_source_files_properties(test_corpus.cpp PROPERTIES
-    OBJECT_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/manifest.json)
   target_compile_definitions(ppfc_corpus_tests PRIVATE
     PPFC_CLI="$<TARGET_FILE:ppfc_cli>"
     PPFC_CORPUS_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
