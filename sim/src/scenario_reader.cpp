@@ -61,6 +61,15 @@ void read_robot(Reader r, RobotConfig& c, const std::filesystem::path& base) {
   r.finish();
 }
 
+// A direction that defines a frame with `axis` must not be parallel to it.
+void require_transverse(const Reader& s, const char* key, const Eigen::Vector3d& v,
+                        const char* axis_key, const Eigen::Vector3d& axis) {
+  const Eigen::Vector3d a = axis.normalized();
+  if ((v - v.dot(a) * a).norm() < 1e-6 * v.norm()) {
+    s.fail_at(s.child(key), std::string("must not be parallel to ") + axis_key);
+  }
+}
+
 void read_surface(Reader r, SurfaceConfig& c) {
   r.choice("shape", c.shape);
   {
@@ -69,11 +78,8 @@ void read_surface(Reader r, SurfaceConfig& c) {
     s.vec3("joint_direction", c.fillet.joint_direction, true);
     s.vec3("bisector", c.fillet.bisector, true);
     s.finish();
-    const Eigen::Vector3d a = c.fillet.joint_direction.normalized();
-    const Eigen::Vector3d b = c.fillet.bisector;
-    if ((b - b.dot(a) * a).norm() < 1e-6 * b.norm()) {
-      s.fail_at(s.child("bisector"), "must not be parallel to joint_direction");
-    }
+    require_transverse(s, "bisector", c.fillet.bisector, "joint_direction",
+                       c.fillet.joint_direction);
   }
   {
     Reader s = r.object("cylinder");
@@ -82,11 +88,8 @@ void read_surface(Reader r, SurfaceConfig& c) {
     s.vec3("axis_direction", c.cylinder.axis_direction, true);
     s.vec3("reference_direction", c.cylinder.reference_direction, true);
     s.finish();
-    const Eigen::Vector3d a = c.cylinder.axis_direction.normalized();
-    const Eigen::Vector3d rr = c.cylinder.reference_direction;
-    if ((rr - rr.dot(a) * a).norm() < 1e-6 * rr.norm()) {
-      s.fail_at(s.child("reference_direction"), "must not be parallel to axis_direction");
-    }
+    require_transverse(s, "reference_direction", c.cylinder.reference_direction, "axis_direction",
+                       c.cylinder.axis_direction);
   }
   {
     Reader s = r.object("ellipsoid");
