@@ -1,5 +1,5 @@
 # Finds ppfc's third-party dependencies (all Debian 12 packages, scripts/install-deps.sh),
-# one macro per dependency, and provides imported targets for the two that ship no CMake
+# one macro per dependency, and provides imported targets for the three that ship no CMake
 # package. The build calls them all (ppfc_find_all_dependencies); the installed
 # ppfcConfig.cmake calls only those of the components a consumer asks for, so that
 # find_package(ppfc COMPONENTS nlp gpsqp) works on a machine with Eigen and CHOLMOD only.
@@ -12,7 +12,7 @@ macro(ppfc_find)
   endif()
 endmacro()
 
-# For the two found by hand: in the package, a missing one makes find_package(ppfc) fail
+# For those found by hand: in the package, a missing one makes find_package(ppfc) fail
 # with a message (return() leaves ppfcConfig.cmake); in the build it is an error.
 macro(ppfc_dependency_missing what)
   if(PPFC_FINDING_FOR_CONSUMER)
@@ -75,6 +75,22 @@ macro(ppfc_find_urdfdom)
   endif()
 endmacro()
 
+# TinyXML 2.6 (the parser urdfdom reads with, libtinyxml-dev): kinematics reads a URDF's
+# joint graph with it before urdfdom does (kinematics/src/urdf_precheck.cpp). No CMake
+# package; its pkg-config file adds nothing to a plain header and library search.
+macro(ppfc_find_tinyxml)
+  if(NOT TARGET ppfc_dep::tinyxml)
+    find_path(PPFC_TINYXML_INCLUDE_DIR tinyxml.h)
+    find_library(PPFC_TINYXML_LIBRARY tinyxml)
+    if(NOT PPFC_TINYXML_INCLUDE_DIR OR NOT PPFC_TINYXML_LIBRARY)
+      ppfc_dependency_missing("TinyXML (tinyxml.h, libtinyxml)")
+    endif()
+    add_library(ppfc_dep::tinyxml INTERFACE IMPORTED GLOBAL)
+    target_include_directories(ppfc_dep::tinyxml SYSTEM INTERFACE ${PPFC_TINYXML_INCLUDE_DIR})
+    target_link_libraries(ppfc_dep::tinyxml INTERFACE ${PPFC_TINYXML_LIBRARY})
+  endif()
+endmacro()
+
 macro(ppfc_find_json)
   if(NOT TARGET nlohmann_json::nlohmann_json)
     ppfc_find(nlohmann_json 3)
@@ -84,7 +100,7 @@ endmacro()
 # What each component needs of the outside world (the ppfc components it builds on are
 # listed in ppfcConfig.cmake.in).
 set(PPFC_COMPONENT_DEPENDENCIES_nlp eigen)
-set(PPFC_COMPONENT_DEPENDENCIES_kinematics eigen urdfdom)
+set(PPFC_COMPONENT_DEPENDENCIES_kinematics eigen urdfdom tinyxml)
 set(PPFC_COMPONENT_DEPENDENCIES_problems eigen)
 set(PPFC_COMPONENT_DEPENDENCIES_ipopt ipopt)
 set(PPFC_COMPONENT_DEPENDENCIES_gpsqp eigen cholmod)
@@ -93,7 +109,7 @@ set(PPFC_COMPONENT_DEPENDENCIES_control eigen)
 set(PPFC_COMPONENT_DEPENDENCIES_sim json)
 
 macro(ppfc_find_all_dependencies)
-  foreach(_dep eigen ipopt cholmod urdfdom json)
+  foreach(_dep eigen ipopt cholmod urdfdom tinyxml json)
     cmake_language(CALL ppfc_find_${_dep})
   endforeach()
 endmacro()

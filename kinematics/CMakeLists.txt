@@ -13,9 +13,9 @@ configure_file(src/panda_urdf_text.hpp.in
   ${CMAKE_CURRENT_BINARY_DIR}/generated/panda_urdf_text.hpp @ONLY)
 
 ppfc_add_library(kinematics
-  SOURCES src/chain.cpp src/evaluate.cpp src/panda.cpp src/text_file.cpp
+  SOURCES src/chain.cpp src/evaluate.cpp src/panda.cpp src/text_file.cpp src/urdf_precheck.cpp
   PUBLIC_DEPS Eigen3::Eigen
-  PRIVATE_DEPS urdfdom::urdfdom_model console_bridge::console_bridge)
+  PRIVATE_DEPS urdfdom::urdfdom_model console_bridge::console_bridge ppfc_dep::tinyxml)
 target_include_directories(ppfc_kinematics PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 
 install(FILES ${PPFC_PANDA_URDF} DESTINATION ${CMAKE_INSTALL_DATADIR}/ppfc/robots)

@@ -12,6 +12,7 @@ run_packages=(
   coinor-libipopt-dev                  # Ipopt (MUMPS), the reference NLP solver
   libsuitesparse-dev                   # CHOLMOD for the sparse SQP path
   liburdfdom-dev                       # URDF parsing
+  libtinyxml-dev                       # the XML parser urdfdom uses: URDF pre-checks
   nlohmann-json3-dev                   # JSON in/out (problem files, summaries)
   libcli11-dev                         # command-line parsing with subcommands
   gnuplot-nox                          # plots (SVG) for reports and the simulation

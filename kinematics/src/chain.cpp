@@ -7,15 +7,14 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <map>
 #include <mutex>
 #include <sstream>
-#include <string_view>
 #include <vector>
 
 #include "ppfc/kinematics/chain.hpp"
 #include "ppfc/kinematics/error.hpp"
 #include "ppfc/kinematics/text_file.hpp"
+#include "urdf_precheck.hpp"
 
 namespace ppfc::kinematics {
 namespace {
@@ -60,272 +59,6 @@ urdf::ModelInterfaceSharedPtr parse_quietly(const std::string& xml, CapturingHan
   console_bridge::useOutputHandler(previous);
   console_bridge::setLogLevel(previous_level);
   return model;
-}
-
-// urdfdom reports XML syntax errors without a position (TinyXML's "Error reading end
-// tag."). This coarse well-formedness scan names the line of the first problem it finds:
-// an unterminated tag or comment, a mismatched or stray end tag, text or a second element
-// outside the root, or elements still open at the end of the file. "" if it finds none.
-std::string locate_xml_error(std::string_view x) {
-  struct Open {
-    std::string name;
-    std::size_t line;
-  };
-  std::vector<Open> open;
-  std::size_t line = 1;
-  std::size_t i = 0;
-  bool root_seen = false;
-  const auto advance_to = [&](std::size_t j) {
-    line += static_cast<std::size_t>(std::count(x.begin() + static_cast<std::ptrdiff_t>(i),
-                                                x.begin() + static_cast<std::ptrdiff_t>(j), '\n'));
-    i = j;
-  };
-  const auto at = [](std::size_t l, const std::string& what) {
-    return "line " + std::to_string(l) + ": " + what;
-  };
-  const auto is_space = [](char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n'; };
-  const auto skip_to = [&](std::string_view end, std::size_t from, const char* what,
-                           std::string& error) {
-    const std::size_t e = x.find(end, from);
-    if (e == std::string_view::npos) {
-      error = at(line, std::string("unterminated ") + what);
-      return false;
-    }
-    advance_to(e + end.size());
-    return true;
-  };
-  while (i < x.size()) {
-    std::size_t lt = x.find('<', i);
-    if (lt == std::string_view::npos) lt = x.size();
-    if (open.empty()) {
-      for (std::size_t k = i; k < lt; ++k) {
-        if (!is_space(x[k])) {
-          advance_to(k);
-          return at(line, "text outside the root element");
-        }
-      }
-    }
-    advance_to(lt);
-    if (i >= x.size()) break;
-    std::string error;
-    const std::string_view rest = x.substr(i);
-    if (rest.starts_with("<!--")) {
-      if (!skip_to("-->", i + 4, "comment", error)) return error;
-      continue;
-    }
-    if (rest.starts_with("<![CDATA[")) {
-      if (!skip_to("]]>", i + 9, "CDATA section", error)) return error;
-      continue;
-    }
-    if (rest.starts_with("<?")) {
-      if (!skip_to("?>", i + 2, "processing instruction", error)) return error;
-      continue;
-    }
-    if (rest.starts_with("<!")) {
-      if (!skip_to(">", i + 2, "declaration", error)) return error;
-      continue;
-    }
-    std::size_t j = i + 1;
-    char quote = 0;
-    for (; j < x.size(); ++j) {
-      const char c = x[j];
-      if (quote != 0) {
-        if (c == quote) quote = 0;
-      } else if (c == '"' || c == '\'') {
-        quote = c;
-      } else if (c == '>' || c == '<') {
-        break;
-      }
-    }
-    if (j >= x.size() || x[j] != '>') return at(line, "tag not closed by '>'");
-    std::string_view tag = x.substr(i + 1, j - i - 1);
-    const bool closing = tag.starts_with('/');
-    if (closing) tag.remove_prefix(1);
-    const bool empty_element = !closing && tag.ends_with('/');
-    std::size_t name_end = 0;
-    while (name_end < tag.size() && !is_space(tag[name_end]) && tag[name_end] != '/') ++name_end;
-    const std::string name(tag.substr(0, name_end));
-    const auto c0 = name.empty() ? '\0' : name[0];
-    if (!((c0 >= 'a' && c0 <= 'z') || (c0 >= 'A' && c0 <= 'Z') || c0 == '_' || c0 == ':')) {
-      return at(line, "'<' not followed by an element name");
-    }
-    if (closing) {
-      if (open.empty()) return at(line, "</" + name + "> closes no open element");
-      if (open.back().name != name) {
-        return at(line, "</" + name + "> closes <" + open.back().name + "> opened at line " +
-                            std::to_string(open.back().line));
-      }
-      open.pop_back();
-    } else {
-      if (open.empty() && root_seen) return at(line, "a second root element <" + name + ">");
-      root_seen = true;
-      if (!empty_element) open.push_back({name, line});
-    }
-    advance_to(j + 1);
-  }
-  if (!open.empty()) {
-    std::string list;
-    for (auto it = open.rbegin(); it != open.rend(); ++it) {
-      list += (list.empty() ? "" : ", ") +
-              ("<" + it->name + "> (line " + std::to_string(it->line) + ")");
-    }
-    return at(line, "the file ends inside " + list);
-  }
-  if (!root_seen) return at(line, "no element at all");
-  return "";
-}
-
-// The value of attribute `key` in the text of a start tag (after its name), or "".
-std::string attribute(std::string_view tag, std::string_view key) {
-  std::size_t i = 0;
-  while (i < tag.size()) {
-    while (i < tag.size() && (tag[i] == ' ' || tag[i] == '\t' || tag[i] == '\r' || tag[i] == '\n'))
-      ++i;
-    const std::size_t name_start = i;
-    while (i < tag.size() && tag[i] != '=' && tag[i] != ' ' && tag[i] != '\t' && tag[i] != '\r' &&
-           tag[i] != '\n' && tag[i] != '/') {
-      ++i;
-    }
-    const std::string_view name = tag.substr(name_start, i - name_start);
-    while (i < tag.size() && (tag[i] == ' ' || tag[i] == '\t' || tag[i] == '\r' || tag[i] == '\n'))
-      ++i;
-    if (i >= tag.size() || tag[i] != '=') {
-      if (i < tag.size()) ++i;
-      continue;
-    }
-    ++i;
-    while (i < tag.size() && (tag[i] == ' ' || tag[i] == '\t' || tag[i] == '\r' || tag[i] == '\n'))
-      ++i;
-    if (i >= tag.size() || (tag[i] != '"' && tag[i] != '\'')) continue;
-    const char quote = tag[i++];
-    const std::size_t end = tag.find(quote, i);
-    if (end == std::string_view::npos) return "";
-    if (name == key) return std::string(tag.substr(i, end - i));
-    i = end + 1;
-  }
-  return "";
-}
-
-// Joints whose parent/child links form a loop (a -> b -> a, or a joint from a link to
-// itself) are refused before urdfdom sees them: urdfdom links such a tree with owning
-// pointers both ways and leaks it when it then rejects the document. Scans the
-// <robot><joint><parent link=.../><child link=.../></joint> elements; "" if no loop.
-std::string find_joint_loop(std::string_view x) {
-  struct Edge {
-    std::string joint, parent, child;
-  };
-  std::vector<Edge> edges;
-  std::vector<std::string> open;
-  std::size_t i = 0;
-  while ((i = x.find('<', i)) != std::string_view::npos) {
-    const std::string_view rest = x.substr(i);
-    std::string_view end_mark = ">";
-    if (rest.starts_with("<!--")) {
-      end_mark = "-->";
-    } else if (rest.starts_with("<![CDATA[")) {
-      end_mark = "]]>";
-    } else if (rest.starts_with("<?")) {
-      end_mark = "?>";
-    }
-    if (end_mark != ">" || rest.starts_with("<!")) {
-      // Unterminated: read the '<' as text, as TinyXML may (a loop further on must still
-      // be seen).
-      const std::size_t e = x.find(end_mark, i + 2);
-      i = e == std::string_view::npos ? i + 1 : e + end_mark.size();
-      continue;
-    }
-    std::size_t j = i + 1;
-    char quote = 0;
-    for (; j < x.size(); ++j) {
-      if (quote != 0) {
-        if (x[j] == quote) quote = 0;
-      } else if (x[j] == '"' || x[j] == '\'') {
-        quote = x[j];
-      } else if (x[j] == '>') {
-        break;
-      }
-    }
-    if (j >= x.size()) {  // unterminated tag: the '<' as text, and go on
-      ++i;
-      continue;
-    }
-    std::string_view tag = x.substr(i + 1, j - i - 1);
-    i = j + 1;
-    const bool closing = tag.starts_with('/');
-    if (closing) tag.remove_prefix(1);
-    const bool empty_element = !closing && tag.ends_with('/');
-    std::size_t name_end = 0;
-    while (name_end < tag.size() && tag[name_end] != ' ' && tag[name_end] != '\t' &&
-           tag[name_end] != '\r' && tag[name_end] != '\n' && tag[name_end] != '/') {
-      ++name_end;
-    }
-    const std::string_view name = tag.substr(0, name_end);
-    if (closing) {
-      if (!open.empty()) open.pop_back();
-      continue;
-    }
-    const std::string_view attrs = tag.substr(name_end);
-    if (open.size() == 1 && open[0] == "robot" && name == "joint") {
-      edges.push_back({attribute(attrs, "name"), "", ""});
-    } else if (open.size() == 2 && open[1] == "joint" && !edges.empty() &&
-               (name == "parent" || name == "child")) {
-      (name == "parent" ? edges.back().parent : edges.back().child) = attribute(attrs, "link");
-    }
-    if (!empty_element) open.emplace_back(name);
-  }
-  // Kahn's algorithm: the links left with a parent once every root has been peeled off
-  // lie on (or below) a loop.
-  std::map<std::string, int> parents;
-  std::map<std::string, std::vector<std::size_t>> children;
-  for (std::size_t e = 0; e < edges.size(); ++e) {
-    if (edges[e].parent.empty() || edges[e].child.empty()) continue;
-    if (edges[e].parent == edges[e].child) {
-      return "joint '" + edges[e].joint + "' has link '" + edges[e].parent +
-             "' as both its parent and its child";
-    }
-    ++parents[edges[e].child];
-    parents.try_emplace(edges[e].parent, 0);
-    children[edges[e].parent].push_back(e);
-  }
-  std::vector<std::string> ready;
-  for (const auto& [link, count] : parents) {
-    if (count == 0) ready.push_back(link);
-  }
-  while (!ready.empty()) {
-    const std::string link = ready.back();
-    ready.pop_back();
-    for (const std::size_t e : children[link]) {
-      if (--parents[edges[e].child] == 0) ready.push_back(edges[e].child);
-    }
-  }
-  // Every link left has a parent left: walking up through them must come back to a link
-  // already seen, which lies on a loop.
-  std::map<std::string, std::vector<std::size_t>> parent_edges;
-  for (std::size_t e = 0; e < edges.size(); ++e) {
-    if (!edges[e].parent.empty() && !edges[e].child.empty()) {
-      parent_edges[edges[e].child].push_back(e);
-    }
-  }
-  for (const auto& [start, count] : parents) {
-    if (count == 0) continue;
-    std::map<std::string, std::size_t> seen;  // link -> the edge taken up from it
-    std::string link = start;
-    while (!seen.count(link)) {
-      std::size_t up = edges.size();
-      for (const std::size_t e : parent_edges[link]) {
-        if (parents[edges[e].parent] > 0) up = e;
-      }
-      if (up == edges.size()) break;  // cannot happen: every link left has a parent left
-      seen[link] = up;
-      link = edges[up].parent;
-    }
-    if (seen.count(link)) {
-      const Edge& e = edges[seen[link]];
-      return "joint '" + e.joint + "' (parent '" + e.parent + "', child '" + e.child +
-             "') is part of a loop of joints";
-    }
-  }
-  return "";
 }
 
 // The largest <origin> xyz component [m] (docs/scenario.md): far beyond any robot,
@@ -411,7 +144,10 @@ Chain Chain::from_urdf_file(const std::filesystem::path& urdf_file, const std::s
 
 Chain Chain::from_urdf_string(const std::string& urdf_xml, const std::string& base_link,
                               const std::string& tip_link) {
-  if (const std::string loop = find_joint_loop(urdf_xml); !loop.empty()) {
+  if (const std::string problem = detail::check_xml_text(urdf_xml); !problem.empty()) {
+    throw KinematicsError("malformed URDF: " + problem);
+  }
+  if (const std::string loop = detail::find_joint_loop(urdf_xml); !loop.empty()) {
     throw KinematicsError("malformed URDF: " + loop);
   }
   CapturingHandler handler;
@@ -432,7 +168,7 @@ Chain Chain::from_urdf_string(const std::string& urdf_xml, const std::string& ba
     std::string detail = handler.messages();
     if (!exception_text.empty()) detail += (detail.empty() ? "" : "; ") + exception_text;
     if (detail.empty()) detail = "urdfdom rejected the document";
-    if (const std::string place = locate_xml_error(urdf_xml); !place.empty()) {
+    if (const std::string place = detail::locate_xml_error(urdf_xml); !place.empty()) {
       detail += " (" + place + ")";
     }
     throw KinematicsError("malformed URDF: " + detail);

@@ -7,6 +7,9 @@
 #include <functional>
 #include <limits>
 #include <numbers>
+#include <regex>
+#include <utility>
+#include <vector>
 
 #include "kinematics_test_util.hpp"
 #include "ppfc/kinematics/kinematics.hpp"
@@ -17,6 +20,7 @@ namespace {
 using test::JointSpec;
 using test::make_urdf;
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
@@ -176,6 +180,53 @@ TEST(kinematicsErrors, MalformedXml) {
               HasSubstr("malformed URDF"));
   EXPECT_THAT(error_of([] { (void)Chain::from_urdf_string("not xml at all", "a", "b"); }),
               HasSubstr("malformed URDF"));
+}
+
+// The text checks before TinyXML (kinematics/src/urdf_precheck.cpp): a nesting depth no
+// markup can hide, UTF-8 that TinyXML can read without running past the buffer.
+TEST(kinematicsErrors, NestingDepthCannotBeHidden) {
+  const std::string sink = make_urdf("sink", test::kitchen_sink_joints());
+  const auto nested = [](int depth, const std::string& between) {
+    std::string s = "<robot name=\"deep\">";
+    for (int i = 0; i < depth; ++i) s += "<a>" + between;
+    for (int i = 0; i < depth; ++i) s += "</a>";
+    return s + "</robot>";
+  };
+  // 99 levels inside <robot>: the limit is 100 elements deep, so this one is read.
+  EXPECT_THAT(error_of([&] { (void)Chain::from_urdf_string(nested(99, ""), "a", "b"); }),
+              Not(HasSubstr("nested deeper")));
+  EXPECT_THAT(error_of([&] { (void)Chain::from_urdf_string(nested(100, ""), "a", "b"); }),
+              HasSubstr("elements nested deeper than 100 levels"));
+  // End tags inside a comment, a CDATA section, a quoted attribute value or a
+  // declaration's value do not close anything for TinyXML, so they lower nothing here.
+  for (const std::string& hidden :
+       {std::string("<!-- </a></a> -->"), std::string("<![CDATA[</a></a>]]>"),
+        std::string("<b c=\"</a></a>\"/>"), std::string("<?xml v='></a></a>'?>")}) {
+    EXPECT_THAT(error_of([&] { (void)Chain::from_urdf_string(nested(150, hidden), "a", "b"); }),
+                HasSubstr("elements nested deeper than 100 levels"))
+        << hidden;
+  }
+  // Empty elements nest nothing: the kitchen sink has hundreds of siblings.
+  EXPECT_NO_THROW((void)Chain::from_urdf_string(sink, "base", "flange"));
+}
+
+TEST(kinematicsErrors, TextMustBeUtf8WithoutControlCharacters) {
+  std::string sink = make_urdf("sink", test::kitchen_sink_joints());
+  // Multi-byte characters are fine in names (two- and three-byte sequences).
+  const std::string named =
+      std::regex_replace(sink, std::regex("\"sink\""), "\"Gel\xC3\xA4nk\xE2\x82\xAC\"");
+  EXPECT_EQ(Chain::from_urdf_string(named, "base", "flange").robot_name(),
+            "Gel\xC3\xA4nk\xE2\x82\xAC");
+  for (const auto& [bad, what] : std::vector<std::pair<std::string, std::string>>{
+           {"\xD1", "byte 0xD1"},          // a lead byte with no continuation
+           {"\xE2\x82", "byte 0xE2"},      // a three-byte sequence cut short
+           {"\xC0\xAF", "byte 0xC0"},      // an overlong '/'
+           {"\xED\xA0\x80", "byte 0xED"},  // a UTF-16 surrogate
+           {"\x01", "control character 0x01"}}) {
+    const std::string text = sink + "<!-- " + bad + " -->";
+    EXPECT_THAT(error_of([&] { (void)Chain::from_urdf_string(text, "base", "flange"); }),
+                HasSubstr(what));
+  }
 }
 
 TEST(kinematicsErrors, MissingFile) {
