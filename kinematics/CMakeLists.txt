@@ -18,4 +18,5 @@ ppfc_add_library(kinematics
   PRIVATE_DEPS urdfdom::urdfdom_model console_bridge::console_bridge ppfc_dep::tinyxml)
 target_include_directories(ppfc_kinematics PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 
-install(FILES ${PPFC_PANDA_URDF} DESTINATION ${CMAKE_INSTALL_DATADIR}/ppfc/robots)
+install(FILES ${PPFC_PANDA_URDF} ${PROJECT_SOURCE_DIR}/robots/ur5e.urdf
+  DESTINATION ${CMAKE_INSTALL_DATADIR}/ppfc/robots)

@@ -447,6 +447,17 @@ void read_simulation(Reader r, SimulationConfig& c) {
   r.finish();
 }
 
+// The defaults of default_scenario() that belong to the embedded Panda: for another
+// URDF, the acceleration limits are none (unless given) and the start postures follow
+// the chain (check_with_chain: the middle of each joint range).
+void forget_panda_defaults(Reader& r, Scenario& s) {
+  if (s.robot.urdf == "embedded:panda") return;
+  if (!r.object("robot").has("acceleration_limits")) s.robot.acceleration_limits.clear();
+  s.simulation.start.q.resize(0);
+  s.simulation.start.seed.resize(0);
+  s.simulation.start.nominal.resize(0);
+}
+
 }  // namespace
 
 Scenario parse_scenario(std::string_view text, std::string_view source_view,
@@ -459,9 +470,7 @@ Scenario parse_scenario(std::string_view text, std::string_view source_view,
   r.string("name", s.name);
   r.string("description", s.description);
   read_robot(r.object("robot"), s.robot, base_directory);
-  if (s.robot.urdf != "embedded:panda" && !r.object("robot").has("acceleration_limits")) {
-    s.robot.acceleration_limits.clear();
-  }
+  forget_panda_defaults(r, s);
   read_surface(r.object("surface"), s.surface);
   read_path(r.object("path"), s.path, base_directory);
   bool check_transform = false;
@@ -491,9 +500,7 @@ OcpProblemFile parse_ocp_problem(std::string_view text, std::string_view source_
   Scenario& s = f.scenario;
   Reader r(source, root, "");
   read_robot(r.object("robot"), s.robot, base_directory);
-  if (s.robot.urdf != "embedded:panda" && !r.object("robot").has("acceleration_limits")) {
-    s.robot.acceleration_limits.clear();
-  }
+  forget_panda_defaults(r, s);
   read_surface(r.object("surface"), s.surface);
   read_path(r.object("path"), s.path, base_directory);
   read_ocp(r.object("ocp"), s.ocp, s.costs, registry);

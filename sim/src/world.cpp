@@ -1,7 +1,11 @@
 // The world factory: the objects of a closed-loop run made from a scenario.
 #include "ppfc/sim/world.hpp"
 
+#include <algorithm>
+#include <array>
+#include <cmath>
 #include <exception>
+#include <numbers>
 #include <string>
 #include <utility>
 
@@ -11,6 +15,12 @@
 #include "ppfc/sim/raster.hpp"
 
 namespace ppfc::sim {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+constexpr int kStartSeeds = 16;  // IK retries after simulation.start.seed
+
+}  // namespace
 
 kinematics::Chain make_chain(const Scenario& s) {
   kinematics::Chain chain = [&]() {
@@ -138,7 +148,36 @@ IkResult solve_start(const Scenario& s, const kinematics::Chain& chain,
   IkOptions o;
   o.nominal = st.nominal;
   o.limit_margin = st.limit_margin;
-  return solve_ik(chain, path.point(0) + st.offset, path.axis(0), st.seed, o);
+  const Eigen::Vector3d target = path.point(0) + st.offset;
+  IkResult first = solve_ik(chain, target, path.axis(0), st.seed, o);
+  if (first.success) return first;
+  // The seed may lie in the wrong basin (a singular stretched arm, another elbow): retry
+  // from seeds spread over the chain's own limits (a Halton sequence, deterministic),
+  // ranges wider than a turn folded to [-pi, pi] about their middle.
+  const int n = chain.num_joints();
+  const Eigen::VectorXd middle = 0.5 * (chain.position_lower() + chain.position_upper());
+  constexpr std::array<int, 16> kPrimes = {2,  3,  5,  7,  11, 13, 17, 19,
+                                           23, 29, 31, 37, 41, 43, 47, 53};
+  for (int k = 1; k <= kStartSeeds; ++k) {
+    Eigen::VectorXd seed(n);
+    for (int j = 0; j < n; ++j) {
+      double h = 0.0, f = 1.0;  // the radical inverse of k in base prime_j
+      const int base = kPrimes[static_cast<std::size_t>(j) % kPrimes.size()];
+      for (int i = k; i > 0; i /= base) h += (f /= base) * (i % base);
+      const double lo = std::max(chain.position_lower()[j], middle[j] - kPi);
+      const double hi = std::min(chain.position_upper()[j], middle[j] + kPi);
+      seed[j] = std::isfinite(lo) && std::isfinite(hi) ? lo + h * (hi - lo) : kPi * (2 * h - 1);
+    }
+    IkResult r = solve_ik(chain, target, path.axis(0), seed, o);
+    if (r.success) {
+      r.message += " (from start seed " + std::to_string(k) + " of " + std::to_string(kStartSeeds) +
+                   ": simulation.start.seed did not converge)";
+      return r;
+    }
+  }
+  first.message +=
+      " (nor from " + std::to_string(kStartSeeds) + " more seeds spread over the joint limits)";
+  return first;
 }
 
 World build_world(const Scenario& s) {
