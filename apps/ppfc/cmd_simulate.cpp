@@ -14,6 +14,7 @@
 #include "ppfc/problems/variants.hpp"
 #include "ppfc/sim/closed_loop.hpp"
 #include "ppfc/sim/scenario.hpp"
+#include "simulate_flags.hpp"
 
 namespace {
 
@@ -26,14 +27,19 @@ struct SimulateOptions {
   bool quiet = false;
   bool no_timing = false;
   double duration = 0.0;
+  ppfc::app::RobotPathFlags robot_path;
 };
 
 int run_simulate(const SimulateOptions& o) {
   // The cost terms a scenario may name: every built-in one.
   const ppfc::problems::CostTermRegistry registry = ppfc::problems::builtin_term_registry();
-  ppfc::sim::Scenario scenario = o.scenario.empty()
-                                     ? ppfc::sim::default_scenario()
-                                     : ppfc::sim::load_scenario(o.scenario, registry);
+  ppfc::sim::Scenario scenario =
+      ppfc::app::load_scenario_with_flags(o.scenario, o.robot_path, registry);
+  if (scenario.robot.acceleration_limits.empty()) {
+    std::cerr << "ppfc simulate: warning: no robot.acceleration_limits for " << scenario.robot.urdf
+              << ": the OCP bounds no joint acceleration and the plant counts no acceleration "
+                 "violation (give them in the scenario, docs/scenario.md)\n";
+  }
   if (o.duration > 0.0) {
     if (o.duration / scenario.ocp.dt > ppfc::sim::kMaxPeriods) {
       std::ostringstream os;
@@ -131,6 +137,7 @@ const ppfc::app::CommandRegistration kSimulate{ppfc::app::Command{
                    "Switch the external (layer-height) controller off");
       sub.add_option("--duration", o->duration, "Limit the simulated time [s]")
           ->check(ppfc::app::positive_finite());
+      ppfc::app::add_robot_path_flags(sub, o->robot_path);
       sub.add_flag("--quiet", o->quiet, "No progress bar");
       sub.add_flag("--no-timing", o->no_timing,
                    "Write solve times as 0: the same scenario then gives bit-identical outputs");

@@ -28,6 +28,9 @@ int main(int argc, char** argv) {
     });
   }
 
+  // Every command-line error exits with 2, as a UsageError does (CLI11's own codes,
+  // 105 for a failed check and so on, are its internals); --help and --version with 0.
+  const auto usage_exit = [&app](const CLI::ParseError& e) { return app.exit(e) == 0 ? 0 : 2; };
   try {
     app.parse(argc, argv);
   } catch (const CLI::RequiredError& e) {
@@ -35,11 +38,11 @@ int main(int argc, char** argv) {
     // `ppfc fk --bogus` would report the missing subcommand / option rather than the
     // argument that is wrong. Report the unexpected arguments first.
     if (const auto extras = app.remaining(true); !extras.empty()) {
-      return app.exit(CLI::ExtrasError(extras));
+      return usage_exit(CLI::ExtrasError(extras));
     }
-    return app.exit(e);
+    return usage_exit(e);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    return usage_exit(e);
   }
   // "ocp eval" rather than "ocp" in messages: the chain of parsed subcommands.
   std::string full_name;

@@ -460,11 +460,10 @@ void forget_panda_defaults(Reader& r, Scenario& s) {
 
 }  // namespace
 
-Scenario parse_scenario(std::string_view text, std::string_view source_view,
-                        const std::filesystem::path& base_directory,
-                        const problems::CostTermRegistry& registry) {
-  const std::string source(source_view);
-  const json root = parse_json_text(text, source);
+namespace {
+Scenario read_scenario(const json& root, const std::string& source,
+                       const std::filesystem::path& base_directory,
+                       const problems::CostTermRegistry& registry) {
   Scenario s = default_scenario();
   Reader r(source, root, "");
   r.string("name", s.name);
@@ -488,6 +487,14 @@ Scenario parse_scenario(std::string_view text, std::string_view source_view,
 
   check_scenario(r, root, source, s, check_transform ? &transform : nullptr);
   return s;
+}
+}  // namespace
+
+Scenario parse_scenario(std::string_view text, std::string_view source,
+                        const std::filesystem::path& base_directory,
+                        const problems::CostTermRegistry& registry) {
+  return read_scenario(parse_json_text(text, std::string(source)), std::string(source),
+                       base_directory, registry);
 }
 
 OcpProblemFile parse_ocp_problem(std::string_view text, std::string_view source_view,
@@ -557,6 +564,20 @@ OcpProblemFile load_ocp_problem(const std::filesystem::path& file,
 Scenario load_scenario(const std::filesystem::path& file,
                        const problems::CostTermRegistry& registry) {
   return parse_scenario(read_json_file(file), file.string(), file.parent_path(), registry);
+}
+
+Scenario load_scenario_with_overrides(const std::filesystem::path& file, std::string_view overrides,
+                                      const problems::CostTermRegistry& registry) {
+  const std::string source = file.empty() ? "the embedded scenario" : file.string();
+  const std::string text = file.empty() ? std::string("{}") : read_json_file(file);
+  json root = parse_json_text(text, source);
+  const json patch = parse_json_text(overrides, source + " (command-line overrides)");
+  if (!patch.is_object()) {
+    throw ScenarioError(source + " (command-line overrides): (top level): expected an object");
+  }
+  root.merge_patch(patch);
+  return read_scenario(root, source, file.empty() ? std::filesystem::path() : file.parent_path(),
+                       registry);
 }
 
 }  // namespace ppfc::sim

@@ -282,10 +282,12 @@ TEST_P(Corpus, IsRefusedCleanly) {
     wrap = in / (c.wrap + "_with_" + fs::path(c.file).stem().string() + ".json");
     std::ofstream(wrap) << w.dump(2) << "\n";
   }
-  const std::vector<std::pair<std::string, std::string>> vars = {{"{file}", file.string()},
-                                                                 {"{wrap}", wrap.string()},
-                                                                 {"{out}", (cwd / "out").string()},
-                                                                 {"{corpus}", kCorpus.string()}};
+  const std::vector<std::pair<std::string, std::string>> vars = {
+      {"{file}", file.string()},
+      {"{wrap}", wrap.string()},
+      {"{out}", (cwd / "out").string()},
+      {"{corpus}", kCorpus.string()},
+      {"{source}", (kCorpus / ".." / "..").lexically_normal().string()}};
   std::vector<std::string> args;
   for (const auto& a : c.args) args.push_back(substitute(a, vars));
 

@@ -1,11 +1,17 @@
 // The ppfc simulate command: outputs on a short run, and a clear error for a bad file.
 #include <gtest/gtest.h>
 
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 #include <string>
+#include <vector>
 
 namespace {
 
@@ -60,6 +66,55 @@ TEST(SimulateCli, BadScenarioFileIsAClearError) {
   EXPECT_NE(r.output.find("ocp.hp"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find(file.string()), std::string::npos) << r.output;
   std::filesystem::remove(file);
+}
+
+// A first run with no JSON (issue 16): another arm, its links and tool, and a CSV
+// circle; the surface is the plane fitted to the path, checked here from the CSV itself.
+TEST(SimulateCli, RobotToolAndPathFromFlagsAlone) {
+  const auto dir = std::filesystem::temp_directory_path() / "ppfc_simulate_flags_test";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const auto csv = dir / "circle.csv";
+  // 20 mm circle 0.8 mm (the default layer height h_d) above a plate at z = 0.30 m in
+  // front of the UR5e, the tool pointing down.
+  const Eigen::Vector3d centre(-0.45, -0.13, 0.30);
+  constexpr double kH = 0.0008;
+  {
+    std::ofstream out(csv);
+    out.precision(17);
+    out << "x,y,z,nx,ny,nz\n";
+    for (int i = 0; i <= 120; ++i) {
+      const double a = 2.0 * std::numbers::pi * i / 120;
+      out << centre.x() + 0.01 * std::cos(a) << "," << centre.y() + 0.01 * std::sin(a) << ","
+          << centre.z() + kH << ",0,0,-1\n";
+    }
+  }
+  const auto out = dir / "run";
+  const auto r = run("simulate --quiet --no-timing --urdf " + std::string(PPFC_SOURCE_DIR) +
+                     "/robots/ur5e.urdf --base base_link --tip tool0 --tool 0,0,0.1,0,0,0 --path " +
+                     csv.string() + " --out " + out.string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("no --surface: printing on the plane"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("no robot.acceleration_limits"), std::string::npos) << r.output;
+  const nlohmann::json summary = nlohmann::json::parse(std::ifstream(out / "summary.json"));
+  EXPECT_TRUE(summary.at("completed").get<bool>()) << summary.dump(1);
+  EXPECT_LE(summary.at("lateral_error_mm").at("rms").get<double>(), 0.01);
+  EXPECT_EQ(summary.at("joint_limit_violations").get<int>(), 0);
+  const nlohmann::json scenario = nlohmann::json::parse(std::ifstream(out / "scenario.json"));
+  EXPECT_NE(scenario.at("robot").at("urdf").get<std::string>().find("ur5e.urdf"),
+            std::string::npos);
+  EXPECT_EQ(scenario.at("robot").at("tip_link"), "tool0");
+  EXPECT_DOUBLE_EQ(scenario.at("robot").at("tool").at("z").get<double>(), 0.1);
+  EXPECT_EQ(scenario.at("surface").at("shape"), "plane");
+  // The plate under the circle: the mean of p + h_d n_d over the CSV's 121 rows (the
+  // first and last coincide, so the mean lies 1/121 of the radius off the centre in x).
+  const auto origin = scenario.at("surface").at("plane").at("origin").get<std::vector<double>>();
+  EXPECT_NEAR(origin[0], centre.x() + 0.01 / 121, 1e-12);
+  EXPECT_NEAR(origin[1], centre.y(), 1e-12);
+  EXPECT_NEAR(origin[2], centre.z(), 1e-12);
+  const auto normal = scenario.at("surface").at("plane").at("normal").get<std::vector<double>>();
+  EXPECT_NEAR(normal[2], 1.0, 1e-12);
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

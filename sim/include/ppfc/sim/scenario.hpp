@@ -246,6 +246,12 @@ struct Scenario {
 [[nodiscard]] Scenario load_scenario(
     const std::filesystem::path& file,
     const problems::CostTermRegistry& registry = problems::builtin_term_registry());
+/// A scenario file (empty: the embedded default) with `overrides`, a JSON object merged
+/// over it (RFC 7386 merge patch) before it is read, so every default and check applies
+/// to the result as to a file: what `ppfc simulate --urdf ... --path ...` reads.
+[[nodiscard]] Scenario load_scenario_with_overrides(
+    const std::filesystem::path& file, std::string_view overrides,
+    const problems::CostTermRegistry& registry = problems::builtin_term_registry());
 /// Parses JSON text; `source` names it in error messages; relative file names are
 /// resolved against `base_directory` (empty: the current directory).
 [[nodiscard]] Scenario parse_scenario(
