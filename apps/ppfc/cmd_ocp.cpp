@@ -5,8 +5,10 @@
 
 #include <iostream>
 #include <sstream>
+#include <vector>
 
 #include "command.hpp"
+#include "plugins.hpp"
 #include "ppfc/nlp/derivative_checker.hpp"
 #include "ppfc/problems/ocp.hpp"
 #include "ppfc/problems/variants.hpp"
@@ -28,9 +30,10 @@ struct Instance {
   std::unique_ptr<ppfc::problems::PpfcOcp> ocp;
 };
 
-Instance load(const std::string& path) {
+Instance load(const std::string& path, const std::vector<std::string>& plugins) {
   Instance in;
-  const ppfc::problems::CostTermRegistry registry = ppfc::problems::builtin_term_registry();
+  ppfc::problems::CostTermRegistry registry = ppfc::problems::builtin_term_registry();
+  ppfc::app::load_plugins(plugins, registry);
   in.file = ppfc::sim::load_ocp_problem(path, registry);
   const auto& sc = in.file.scenario;
   auto chain = ppfc::sim::make_chain(sc);
@@ -46,8 +49,8 @@ Instance load(const std::string& path) {
   return in;
 }
 
-int run_eval(const std::string& path) {
-  Instance in = load(path);
+int run_eval(const std::string& path, const std::vector<std::string>& plugins) {
+  Instance in = load(path, plugins);
   const auto e = in.ocp->evaluate(in.file.mu);
   ordered_json out;
   out["problem"] = path;
@@ -74,8 +77,8 @@ int run_eval(const std::string& path) {
   return 0;
 }
 
-int run_check(const std::string& path, double tolerance) {
-  Instance in = load(path);
+int run_check(const std::string& path, double tolerance, const std::vector<std::string>& plugins) {
+  Instance in = load(path, plugins);
   std::vector<std::size_t> K;
   in.ocp->track(in.file.mu, K);
   in.ocp->freeze_segments(K);
@@ -99,12 +102,14 @@ const ppfc::app::CommandRegistration kOcp{ppfc::app::Command{
       auto problem = std::make_shared<std::string>();
       auto tolerance = std::make_shared<double>(1e-6);
       auto mode = std::make_shared<std::string>();
+      auto plugins = std::make_shared<std::vector<std::string>>();
       CLI::App* eval = sub.add_subcommand("eval",
                                           "Evaluate every cost term, the total, the "
                                           "gradient, the segments and predicted poses");
       eval->add_option("--problem", *problem, "Problem file (JSON, docs/ocp-eval.md)")
           ->required()
           ->check(CLI::ExistingFile);
+      ppfc::app::add_plugin_option(*eval, *plugins);
       eval->callback([mode] { *mode = "eval"; });
       CLI::App* check = sub.add_subcommand("check",
                                            "Check the derivatives against central "
@@ -114,9 +119,11 @@ const ppfc::app::CommandRegistration kOcp{ppfc::app::Command{
           ->check(CLI::ExistingFile);
       check->add_option("--tolerance", *tolerance, "Normwise relative tolerance (1e-6)")
           ->check(ppfc::app::positive_finite());
+      ppfc::app::add_plugin_option(*check, *plugins);
       check->callback([mode] { *mode = "check"; });
-      return [problem, tolerance, mode] {
-        return *mode == "eval" ? run_eval(*problem) : run_check(*problem, *tolerance);
+      return [problem, tolerance, mode, plugins] {
+        return *mode == "eval" ? run_eval(*problem, *plugins)
+                               : run_check(*problem, *tolerance, *plugins);
       };
     }}};
 

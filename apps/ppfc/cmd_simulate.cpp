@@ -7,8 +7,10 @@
 #include <iostream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "command.hpp"
+#include "plugins.hpp"
 #include "ppfc/plot/run_plots.hpp"
 #include "ppfc/problems/path.hpp"
 #include "ppfc/problems/variants.hpp"
@@ -28,11 +30,13 @@ struct SimulateOptions {
   bool no_timing = false;
   double duration = 0.0;
   ppfc::app::RobotPathFlags robot_path;
+  std::vector<std::string> plugins;
 };
 
 int run_simulate(const SimulateOptions& o) {
-  // The cost terms a scenario may name: every built-in one.
-  const ppfc::problems::CostTermRegistry registry = ppfc::problems::builtin_term_registry();
+  // The cost terms a scenario may name: every built-in one and the plugins' ones.
+  ppfc::problems::CostTermRegistry registry = ppfc::problems::builtin_term_registry();
+  ppfc::app::load_plugins(o.plugins, registry);
   ppfc::sim::Scenario scenario =
       ppfc::app::load_scenario_with_flags(o.scenario, o.robot_path, registry);
   if (scenario.robot.acceleration_limits.empty()) {
@@ -138,6 +142,7 @@ const ppfc::app::CommandRegistration kSimulate{ppfc::app::Command{
       sub.add_option("--duration", o->duration, "Limit the simulated time [s]")
           ->check(ppfc::app::positive_finite());
       ppfc::app::add_robot_path_flags(sub, o->robot_path);
+      ppfc::app::add_plugin_option(sub, o->plugins);
       sub.add_flag("--quiet", o->quiet, "No progress bar");
       sub.add_flag("--no-timing", o->no_timing,
                    "Write solve times as 0: the same scenario then gives bit-identical outputs");

@@ -1,7 +1,7 @@
 # cmake -P script: install BUILD_DIR to WORK_DIR/prefix; configure and build against it
 # SOURCE_DIR/examples (running every example executable), the components check (a
 # consumer of nlp + gpsqp only, on a machine without the other dependencies) and the
-# header check (every public header compiles on its own).
+# header check (every public header compiles on its own), and the tutorial's plugin.
 file(REMOVE_RECURSE ${WORK_DIR})
 set(prefix ${WORK_DIR}/prefix)
 execute_process(COMMAND ${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${prefix}
@@ -44,6 +44,33 @@ foreach(exe components_hs071 components_registry)
     message(FATAL_ERROR "${exe} failed (${rc})")
   endif()
 endforeach()
+# The tutorial's plugin, extracted verbatim from docs/tutorial-new-cost-term.md, built
+# against the package and run by the installed program: the scenario naming its term is
+# refused without --plugin and runs with it.
+include(${tests_install}/extract_tutorial.cmake)
+extract_tutorial(${SOURCE_DIR}/docs/tutorial-new-cost-term.md ${WORK_DIR}/tutorial)
+build_against_package(tutorial ${WORK_DIR}/tutorial ${WORK_DIR}/tutorial/build)
+set(ppfc_program ${prefix}/bin/ppfc)
+execute_process(COMMAND ${ppfc_program} simulate --quiet --duration 2
+  --scenario ${WORK_DIR}/tutorial/lead_angle.json
+  RESULT_VARIABLE rc ERROR_VARIABLE err OUTPUT_QUIET)
+if(NOT rc EQUAL 1 OR NOT err MATCHES "unknown cost term \"lead_angle\"")
+  message(FATAL_ERROR "without --plugin: expected the unknown term refused, got ${rc}: ${err}")
+endif()
+execute_process(COMMAND ${ppfc_program} simulate --quiet --duration 2
+  --plugin ${WORK_DIR}/tutorial/build/liblead_angle.so
+  --scenario ${WORK_DIR}/tutorial/lead_angle.json --out ${WORK_DIR}/tutorial/run
+  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+# 2 s of the 91 s path: not completed (3), every period solved.
+if(NOT rc EQUAL 3 OR NOT out MATCHES "solver failures: 0")
+  message(FATAL_ERROR "with --plugin: exit ${rc}\n${out}\n${err}")
+endif()
+file(READ ${WORK_DIR}/tutorial/run/scenario.json resolved)
+if(NOT resolved MATCHES "\"lead_angle\"")
+  message(FATAL_ERROR "the run's scenario.json does not list lead_angle")
+endif()
+message(STATUS "tutorial plugin: built from the tutorial's text and run by ppfc simulate --plugin")
+
 # Compile-only, so once is enough: the sanitizer build skips it.
 if(CHECK_HEADERS)
   build_against_package(headers ${tests_install}/headers ${WORK_DIR}/headers
