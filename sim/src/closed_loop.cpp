@@ -40,25 +40,25 @@ Statistic statistic(const std::vector<double>& values) {
   return s;
 }
 
-nlp::SolverOptions solver_options(const SolverConfig& c) {
-  nlp::SolverOptions o;
-  o.tolerance = c.tolerance;
-  o.max_iterations = c.max_iterations;
-  o.time_budget = c.time_budget;
-  o.print_level = c.print_level;
-  o.hessian = c.hessian;
-  for (const auto& [k, v] : c.backend) {
-    std::visit([&, key = k](const auto& x) { o.backend[key] = x; }, v);
-  }
-  return o;
-}
-
 ClosedLoop::ClosedLoop(Scenario scenario, RunOptions options,
                        const problems::CostTermRegistry& registry)
     : scenario_(std::move(scenario)),
       options_(std::move(options)),
       registry_(registry),
-      world_(build_world(scenario_)) {}
+      world_(build_world(scenario_)) {
+  // The scenario reader checked the solver options against the scenario's solver; a run
+  // may name another one (RunOptions::solver, --solver): refuse them here, before any
+  // output exists, not at the first solve.
+  const std::string solver = options_.solver.empty() ? scenario_.solver.name : options_.solver;
+  if (options_.controller.value_or(scenario_.controller.kind) == ControllerKind::kPpfc) {
+    if (const std::string refused =
+            nlp::make_solver(solver, make_solver_options(scenario_.solver))->option_problems();
+        !refused.empty()) {
+      throw ScenarioError("solver.backend: solver \"" + solver +
+                          "\" refuses its options: " + refused);
+    }
+  }
+}
 
 ClosedLoop::ClosedLoop(Scenario scenario, RunOptions options)
     : ClosedLoop(std::move(scenario), std::move(options), problems::builtin_term_registry()) {}
@@ -229,7 +229,7 @@ std::unique_ptr<control::Controller> ClosedLoop::make_controller(RunState& state
   co.solve_deadline = sc.controller.solve_deadline;
   co.projection = sc.controller.projection;
   auto ppfc = std::make_unique<control::PpfcController>(
-      ocp, nlp::make_solver(state.solver_name, solver_options(sc.solver)),
+      ocp, nlp::make_solver(state.solver_name, make_solver_options(sc.solver)),
       make_external_controller(sc, options_.external_off), co);
   // The hook points into `state`, which owns the controller and so outlives it.
   ppfc->set_solution_hook([faults = &sc.faults, active = &state.active, dt,

@@ -333,6 +333,14 @@ void read_solver(Reader r, SolverConfig& c) {
       }
     }
   }
+  // The backend judges its own options: created once here, a refused one fails while
+  // reading rather than at every solve (nlp::Solver::option_problems).
+  if (const std::string refused =
+          nlp::make_solver(c.name, make_solver_options(c))->option_problems();
+      !refused.empty()) {
+    r.fail_at(r.get("backend") != nullptr ? r.child("backend") : r.child("name"),
+              "solver \"" + c.name + "\" refuses its options: " + refused);
+  }
   r.finish();
 }
 

@@ -8,6 +8,7 @@
 #include <numbers>
 #include <string>
 #include <utility>
+#include <variant>
 
 #include "ppfc/kinematics/evaluate.hpp"
 #include "ppfc/kinematics/panda.hpp"
@@ -123,6 +124,19 @@ ProcessTargets process_targets(const Scenario& s, const problems::CostTermRegist
     t.desired_force = s.external_controller.desired_force;
   }
   return t;
+}
+
+nlp::SolverOptions make_solver_options(const SolverConfig& c) {
+  nlp::SolverOptions o;
+  o.tolerance = c.tolerance;
+  o.max_iterations = c.max_iterations;
+  o.time_budget = c.time_budget;
+  o.print_level = c.print_level;
+  o.hessian = c.hessian;
+  for (const auto& [k, v] : c.backend) {
+    std::visit([&, key = k](const auto& x) { o.backend[key] = x; }, v);
+  }
+  return o;
 }
 
 RobotOptions make_robot_options(const Scenario& s) {

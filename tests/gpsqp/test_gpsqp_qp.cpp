@@ -352,9 +352,11 @@ TEST(GpsqpQp, BadOptionsAreReported) {
   auto qp = random_qp(spec);
   for (auto [name, value] : std::vector<std::pair<std::string, std::string>>{
            {"linear_solver", "ma57"}, {"no_such_option", "1"}, {"cauchy_step", "sometimes"}}) {
-    auto r = solvers::make_gpsqp_solver(with_backend(name, value))->solve(qp);
+    const auto solver = solvers::make_gpsqp_solver(with_backend(name, value));
+    EXPECT_NE(solver->option_problems().find(name), std::string::npos) << name;
+    auto r = solver->solve(qp);
     EXPECT_EQ(r.status, SolveStatus::kInvalidOption) << name;
-    EXPECT_NE(r.message.find(name), std::string::npos) << r.message;
+    EXPECT_EQ(r.message, solver->option_problems());
   }
   nlp::SolverOptions o;
   o.backend["sparse_threshold"] = 1.5;  // not an integer

@@ -57,6 +57,7 @@ TEST(Scenario, RoundTripWritesEveryField) {
   EXPECT_EQ(j["simulation"]["start"]["q"].size(), 7u);
   // A non-default scenario round-trips too.
   auto m = d;
+  m.solver.name = "ipopt";  // the options below are Ipopt's (checked when read)
   m.solver.backend["mu_strategy"] = std::string("adaptive");
   m.solver.backend["max_cpu_time"] = 0.5;
   m.solver.backend["print_frequency_iter"] = 3;

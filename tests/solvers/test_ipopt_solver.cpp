@@ -91,9 +91,19 @@ TEST(IpoptSolver, BadOptionIsReportedNotIgnored) {
   nlp::SolverOptions o;
   o.backend["mu_strategy"] = std::string("no-such-strategy");
   auto p = hs071();
-  auto r = nlp::make_solver("ipopt", o)->solve(*p);
+  const auto solver = nlp::make_solver("ipopt", o);
+  // Up front, with Ipopt's own reason (its journal, not the console)...
+  const std::string refused = solver->option_problems();
+  EXPECT_NE(refused.find("mu_strategy = 'no-such-strategy'"), std::string::npos) << refused;
+  EXPECT_NE(refused.find("is not a valid setting"), std::string::npos) << refused;
+  // ... and from every solve.
+  auto r = solver->solve(*p);
   EXPECT_EQ(r.status, nlp::SolveStatus::kInvalidOption);
-  EXPECT_NE(r.message.find("mu_strategy"), std::string::npos) << r.message;
+  EXPECT_EQ(r.message, refused);
+  // Good options: nothing refused.
+  nlp::SolverOptions good;
+  good.backend["mu_strategy"] = std::string("monotone");
+  EXPECT_EQ(nlp::make_solver("ipopt", good)->option_problems(), "");
 }
 
 TEST(IpoptSolver, UnavailableLinearSolverIsRefusedBeforeIpoptSeesIt) {

@@ -1,11 +1,14 @@
 #include "ppfc/solvers/ipopt_solver.hpp"
 
 #include <IpIpoptApplication.hpp>
+#include <IpJournalist.hpp>
 #include <IpSolveStatistics.hpp>
 #include <IpTNLP.hpp>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdarg>
+#include <cstdio>
 #include <limits>
 #include <sstream>
 
@@ -246,20 +249,66 @@ struct IpoptSolver::Impl {
   nlp::Vector grad, jac;  // evaluate_result workspace
 };
 
+namespace {
+
+// Keeps what Ipopt says about a refused option (its journal, printed to the console
+// otherwise), so that the refusal names the reason: "Setting: "x" is not a valid setting
+// for Option: mu_strategy. ...".
+class CapturingJournal : public Ipopt::Journal {
+ public:
+  CapturingJournal() : Ipopt::Journal("ppfc_options", Ipopt::J_STRONGWARNING) {}
+  std::string text;
+
+ protected:
+  void PrintImpl(Ipopt::EJournalCategory, Ipopt::EJournalLevel, const char* str) override {
+    text += str;
+  }
+  void PrintfImpl(Ipopt::EJournalCategory, Ipopt::EJournalLevel, const char* format,
+                  va_list ap) override {
+    char buffer[512];
+    std::vsnprintf(buffer, sizeof buffer, format, ap);
+    text += buffer;
+  }
+  void FlushBufferImpl() override {}
+};
+
+// "a.  b\n" -> "a. b": one line for a message.
+std::string one_line(const std::string& text) {
+  std::string out;
+  for (const char c : text) {
+    const char d = (c == '\n' || c == '\r' || c == '\t') ? ' ' : c;
+    if (d == ' ' && (out.empty() || out.back() == ' ')) continue;
+    out += d;
+  }
+  while (!out.empty() && out.back() == ' ') out.pop_back();
+  return out;
+}
+
+}  // namespace
+
 IpoptSolver::IpoptSolver(const SolverOptions& options, const IpoptExtraOptions& extra)
     : options_(options), extra_(extra), impl_(std::make_unique<Impl>()) {
-  impl_->app = IpoptApplicationFactory();
+  // No console unless output is asked for: refused options are reported in
+  // option_problems(), not printed.
+  impl_->app = new Ipopt::IpoptApplication(options.print_level > 0);
+  Ipopt::SmartPtr<CapturingJournal> journal = new CapturingJournal();
+  impl_->app->Jnlst()->AddJournal(Ipopt::GetRawPtr(journal));
   impl_->tnlp = new TnlpAdapter();
   auto opts = impl_->app->Options();
   std::ostringstream errors;
+  const auto refused = [&](const std::string& k, const auto& v) {
+    errors << (errors.tellp() > 0 ? "; " : "") << "option " << k << " = " << v;
+    if (!journal->text.empty()) errors << ": " << one_line(journal->text);
+    journal->text.clear();
+  };
   auto set_str = [&](const std::string& k, const std::string& v) {
-    if (!opts->SetStringValue(k, v)) errors << "option " << k << " = '" << v << "' rejected; ";
+    if (!opts->SetStringValue(k, v)) refused(k, "'" + v + "'");
   };
   auto set_num = [&](const std::string& k, double v) {
-    if (!opts->SetNumericValue(k, v)) errors << "option " << k << " = " << v << " rejected; ";
+    if (!opts->SetNumericValue(k, v)) refused(k, v);
   };
   auto set_int = [&](const std::string& k, int v) {
-    if (!opts->SetIntegerValue(k, v)) errors << "option " << k << " = " << v << " rejected; ";
+    if (!opts->SetIntegerValue(k, v)) refused(k, v);
   };
   set_str("sb", "yes");  // no banner
   set_int("print_level", std::clamp(options.print_level, 0, 12));
@@ -273,8 +322,9 @@ IpoptSolver::IpoptSolver(const SolverOptions& options, const IpoptExtraOptions& 
     if (key == "linear_solver" && std::holds_alternative<std::string>(value) &&
         std::get<std::string>(value) != "mumps") {
       // Debian's Ipopt has MUMPS only; ma97 would even exit(1) the process.
-      errors << "option linear_solver = '" << std::get<std::string>(value)
-             << "' is not available in this Ipopt build (only mumps); ";
+      errors << (errors.tellp() > 0 ? "; " : "") << "option linear_solver = '"
+             << std::get<std::string>(value)
+             << "' is not available in this Ipopt build (only mumps)";
       continue;
     }
     if (std::holds_alternative<int>(value)) {
@@ -287,11 +337,17 @@ IpoptSolver::IpoptSolver(const SolverOptions& options, const IpoptExtraOptions& 
   }
   impl_->option_error = errors.str();
   if (impl_->option_error.empty() && impl_->app->Initialize() != Ipopt::Solve_Succeeded) {
-    impl_->option_error = "Ipopt failed to initialise";
+    impl_->option_error = "Ipopt failed to initialise: " + one_line(journal->text);
   }
+  // Silent from here: the solves report through SolveResult.
+  journal->SetAllPrintLevels(Ipopt::J_NONE);
 }
 
 IpoptSolver::~IpoptSolver() = default;
+
+std::string IpoptSolver::option_problems() const {
+  return impl_->option_error;
+}
 
 void IpoptSolver::solve(nlp::Problem& problem, SolveResult& result, StartPoint start) {
   Stopwatch clock;

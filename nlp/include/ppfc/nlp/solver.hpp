@@ -176,6 +176,11 @@ class Solver {
   // the status and message say what happened.
   virtual void solve(Problem& problem, SolveResult& result,
                      StartPoint start = StartPoint::kProblemInitial) = 0;
+  // What the backend refused of its options (SolverOptions::backend and the common
+  // ones), "" if it accepted them all. A solver with refused options returns
+  // kInvalidOption with this text from every solve, so a program can refuse its input
+  // up front instead (the scenario reader does: solver.backend).
+  virtual std::string option_problems() const { return {}; }
 
   SolveResult solve(Problem& problem) {
     SolveResult r;

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "ppfc/kinematics/chain.hpp"
+#include "ppfc/nlp/solver.hpp"
 #include "ppfc/problems/cost_registry.hpp"
 #include "ppfc/problems/path.hpp"
 #include "ppfc/problems/stage.hpp"
@@ -27,6 +28,8 @@ namespace ppfc::sim {
 /// The raster on the nominal surface, the fillet's weld path, or the CSV file.
 [[nodiscard]] problems::Path make_path(const Scenario& scenario);
 [[nodiscard]] RobotOptions make_robot_options(const Scenario& scenario);
+/// The nlp::SolverOptions of the scenario's solver section.
+[[nodiscard]] nlp::SolverOptions make_solver_options(const SolverConfig& solver);
 
 /// The OCP's cost terms: ocp.costs created with `registry` (default: every built-in
 /// term), or paper_cost_terms(ocp.weights) when empty.

@@ -138,6 +138,7 @@ class GpsqpSolver final : public Solver {
   // an invalid problem, an evaluation error or an exception.
   void solve(nlp::Problem& problem, SolveResult& result, StartPoint start) override;
   using Solver::solve;
+  std::string option_problems() const override { return option_error_; }
 
  private:
   friend std::unique_ptr<Solver> make_gpsqp_solver(const SolverOptions& options);

@@ -41,6 +41,7 @@ class IpoptSolver final : public Solver {
   const SolverOptions& options() const override { return options_; }
   void solve(nlp::Problem& problem, SolveResult& result, StartPoint start) override;
   using Solver::solve;
+  std::string option_problems() const override;
 
  private:
   struct Impl;
