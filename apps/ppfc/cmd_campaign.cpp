@@ -12,7 +12,9 @@
 #include <string>
 
 #include "command.hpp"
+#include "ppfc/problems/variants.hpp"
 #include "ppfc/sim/campaign.hpp"
+#include "simulate_flags.hpp"
 
 namespace {
 
@@ -43,6 +45,7 @@ struct CampaignCliOptions {
   std::string out;
   bool no_faults = false;
   bool quiet = false;
+  ppfc::app::RobotPathFlags robot;
 };
 
 int run_campaign_command(CampaignCliOptions o) {
@@ -50,6 +53,11 @@ int run_campaign_command(CampaignCliOptions o) {
   if (!o.segment_switching.empty()) {
     o.campaign.segment_switching = ppfc::sim::parse_enum<ppfc::problems::SegmentSwitching>(
         o.segment_switching, "--segment-switching");
+  }
+  if (o.robot.any()) {
+    // Read and checked as a scenario would be (links, tool, start postures, limits).
+    o.campaign.robot_from =
+        ppfc::app::load_scenario_with_flags("", o.robot, ppfc::problems::builtin_term_registry());
   }
   // Refuse an unusable output folder before hours of simulation, not after.
   const std::filesystem::path out =
@@ -108,6 +116,7 @@ const ppfc::app::CommandRegistration kCampaign{ppfc::app::Command{
       sub.add_option("--segment-switching", o->segment_switching,
                      "Algorithm 1's switching rule (default: the scenario's)")
           ->check(CLI::IsMember({"end_plane", "bisector"}));
+      ppfc::app::add_robot_flags(sub, o->robot);
       sub.add_option("--out", o->out, "Folder for campaign.csv and campaign.json");
       sub.add_flag("--quiet", o->quiet, "No progress lines");
       return [o] { return run_campaign_command(*o); };

@@ -39,11 +39,7 @@ int run_simulate(const SimulateOptions& o) {
   ppfc::app::load_plugins(o.plugins, registry);
   ppfc::sim::Scenario scenario =
       ppfc::app::load_scenario_with_flags(o.scenario, o.robot_path, registry);
-  if (scenario.robot.acceleration_limits.empty()) {
-    std::cerr << "ppfc simulate: warning: no robot.acceleration_limits for " << scenario.robot.urdf
-              << ": the OCP bounds no joint acceleration and the plant counts no acceleration "
-                 "violation (give them in the scenario, docs/scenario.md)\n";
-  }
+  ppfc::app::warn_missing_limits(scenario, "ppfc simulate");
   if (o.duration > 0.0) {
     if (o.duration / scenario.ocp.dt > ppfc::sim::kMaxPeriods) {
       std::ostringstream os;

@@ -201,12 +201,16 @@ std::string with_flag_hint(const std::string& message, const RobotPathFlags& f) 
 
 }  // namespace
 
-void add_robot_path_flags(CLI::App& sub, RobotPathFlags& f) {
+void add_robot_flags(CLI::App& sub, RobotPathFlags& f) {
   sub.add_option("--urdf", f.urdf, "Robot description (URDF file) instead of the scenario's")
       ->check(CLI::ExistingFile);
   sub.add_option("--base", f.base, "Base link of the chain (the world frame)");
   sub.add_option("--tip", f.tip, "Tip link of the chain (the flange)");
   sub.add_option("--tool", f.tool, "Tool (TCP) in the tip frame: x,y,z[,roll,pitch,yaw] [m, rad]");
+}
+
+void add_robot_path_flags(CLI::App& sub, RobotPathFlags& f) {
+  add_robot_flags(sub, f);
   sub.add_option("--path", f.path, "Path CSV (x,y,z,nx,ny,nz per row, docs/path.md)")
       ->check(CLI::ExistingFile);
   sub.add_option("--surface", f.surface,
@@ -236,6 +240,13 @@ sim::Scenario load_scenario_with_flags(const std::string& scenario_file, const R
     s = load(patch);
   }
   return s;
+}
+
+void warn_missing_limits(const sim::Scenario& scenario, const std::string& command) {
+  if (!scenario.robot.acceleration_limits.empty()) return;
+  std::cerr << command << ": warning: no robot.acceleration_limits for " << scenario.robot.urdf
+            << ": the OCP bounds no joint acceleration and the plant counts no acceleration "
+               "violation (give them in the scenario, docs/scenario.md)\n";
 }
 
 }  // namespace ppfc::app

@@ -20,6 +20,8 @@ struct RobotPathFlags {
 };
 
 void add_robot_path_flags(CLI::App& sub, RobotPathFlags& flags);
+// --urdf, --base, --tip, --tool only (`ppfc campaign` draws its own paths and surfaces).
+void add_robot_flags(CLI::App& sub, RobotPathFlags& flags);
 
 // The scenario file `scenario_file` (empty: the embedded one) with the flags applied.
 // Without --surface, a --path CSV run on the embedded scenario prints on the plane
@@ -29,5 +31,9 @@ void add_robot_path_flags(CLI::App& sub, RobotPathFlags& flags);
 sim::Scenario load_scenario_with_flags(const std::string& scenario_file,
                                        const RobotPathFlags& flags,
                                        const problems::CostTermRegistry& registry);
+
+// Warns on stderr (as `command`) when the robot has no acceleration limits: neither the
+// OCP nor the plant then bounds or counts joint accelerations.
+void warn_missing_limits(const sim::Scenario& scenario, const std::string& command);
 
 }  // namespace ppfc::app

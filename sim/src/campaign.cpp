@@ -33,6 +33,10 @@ Scenario random_scenario(const CampaignOptions& o, int index, CampaignRun& drawn
   auto pick = [&](int n) { return std::uniform_int_distribution<int>(0, n - 1)(rng); };
 
   Scenario s = default_scenario();
+  if (o.robot_from) {
+    s.robot = o.robot_from->robot;
+    s.simulation.start = o.robot_from->simulation.start;
+  }
   s.name = "campaign-" + std::to_string(index);
   s.solver.name = o.solver;
   if (o.segment_switching) s.path.segment_switching = *o.segment_switching;
@@ -82,7 +86,7 @@ Scenario random_scenario(const CampaignOptions& o, int index, CampaignRun& drawn
   // Start configuration: IK from a perturbed seed onto a point a few millimetres off.
   s.simulation.start.offset =
       Eigen::Vector3d(uniform(-0.003, 0.003), uniform(-0.003, 0.003), uniform(0.0, 0.004));
-  s.simulation.start.seed = panda_home();
+  if (!o.robot_from) s.simulation.start.seed = panda_home();
   for (Eigen::Index a = 0; a < s.simulation.start.seed.size(); ++a) {
     s.simulation.start.seed[a] += uniform(-0.15, 0.15);
   }
@@ -191,6 +195,9 @@ std::string campaign_table(const CampaignSummary& c, const CampaignOptions& o) {
   os << std::fixed;
   os << "campaign: " << c.runs << " runs, seed " << o.seed << ", solver " << o.solver
      << (o.faults ? ", with injected faults" : "") << "\n";
+  const RobotConfig robot = o.robot_from ? o.robot_from->robot : default_scenario().robot;
+  os << "  robot                   " << robot.urdf << " (" << robot.base_link << " to "
+     << robot.tip_link << ")\n";
   os << "  started                 " << c.started
      << " (setup failures: " << (c.failures.count("setup") ? c.failures.at("setup") : 0) << ")\n";
   os << "  completed               " << c.completed << " of " << c.runs << " ("
@@ -223,6 +230,7 @@ std::string campaign_json(const CampaignSummary& c, const CampaignOptions& o) {
   j["seed"] = o.seed;
   j["solver"] = o.solver;
   j["faults_injected"] = o.faults;
+  j["robot"] = o.robot_from ? o.robot_from->robot.urdf : default_scenario().robot.urdf;
   j["started"] = c.started;
   j["completed"] = c.completed;
   j["completion_rate"] = c.runs ? static_cast<double>(c.completed) / c.runs : 0.0;

@@ -22,4 +22,9 @@ if(TARGET ppfc_cli)
   add_test(NAME campaign.small_campaign_is_safe
     COMMAND ppfc_cli campaign --runs 3 --seed 11 --quiet)
   set_tests_properties(campaign.small_campaign_is_safe PROPERTIES TIMEOUT 900)
+  # Another arm (issue 16): the project's own 6-joint UR5e through the same draws.
+  add_test(NAME campaign.ur5e_campaign_is_safe
+    COMMAND ppfc_cli campaign --runs 3 --seed 5 --urdf ${PROJECT_SOURCE_DIR}/robots/ur5e.urdf
+      --base base_link --tip tool0 --tool 0,0,0.1 --quiet)
+  set_tests_properties(campaign.ur5e_campaign_is_safe PROPERTIES TIMEOUT 900)
 endif()

@@ -30,6 +30,10 @@ struct CampaignOptions {
   bool faults = true;  // also inject random fault windows (sim/faults.hpp)
   // path.segment_switching; empty: the scenario default.
   std::optional<problems::SegmentSwitching> segment_switching;
+  // Another arm (`ppfc campaign --urdf ...`): the robot section and the start postures
+  // of this (read and checked) scenario replace the Panda's in every run; the surfaces,
+  // paths and faults are drawn as for the Panda, around the letter's workspace.
+  std::optional<Scenario> robot_from;
 };
 
 // What was drawn for one run, and how it went.
