@@ -40,6 +40,12 @@ Statistic statistic(const std::vector<double>& values) {
   return s;
 }
 
+const char* speed_window_description() {
+  return "t >= simulation.settling_time (start transient), modes normal and reuse, and arc "
+         "length before the last 2 v_d controller.stop_time of the path (the stop ramp "
+         "lowers the desired speed over the last v_d stop_time)";
+}
+
 nlp::SolverOptions solver_options(const SolverConfig& c) {
   nlp::SolverOptions o;
   o.tolerance = c.tolerance;
@@ -130,13 +136,14 @@ struct ClosedLoop::RunState {
   SensorReading reading, truth, held;
   ContactReading contact;
   RunSummary sum;
-  std::vector<double> lateral, axis, height, speed, solve_ms, iters, outers;
+  std::vector<double> lateral, axis, height, tool_speed, arc_rate, solve_ms, iters, outers;
   nlp::SolveTimers timer_sum;  // over the solved periods
   nlp::SolveCounters counter_sum;
   const int substeps;  // robot steps per control period
   const long max_periods;
   Eigen::VectorXd previous_cmd, ramp;
   double prev_arc = 0.0;
+  Eigen::Vector3d tool_velocity = Eigen::Vector3d::Zero();
   PeriodRecord rec;  // reused: its vectors and strings are allocated once
 };
 
@@ -259,7 +266,8 @@ void ClosedLoop::activate_faults(RunState& state, double t) const {
 
 control::Measurement ClosedLoop::measure(RunState& state, double t) const {
   const unsigned active = state.active;
-  kinematics::compute_pose(world_.chain, state.kin, state.robot.q());
+  // The Jacobian too: the tool's velocity J_p q' gives the logged tool speed.
+  kinematics::compute_jacobian(world_.chain, state.kin, state.robot.q());
   const Eigen::Vector3d& position = state.kin.position;
   const Eigen::Vector3d& axis = state.kin.axis;
   SensorReading& reading = state.reading;
@@ -320,7 +328,9 @@ void ClosedLoop::record_period(RunState& state, long k, const control::Measureme
   rec.axis_error_deg =
       std::acos(std::clamp(state.kin.axis.dot(rec.desired_axis), -1.0, 1.0)) * 180.0 / M_PI;
   rec.height_error = rec.height_true - scenario_.external_controller.h_d;
-  rec.speed = k == 0 ? 0.0 : (rec.arc_length - state.prev_arc) / state.dt;
+  state.tool_velocity.noalias() = state.kin.jacobian.topRows<3>() * m.qd;
+  rec.tool_speed = path.segment(rec.segment).e.dot(state.tool_velocity);
+  rec.arc_length_rate = k == 0 ? 0.0 : (rec.arc_length - state.prev_arc) / state.dt;
   state.prev_arc = rec.arc_length;
   rec.solve_time = options_.record_timing ? st.solve_time : 0.0;
   rec.iterations = st.iterations;
@@ -357,9 +367,10 @@ void ClosedLoop::accumulate(RunState& state, double t) const {
     state.lateral.push_back(1e3 * rec.lateral_error);
     state.axis.push_back(rec.axis_error_deg);
     if (std::isfinite(rec.height_error)) state.height.push_back(1e3 * rec.height_error);
-    // Progress speed away from the start and the stopping ramp at the end.
+    // Speeds away from the start and the stop ramp (speed_window_description()).
     if (moving && rec.arc_length < path.length() - sc.ocp.v_d * 2.0 * sc.controller.stop_time) {
-      state.speed.push_back(1e3 * rec.speed);
+      state.tool_speed.push_back(1e3 * rec.tool_speed);
+      state.arc_rate.push_back(1e3 * rec.arc_length_rate);
     }
   }
   // Solver figures only over the periods that solved an OCP (not the final braking).
@@ -395,7 +406,10 @@ RunSummary ClosedLoop::finish_summary(RunState& state) const {
   sum.lateral_error_mm = statistic(state.lateral);
   sum.axis_error_deg = statistic(state.axis);
   sum.height_error_mm = statistic(state.height);
-  sum.speed_mm_s = statistic(state.speed);
+  sum.tool_speed_mm_s = statistic(state.tool_speed);
+  for (double& v : state.tool_speed) v -= sum.v_d_mm_s;
+  sum.tool_speed_error_mm_s = statistic(state.tool_speed);
+  sum.arc_length_rate_mm_s = statistic(state.arc_rate);
   sum.solve_time_ms = statistic(state.solve_ms);
   sum.iterations = statistic(state.iters);
   sum.outer_iterations = statistic(state.outers);

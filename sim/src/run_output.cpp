@@ -68,8 +68,9 @@ void write_records_csv(const std::vector<PeriodRecord>& records,
   for (int a = 1; a <= n; ++a) os << ",q" << a;
   for (int a = 1; a <= n; ++a) os << ",qd" << a;
   os << ",px,py,pz,nx,ny,nz,pdx,pdy,pdz,ndx,ndy,ndz,segment,lambda,arc_length,height_valid,"
-        "height_measured,height_true,lateral_error,axis_error_deg,height_error,speed,"
-        "solve_time,iterations,outer_iterations,status,mode,limited_joints,normal_velocity,"
+        "height_measured,height_true,lateral_error,axis_error_deg,height_error,tool_speed,"
+        "arc_length_rate,solve_time,iterations,outer_iterations,status,mode,limited_joints,normal_"
+        "velocity,"
         "fault,event\n";
   for (const auto& r : records) {
     os << r.time;
@@ -80,10 +81,11 @@ void write_records_csv(const std::vector<PeriodRecord>& records,
     }
     os << ',' << r.segment << ',' << r.lambda << ',' << r.arc_length << ','
        << (r.height_valid ? 1 : 0) << ',' << r.height_measured << ',' << r.height_true << ','
-       << r.lateral_error << ',' << r.axis_error_deg << ',' << r.height_error << ',' << r.speed
-       << ',' << r.solve_time << ',' << r.iterations << ',' << r.outer_iterations << ','
-       << r.solve_status << ',' << control::to_string(r.mode) << ',' << r.limited_joints << ','
-       << r.normal_velocity << ',' << csv_field(r.fault) << ',' << csv_field(r.event) << '\n';
+       << r.lateral_error << ',' << r.axis_error_deg << ',' << r.height_error << ',' << r.tool_speed
+       << ',' << r.arc_length_rate << ',' << r.solve_time << ',' << r.iterations << ','
+       << r.outer_iterations << ',' << r.solve_status << ',' << control::to_string(r.mode) << ','
+       << r.limited_joints << ',' << r.normal_velocity << ',' << csv_field(r.fault) << ','
+       << csv_field(r.event) << '\n';
   }
   write_text_file(file, os.str());
 }
@@ -103,8 +105,11 @@ std::string summary_json(const RunSummary& s) {
   j["lateral_error_mm"] = stat_json(s.lateral_error_mm);
   j["axis_misalignment_deg"] = stat_json(s.axis_error_deg);
   j["layer_height_error_mm"] = stat_json(s.height_error_mm);
-  j["progress_speed_mm_s"] = stat_json(s.speed_mm_s);
   j["desired_speed_mm_s"] = s.v_d_mm_s;
+  j["tool_speed_mm_s"] = stat_json(s.tool_speed_mm_s);
+  j["tool_speed_error_mm_s"] = stat_json(s.tool_speed_error_mm_s);
+  j["arc_length_rate_mm_s"] = stat_json(s.arc_length_rate_mm_s);
+  j["speed_window"] = speed_window_description();
   j["desired_layer_height_mm"] = s.desired_height_mm;
   j["solve_time_ms"] = stat_json(s.solve_time_ms);
   j["iterations"] = stat_json(s.iterations);
@@ -152,7 +157,9 @@ std::string summary_table(const RunSummary& s) {
   row("lateral error [mm]", s.lateral_error_mm, 4);
   row("axis misalignment [deg]", s.axis_error_deg, 4);
   row("layer height error [mm]", s.height_error_mm, 4);
-  row("progress speed [mm/s]", s.speed_mm_s, 3);
+  row("tool speed along path [mm/s]", s.tool_speed_mm_s, 3);
+  row("  minus v_d [mm/s]", s.tool_speed_error_mm_s, 3);
+  row("arc-length rate [mm/s]", s.arc_length_rate_mm_s, 3);
   os << std::left << std::setw(30) << "  desired speed v_d [mm/s]" << std::right
      << std::setprecision(3) << std::setw(11) << s.v_d_mm_s << "\n";
   if (s.controller == "ppfc") {

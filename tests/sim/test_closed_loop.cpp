@@ -28,7 +28,7 @@ TEST(ClosedLoop, DefaultScenarioWithGpsqpCompletesThePathWithinTheAcceptanceFigu
   EXPECT_TRUE(s.completed) << "progress " << s.progress << " of " << s.path_length;
   EXPECT_NEAR(s.progress, s.path_length, 1e-3);
   expect_acceptance(s);
-  EXPECT_NEAR(s.speed_mm_s.mean, s.v_d_mm_s, 0.1 * s.v_d_mm_s);
+  EXPECT_NEAR(s.tool_speed_mm_s.mean, s.v_d_mm_s, 0.1 * s.v_d_mm_s);
   std::cout << sim::summary_table(s);
 }
 

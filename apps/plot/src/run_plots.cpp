@@ -23,14 +23,15 @@ std::vector<std::filesystem::path> write_run_plots(const std::vector<sim::Period
   std::ostringstream data;
   data << std::setprecision(9);
   data << "# t px py pz pdx pdy pdz lateral_mm axis_deg height_true_mm height_meas_mm "
-          "solve_ms\n";
+          "solve_ms tool_speed_mm_s arc_length_rate_mm_s\n";
   for (const auto& r : records) {
     data << r.time << ' ' << r.position.x() << ' ' << r.position.y() << ' ' << r.position.z() << ' '
          << r.desired_point.x() << ' ' << r.desired_point.y() << ' ' << r.desired_point.z() << ' '
          << 1e3 * r.lateral_error << ' ' << r.axis_error_deg << ' '
          << (std::isfinite(r.height_true) ? 1e3 * r.height_true : NAN) << ' '
          << (std::isfinite(r.height_measured) ? 1e3 * r.height_measured : NAN) << ' '
-         << 1e3 * r.solve_time << '\n';
+         << 1e3 * r.solve_time << ' ' << 1e3 * r.tool_speed << ' ' << 1e3 * r.arc_length_rate
+         << '\n';
   }
   std::ostringstream pathdata;
   pathdata << std::setprecision(9);
@@ -42,7 +43,7 @@ std::vector<std::filesystem::path> write_run_plots(const std::vector<sim::Period
   sim::write_text_file(path_file, pathdata.str());
 
   std::ostringstream gp;
-  gp << "set terminal svg size 1000,700 dynamic background rgb 'white' font 'sans,12'\n"
+  gp << "set terminal svg size 1000,900 dynamic background rgb 'white' font 'sans,12'\n"
         "set datafile missing 'nan'\n"
         "set output 'path.svg'\n"
         "set title 'Desired and executed tool path (top view, mm) - "
@@ -58,7 +59,7 @@ std::vector<std::filesystem::path> write_run_plots(const std::vector<sim::Period
         "set size noratio\n"
         "unset title\n"
         "set output 'errors.svg'\n"
-        "set multiplot layout 3,1 title 'Errors over time ("
+        "set multiplot layout 4,1 title 'Errors over time ("
      << summary.controller << ", " << summary.solver
      << ")'\n"
         "set xlabel 'time [s]'\n"
@@ -71,6 +72,11 @@ std::vector<std::filesystem::path> write_run_plots(const std::vector<sim::Period
         "1:10 with lines lw 2 lc rgb '#d62728' title 'true', "
      << summary.desired_height_mm
      << " with lines dt 2 lc rgb 'black' title 'h_d'\n"
+        "set ylabel 'speed [mm/s]'\n"
+        "plot 'plot_data.txt' using 1:14 with lines lc rgb '#bbbbbb' title 'arc-length rate', '' "
+        "using 1:13 with lines lw 2 lc rgb '#9467bd' title 'tool speed e_k . J_p q''', "
+     << summary.v_d_mm_s
+     << " with lines dt 2 lc rgb 'black' title 'v_d'\n"
         "unset multiplot\n";
   if (summary.controller == "ppfc") {
     gp << "set output 'solve_time.svg'\n"

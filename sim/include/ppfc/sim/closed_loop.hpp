@@ -37,8 +37,13 @@ struct PeriodRecord {
   double lateral_error = 0.0;    // signed, w_k . (p - p_d,k) [m]
   double axis_error_deg = 0.0;   // angle between n and n_d(p) [deg]
   double height_error = 0.0;     // height_true - h_d [m]
-  double speed = 0.0;            // progress speed d(arc length)/dt [m/s]
-  double solve_time = 0.0;       // [s]
+  // The tool's speed along the path, e_k . J_p(q) q' from the measured state [m/s]: the
+  // speed the process feels (deposition per millimetre). Free of the tracker's jumps.
+  double tool_speed = 0.0;
+  // d(arc length of the tracked point)/dt [m/s]: jumps where Algorithm 1 switches
+  // segments with the tool off the nominal path (lambda restarts on the new segment).
+  double arc_length_rate = 0.0;
+  double solve_time = 0.0;  // [s]
   int iterations = 0, outer_iterations = 0;
   std::string solve_status;
   control::ControlMode mode = control::ControlMode::kNormal;
@@ -62,7 +67,10 @@ struct RunSummary {
   long periods = 0;
   double settling_time = 0.0;                // statistics ignore t < settling_time
   double path_length = 0.0, progress = 0.0;  // [m] arc length reached
-  Statistic lateral_error_mm, axis_error_deg, height_error_mm, speed_mm_s, solve_time_ms;
+  Statistic lateral_error_mm, axis_error_deg, height_error_mm, solve_time_ms;
+  // Over the speed window (speed_window_description()): the tool's speed along the path,
+  // its deviation from v_d (rms: the RMS deviation), and the arc-length rate.
+  Statistic tool_speed_mm_s, tool_speed_error_mm_s, arc_length_rate_mm_s;
   Statistic iterations, outer_iterations;
   // Per solved period (the periods of solve_time_ms): mean time of each solver phase
   // [ms] (zero with RunOptions::record_timing off) and mean of each solver counter.
@@ -134,6 +142,9 @@ class ClosedLoop {
   World world_;
   std::vector<PeriodRecord> records_;
 };
+
+// Which periods the speed statistics cover, in words (summary.json "speed_window").
+const char* speed_window_description();
 
 // Converts the scenario's solver section.
 nlp::SolverOptions solver_options(const SolverConfig& config);
