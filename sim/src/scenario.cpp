@@ -65,9 +65,10 @@ constexpr NameTable<StartMode, 2> kStartModes{
 constexpr NameTable<problems::SegmentSwitching, 2> kSegmentSwitchings{
     {{problems::SegmentSwitching::kEndPlane, "end_plane"},
      {problems::SegmentSwitching::kBisector, "bisector"}}};
-constexpr NameTable<problems::AxisInterpolation, 2> kAxisInterpolations{
+constexpr NameTable<problems::AxisInterpolation, 3> kAxisInterpolations{
     {{problems::AxisInterpolation::kExtrapolated, "extrapolated"},
-     {problems::AxisInterpolation::kClamped, "clamped"}}};
+     {problems::AxisInterpolation::kClamped, "clamped"},
+     {problems::AxisInterpolation::kBlended, "blended"}}};
 // The scenario's names ("gauss_newton"), not nlp::to_string's ("gauss-newton").
 constexpr NameTable<nlp::HessianChoice, 4> kHessianChoices{
     {{nlp::HessianChoice::kAuto, "auto"},

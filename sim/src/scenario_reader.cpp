@@ -272,6 +272,9 @@ void read_ocp(Reader r, problems::OcpOptions& o, std::vector<CostTermConfig>& co
     w.number("input", o.weights.input, kNonNegative, "must be >= 0");
     w.number("input_rate", o.weights.input_rate, kNonNegative, "must be >= 0");
     w.number("joint_velocity", o.weights.joint_velocity, kNonNegative, "must be >= 0");
+    w.number("axis_cross", o.weights.axis_cross, kNonNegative, "must be >= 0");
+    w.number("joint_velocity_deviation", o.weights.joint_velocity_deviation, kNonNegative,
+             "must be >= 0");
     w.finish();
   }
   std::string f = problems::to_string(o.formulation);
@@ -282,6 +285,12 @@ void read_ocp(Reader r, problems::OcpOptions& o, std::vector<CostTermConfig>& co
   r.integer(
       "max_outer_iterations", o.max_outer_iterations, [](int x) { return x >= 1; }, "must be >= 1");
   r.choice("axis_interpolation", o.axis_interpolation);
+  std::string axis_term = problems::to_string(o.axis_term);
+  r.choice("axis_term", axis_term, {"axis_alignment", "axis_cross"});
+  o.axis_term = problems::axis_term_from_string(axis_term);
+  std::string velocity_term = problems::to_string(o.velocity_term);
+  r.choice("velocity_term", velocity_term, {"joint_velocity", "joint_velocity_deviation"});
+  o.velocity_term = problems::velocity_term_from_string(velocity_term);
   r.number(
       "limit_margin", o.limit_margin, [](double x) { return x >= 0.0 && x < 0.5; },
       "must be in [0, 0.5)");

@@ -173,12 +173,16 @@ void write_ocp_sections(const Scenario& s, ojson& j) {
                          {"tangential_speed", o.weights.tangential_speed},
                          {"input", o.weights.input},
                          {"input_rate", o.weights.input_rate},
-                         {"joint_velocity", o.weights.joint_velocity}};
+                         {"joint_velocity", o.weights.joint_velocity},
+                         {"axis_cross", o.weights.axis_cross},
+                         {"joint_velocity_deviation", o.weights.joint_velocity_deviation}};
     r["formulation"] = problems::to_string(o.formulation);
     r["acceleration_bounds"] = o.acceleration_bounds;
     r["outer_tolerance"] = o.outer_tolerance;
     r["max_outer_iterations"] = o.max_outer_iterations;
     r["axis_interpolation"] = enum_name(o.axis_interpolation);
+    r["axis_term"] = problems::to_string(o.axis_term);
+    r["velocity_term"] = problems::to_string(o.velocity_term);
     r["limit_margin"] = o.limit_margin;
     if (!s.costs.empty()) {
       ojson costs = ojson::array();

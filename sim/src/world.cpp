@@ -88,7 +88,7 @@ problems::Path make_path(const Scenario& s) {
 
 std::vector<problems::WeightedResidual> make_cost_terms(
     const Scenario& s, const problems::CostTermRegistry& registry) {
-  if (s.costs.empty()) return problems::paper_cost_terms(s.ocp.weights);
+  if (s.costs.empty()) return problems::default_cost_terms(s.ocp);
   std::vector<problems::WeightedResidual> terms;
   for (std::size_t i = 0; i < s.costs.size(); ++i) {
     const CostTermConfig& c = s.costs[i];

@@ -1,2 +1,6 @@
-ppfc_add_test(test_ocp SOURCES test_ocp.cpp test_tool_residual.cpp
+ppfc_add_test(test_ocp SOURCES test_ocp.cpp test_tool_residual.cpp test_unbiased_terms.cpp
   LIBS ppfc::control ppfc::problems ppfc::solvers ppfc::kinematics ppfc::testing)
+# Replaces the global allocation functions (ppfc/testing/allocation_counter.hpp): its own
+# executable.
+ppfc_add_test(test_ocp_alloc SOURCES test_ocp_alloc.cpp
+  LIBS ppfc::problems ppfc::kinematics ppfc::testing)

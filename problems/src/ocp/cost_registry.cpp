@@ -39,6 +39,25 @@ CostTermRegistry letter_term_registry() {
   return r;
 }
 
+void register_unbiased_terms(CostTermRegistry& r) {
+  auto simple = [&r](const std::string& name, auto make, const char* what) {
+    if (r.contains(name)) return;
+    r.add(
+        name,
+        [name, make](const TermParameters& params) -> std::shared_ptr<const StageResidual> {
+          CostTermRegistry::check_parameters(name, params, {});
+          return make();
+        },
+        what);
+  };
+  simple(
+      "axis_cross", [] { return std::make_shared<AxisCrossResidual>(); },
+      "n x n_d(p): tool axis against the desired axis, quadratic in the angle");
+  simple(
+      "joint_velocity_deviation", [] { return std::make_shared<JointVelocityDeviationResidual>(); },
+      "q'_i - q'_d: joint velocities against the ones that realise v_d along the path");
+}
+
 void CostTermRegistry::add(const std::string& name, ResidualFactory factory,
                            std::string description, ProcessTargetsHook targets) {
   if (name.empty() || !factory) throw std::invalid_argument("cost term registry: empty entry");

@@ -32,8 +32,10 @@ void OcpOptions::validate() const {
   if (hp < 1 || hp > 1000) fail("hp must be between 1 and 1000, got " + std::to_string(hp));
   if (!(dt > 0.0) || !std::isfinite(dt)) fail("dt must be a positive number of seconds");
   if (!std::isfinite(v_d) || v_d < 0.0) fail("v_d must be finite and >= 0");
-  const double w[] = {weights.lateral_error, weights.axis_alignment, weights.tangential_speed,
-                      weights.input,         weights.input_rate,     weights.joint_velocity};
+  const double w[] = {weights.lateral_error,    weights.axis_alignment,
+                      weights.tangential_speed, weights.input,
+                      weights.input_rate,       weights.joint_velocity,
+                      weights.axis_cross,       weights.joint_velocity_deviation};
   for (double x : w) {
     if (!std::isfinite(x) || x < 0.0) fail("every weight must be finite and >= 0");
   }
@@ -76,6 +78,14 @@ struct PpfcOcp::Impl : nlp::PointListener {
   MatrixXd Q, Qd;
   mutable MatrixXd track_Q, track_Qd;
   mutable std::unique_ptr<kinematics::ChainData> track_kin;
+  bool needs_progress_velocity = false;  // a term reads StageContext::qd_d
+
+  // q'_d at the measured state (it changes with the state and with v_d).
+  void update_progress_velocity() {
+    if (!needs_progress_velocity) return;
+    progress_joint_velocity(ocp->chain_, *track_kin, ocp->path_, ocp->options_.axis_interpolation,
+                            ocp->state_.q, ocp->state_.k0, context.v_d, context.qd_d);
+  }
 
   void on_new_point(const ConstVectorRef& x) override {
     const int n = ocp->n_, hp = ocp->options_.hp;
@@ -445,15 +455,16 @@ PpfcOcp::PpfcOcp(kinematics::Chain chain, Path path, OcpOptions options,
       impl_(std::make_unique<Impl>()) {
   options_.validate();
   if (n_ < 1) throw std::invalid_argument("PPFC OCP: the chain has no moving joint");
-  if (terms.empty()) terms = paper_cost_terms(options_.weights);
+  if (terms.empty()) terms = default_cost_terms(options_);
   const int hp = options_.hp;
 
   impl_->ocp = this;
-  impl_->context = StageContext{&path_, options_.dt, options_.v_d, hp};
+  impl_->context = StageContext{&path_, options_.dt, options_.v_d, hp, VectorXd::Zero(n_)};
   impl_->level = kinematics::Level::kPose;
   for (const auto& t : terms) {
     if (!t.residual) throw std::invalid_argument("PPFC OCP: null cost term");
     impl_->level = std::max(impl_->level, t.residual->kinematics_level());
+    if ((t.residual->reads() & kReadsProgressVelocity) != 0u) impl_->needs_progress_velocity = true;
   }
   impl_->stages.reserve(static_cast<std::size_t>(hp));
   for (int i = 0; i < hp; ++i) {
@@ -546,6 +557,7 @@ void PpfcOcp::set_state(const OcpState& state) {
                                 std::to_string(path_.last_segment()));
   }
   state_ = state;
+  impl_->update_progress_velocity();
   problem_->refresh_bounds();
   // The cost at a given x depends on the state: a solve started from the same x as the
   // last evaluation (e.g. a cold start from zero) must not get the previous state's values.
@@ -585,6 +597,7 @@ void PpfcOcp::set_desired_speed(double v_d) {
   }
   if (v_d != impl_->context.v_d) {
     impl_->context.v_d = v_d;
+    impl_->update_progress_velocity();
     problem_->invalidate_point();
   }
 }

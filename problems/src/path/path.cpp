@@ -255,6 +255,13 @@ LocalGeometry Path::local_geometry(std::size_t k, const Eigen::Vector3d& p,
   g.lambda = seg.e.dot(dp);
   g.gamma = g.lambda / seg.length;
   g.e = seg.e;
+  g.lateral_error = seg.w.dot(dp);
+  g.w = seg.w;
+  if (interpolation == AxisInterpolation::kBlended && std::isfinite(g.gamma)) {
+    g.gamma_clamped = false;
+    detail::blended_axis(*this, k, p, g.n_d, g.dn_d_dp);
+    return g;
+  }
   if (interpolation == AxisInterpolation::kExtrapolated && std::isfinite(g.gamma)) {
     // Eq. 7 continued beyond [0, 1]: smooth in p, so a frozen-segment solve sees no kink.
     g.gamma_clamped = false;
@@ -268,8 +275,6 @@ LocalGeometry Path::local_geometry(std::size_t k, const Eigen::Vector3d& p,
   } else {
     g.dn_d_dp.noalias() = (seg.theta / seg.length) * seg.r.cross(g.n_d) * seg.e.transpose();
   }
-  g.lateral_error = seg.w.dot(dp);
-  g.w = seg.w;
   return g;
 }
 

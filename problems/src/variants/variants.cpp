@@ -90,6 +90,7 @@ void register_variant_terms(CostTermRegistry& registry) {
 
 CostTermRegistry builtin_term_registry() {
   CostTermRegistry registry = letter_term_registry();
+  register_unbiased_terms(registry);
   register_variant_terms(registry);
   return registry;
 }

@@ -72,4 +72,8 @@ class CostTermRegistry {
 /// tangential_speed, input, input_rate, joint_velocity).
 [[nodiscard]] CostTermRegistry letter_term_registry();
 
+/// Registers ppfc's unbiased forms (docs/ocp.md): axis_cross and
+/// joint_velocity_deviation. Idempotent: names already present are left alone.
+void register_unbiased_terms(CostTermRegistry& registry);
+
 }  // namespace ppfc::problems

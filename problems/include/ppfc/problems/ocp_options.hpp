@@ -15,6 +15,21 @@ enum class Formulation {
 const char* to_string(Formulation f);
 Formulation formulation_from_string(const std::string& name);  // "condensed" | "sparse"
 
+// Which form of the axis term and of the joint-velocity regularisation the default cost
+// (default_cost_terms) uses; the names are the cost terms' (docs/ocp.md compares them).
+enum class AxisTerm {
+  kAlignment,  // the letter's "axis_alignment": 1 - n . n_d, quartic in the angle
+  kCross,      // "axis_cross": n x n_d, quadratic in the angle
+};
+enum class VelocityTerm {
+  kJointVelocity,  // the letter's "joint_velocity": q', which opposes the progress
+  kDeviation,      // "joint_velocity_deviation": q' - q'_d, q'_d realises v_d
+};
+const char* to_string(AxisTerm t);                        // the term names
+AxisTerm axis_term_from_string(const std::string& name);  // throws listing the known
+const char* to_string(VelocityTerm t);
+VelocityTerm velocity_term_from_string(const std::string& name);
+
 struct OcpWeights {
   double lateral_error = 2.0e7;     // k_d   [1/m^2]       eq. 12
   double axis_alignment = 2.0e7;    // k_a   [-]           eq. 12
@@ -22,6 +37,9 @@ struct OcpWeights {
   double input = 1.0e-3;            // k_u   [s^4/rad^2]   eq. 4
   double input_rate = 1.0e-3;       // k_du  [s^4/rad^2]   eq. 4
   double joint_velocity = 1.0e-1;   // k_q   [s^2/rad^2]   eq. 4
+  // ppfc's forms (docs/ocp.md): k_n for |n x n_d|^2 and k_qd for |q' - q'_d|^2.
+  double axis_cross = 1.0e4;                 // k_n   [-]
+  double joint_velocity_deviation = 1.0e-1;  // k_qd  [s^2/rad^2]
 };
 
 struct OcpOptions {
@@ -41,6 +59,9 @@ struct OcpOptions {
   // gradient-based inner solve needs) or clamped as eq. 7 is written (a kink at the
   // segment ends that stalls line searches). docs/ocp.md discusses the choice.
   AxisInterpolation axis_interpolation = AxisInterpolation::kExtrapolated;
+  // The forms of the axis and joint-velocity terms of default_cost_terms().
+  AxisTerm axis_term = AxisTerm::kAlignment;
+  VelocityTerm velocity_term = VelocityTerm::kJointVelocity;
   // Margin kept inside the joint position and velocity limits (fraction of the range /
   // of the limit), so that the integration between controller periods cannot cross them.
   double limit_margin = 0.0;

@@ -98,7 +98,18 @@ struct TrackedPoint {
 enum class AxisInterpolation {
   kClamped,       ///< gamma clamped to [0, 1]: n_d constant outside, dn_d/dp = 0 there
   kExtrapolated,  ///< the rotation continued: smooth everywhere
+  /// Continuous across segment switches (ppfc, docs/ocp.md): eq. 7 extrapolated on each
+  /// segment, blended near a corner with the neighbour segment's, by a C1 step in the
+  /// signed distance sigma to the corner's switching plane (the plane where Algorithm 1
+  /// switches), over |sigma| < kAxisBlendFraction min(dp_k, dp_k+1). Segment k and k+1
+  /// give the same n_d at any p in the window, so n_d does not jump when the tracker
+  /// switches with the tool off the nominal path. Smooth except where a point is in two
+  /// windows at once (far off a short segment).
+  kBlended,
 };
+/// Half-width of the corner blend of AxisInterpolation::kBlended, as a fraction of the
+/// shorter of the two segments.
+inline constexpr double kAxisBlendFraction = 0.25;
 
 /// Everything the OCP needs at p with the segment index k frozen.
 struct LocalGeometry {
@@ -124,6 +135,9 @@ struct LocalGeometry {
 
 class Path;
 namespace detail {
+/// AxisInterpolation::kBlended at p with k frozen: n_d and d n_d / d p (path_blend.cpp).
+void blended_axis(const Path& path, std::size_t k, const Eigen::Vector3d& p, Eigen::Vector3d& n_d,
+                  Eigen::Matrix3d& dn_d_dp);
 /// Internal: builds a Path; `lines[i]` (if not empty) is the source line of point i,
 /// used in error messages. Use Path::from_points() or parse_path_csv() instead.
 Path build_path(std::vector<Eigen::Vector3d> points, std::vector<Eigen::Vector3d> axes,

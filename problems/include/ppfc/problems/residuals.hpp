@@ -9,6 +9,8 @@
 //   joint_velocity    r = q'_i                                     (eq. 4,  k_q)
 #include <vector>
 
+#include "ppfc/kinematics/chain.hpp"
+
 #include "ppfc/problems/ocp_options.hpp"
 #include "ppfc/problems/stage.hpp"
 
@@ -78,7 +80,47 @@ class JointVelocityResidual final : public StageResidual {
   void calc_diff(const StageContext&, const StageData& d, StagePartials& J) const override;
 };
 
+// ppfc's forms without the letter's biases (docs/ocp.md, "Unbiased forms"):
+//   axis_cross                r = n(q_i) x n_d(p(q_i))      (k_n: quadratic in the angle)
+//   joint_velocity_deviation  r = q'_i - q'_d               (k_qd: does not oppose v_d)
+// q'_d = J^+(q_0) [v_d e_k0; v_d n_d x (dn_d/dp e_k0)] at the measured state: the joint
+// velocity that moves the tool along the path at v_d and turns its axis with n_d.
+
+class AxisCrossResidual final : public StageResidual {
+ public:
+  std::string name() const override { return "axis_cross"; }
+  int dimension(int) const override { return 3; }
+  unsigned reads() const override { return kReadsQ; }
+  kinematics::Level kinematics_level() const override { return kinematics::Level::kJacobian; }
+  void calc(const StageContext&, const StageData& d, Eigen::Ref<Eigen::VectorXd> r) const override;
+  void calc_diff(const StageContext&, const StageData& d, StagePartials& J) const override;
+};
+
+class JointVelocityDeviationResidual final : public StageResidual {
+ public:
+  std::string name() const override { return "joint_velocity_deviation"; }
+  int dimension(int n) const override { return n; }
+  unsigned reads() const override { return kReadsQd | kReadsProgressVelocity; }
+  bool is_affine() const override { return true; }
+  bool diagonal_partials() const override { return true; }
+  void calc(const StageContext& ctx, const StageData& d,
+            Eigen::Ref<Eigen::VectorXd> r) const override;
+  void calc_diff(const StageContext&, const StageData& d, StagePartials& J) const override;
+};
+
+// The joint velocity q'_d of joint_velocity_deviation at joint positions q on segment k
+// (`kin`: a workspace for the chain; `qd_d` sized n). Damped least squares with a small
+// fixed damping (the arm is far from singular on the process paths). Allocation-free.
+void progress_joint_velocity(const kinematics::Chain& chain, kinematics::ChainData& kin,
+                             const Path& path, AxisInterpolation interpolation,
+                             const Eigen::VectorXd& q, std::size_t k, double v_d,
+                             Eigen::VectorXd& qd_d);
+
 // The six terms of the letter with the given weights, in the order above.
 std::vector<WeightedResidual> paper_cost_terms(const OcpWeights& weights);
+
+// The default cost of an OCP with these options: the letter's six terms with the axis
+// and joint-velocity terms in the forms options.axis_term / velocity_term select.
+std::vector<WeightedResidual> default_cost_terms(const OcpOptions& options);
 
 }  // namespace ppfc::problems

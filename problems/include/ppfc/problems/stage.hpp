@@ -21,10 +21,11 @@ namespace ppfc::problems {
 
 // What a residual reads (bit flags).
 enum StageInput : unsigned {
-  kReadsQ = 1u << 0,      // q_i (directly or through the tool pose)
-  kReadsQd = 1u << 1,     // q'_i
-  kReadsU = 1u << 2,      // u_i
-  kReadsUPrev = 1u << 3,  // u_{i-1} (u_0: the input applied in the previous period)
+  kReadsQ = 1u << 0,                 // q_i (directly or through the tool pose)
+  kReadsQd = 1u << 1,                // q'_i
+  kReadsU = 1u << 2,                 // u_i
+  kReadsUPrev = 1u << 3,             // u_{i-1} (u_0: the input applied in the previous period)
+  kReadsProgressVelocity = 1u << 4,  // StageContext::qd_d (the OCP then computes it)
 };
 
 // Everything known at prediction step i (1-based) of the current evaluation.
@@ -44,6 +45,9 @@ struct StageContext {
   double dt = 0.0;
   double v_d = 0.0;
   int hp = 0;
+  // The joint velocity that realises v_d along the path at the measured state
+  // (progress_joint_velocity), per period; only if a term reads kReadsProgressVelocity.
+  Eigen::VectorXd qd_d;
 };
 
 // Partial derivatives of a stage residual (dimension x n each). Only the blocks the

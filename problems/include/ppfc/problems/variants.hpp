@@ -73,7 +73,8 @@ struct AxisCone {
 /// already present are left alone.
 void register_variant_terms(CostTermRegistry& registry);
 
-/// Every built-in term: the letter's six (letter_term_registry()) and the variants'.
+/// Every built-in term: the letter's six (letter_term_registry()), ppfc's unbiased forms
+/// (register_unbiased_terms()) and the variants'.
 [[nodiscard]] CostTermRegistry builtin_term_registry();
 
 /// The desired torch axis of torch_angles at a tracked point: n_d rotated by the

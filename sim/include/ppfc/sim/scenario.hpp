@@ -228,7 +228,8 @@ struct Scenario {
   PathConfig path;
   problems::OcpOptions ocp;
   /// ocp.costs: the cost terms by registry name; empty: the letter's six terms with
-  /// ocp.weights (paper_cost_terms).
+  /// ocp.weights, the axis and velocity terms in the forms ocp.axis_term and
+  /// ocp.velocity_term select (default_cost_terms).
   std::vector<CostTermConfig> costs;
   SolverConfig solver;
   ExternalControllerConfig external_controller;

@@ -29,7 +29,7 @@ namespace ppfc::sim {
 [[nodiscard]] RobotOptions make_robot_options(const Scenario& scenario);
 
 /// The OCP's cost terms: ocp.costs created with `registry` (default: every built-in
-/// term), or paper_cost_terms(ocp.weights) when empty.
+/// term), or default_cost_terms(ocp) when empty.
 [[nodiscard]] std::vector<problems::WeightedResidual> make_cost_terms(
     const Scenario& scenario,
     const problems::CostTermRegistry& registry = problems::builtin_term_registry());
