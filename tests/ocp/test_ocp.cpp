@@ -58,37 +58,49 @@ problems::OcpOptions options_for(problems::Formulation f) {
 
 class OcpFormulation : public ::testing::TestWithParam<problems::Formulation> {};
 
+// The letter's forms (axis_alignment, joint_velocity, eq. 7 extrapolated): the default
+// cost has ppfc's since issue 15.
+problems::OcpOptions letter_options_for(problems::Formulation f) {
+  problems::OcpOptions o = options_for(f);
+  o.axis_term = problems::AxisTerm::kAlignment;
+  o.velocity_term = problems::VelocityTerm::kJointVelocity;
+  o.axis_interpolation = problems::AxisInterpolation::kExtrapolated;
+  return o;
+}
+
 TEST_P(OcpFormulation, EveryTermGradientMatchesFiniteDifferencesAtRandomStates) {
-  problems::PpfcOcp ocp(ppfc::testing::printing_panda(), ppfc::testing::cylinder_raster(),
-                        options_for(GetParam()));
-  std::mt19937 rng(7);
-  auto& problem = ocp.problem();
-  const auto names = ocp.term_names();
-  for (int trial = 0; trial < 20; ++trial) {
-    const auto s = random_state(ocp, rng);
-    const VectorXd x = ppfc::testing::frozen_variables(ocp, s.state, s.mu);
-    // Each term alone, then all together.
-    for (std::size_t t = 0; t <= names.size(); ++t) {
-      for (std::size_t u = 0; u < names.size(); ++u) {
-        problem.costs()[u]->set_active(t == names.size() || u == t);
+  for (const bool letter : {true, false}) {
+    problems::PpfcOcp ocp(ppfc::testing::printing_panda(), ppfc::testing::cylinder_raster(),
+                          letter ? letter_options_for(GetParam()) : options_for(GetParam()));
+    std::mt19937 rng(7);
+    auto& problem = ocp.problem();
+    const auto names = ocp.term_names();
+    for (int trial = 0; trial < 20; ++trial) {
+      const auto s = random_state(ocp, rng);
+      const VectorXd x = ppfc::testing::frozen_variables(ocp, s.state, s.mu);
+      // Each term alone, then all together.
+      for (std::size_t t = 0; t <= names.size(); ++t) {
+        for (std::size_t u = 0; u < names.size(); ++u) {
+          problem.costs()[u]->set_active(t == names.size() || u == t);
+        }
+        nlp::DerivativeCheckOptions opt;
+        // n_d has kinks at the segment ends (gamma clamped); in the sparse formulation a
+        // state variable moves the tool directly, so keep the stencil well inside them.
+        opt.step = GetParam() == problems::Formulation::kSparse ? 1e-6 : 1e-4;
+        opt.check_hessian = false;
+        opt.check_jacobian = t == names.size();
+        const auto report = nlp::check_derivatives(problem, x, opt);
+        EXPECT_TRUE(report.passed())
+            << (letter ? "letter's forms, " : "") << "trial " << trial << " term "
+            << (t < names.size() ? names[t] : "all") << " worst " << report.max_rel_error() << "\n"
+            << [&] {
+                 std::ostringstream os;
+                 report.print(os);
+                 return os.str();
+               }();
       }
-      nlp::DerivativeCheckOptions opt;
-      // n_d has kinks at the segment ends (gamma clamped); in the sparse formulation a
-      // state variable moves the tool directly, so keep the stencil well inside them.
-      opt.step = GetParam() == problems::Formulation::kSparse ? 1e-6 : 1e-4;
-      opt.check_hessian = false;
-      opt.check_jacobian = t == names.size();
-      const auto report = nlp::check_derivatives(problem, x, opt);
-      EXPECT_TRUE(report.passed())
-          << "trial " << trial << " term " << (t < names.size() ? names[t] : "all") << " worst "
-          << report.max_rel_error() << "\n"
-          << [&] {
-               std::ostringstream os;
-               report.print(os);
-               return os.str();
-             }();
+      for (auto& c : problem.costs()) c->set_active(true);
     }
-    for (auto& c : problem.costs()) c->set_active(true);
   }
 }
 

@@ -51,11 +51,33 @@ std::vector<WeightedResidual> ad_terms(const OcpWeights& w) {
   return terms;
 }
 
-TEST(ToolSpaceResidual, ReproducesTheHandDerivedTermsAndTheirGradients) {
+struct AxisCross {
+  static constexpr int kDimension = 3;
+  template <class T>
+  void operator()(const ToolQuantities<T>& x, const SegmentFrame& s,
+                  Eigen::Matrix<T, 3, 1>& r) const {
+    r = x.n.cross(s.desired_axis(x.p));
+  }
+};
+
+class HandVersusAd : public ::testing::TestWithParam<bool> {};
+
+// The letter's terms (false), and axis_cross in place of axis_alignment (true), against
+// the same terms written in tool space and differentiated by AD. Eq. 7 extrapolated, as
+// SegmentFrame::desired_axis is.
+TEST_P(HandVersusAd, ReproducesTheHandDerivedTermsAndTheirGradients) {
   OcpOptions o;
-  PpfcOcp hand(ppfc::testing::printing_panda(), ppfc::testing::cylinder_raster(), o);
-  PpfcOcp ad(ppfc::testing::printing_panda(), ppfc::testing::cylinder_raster(), o,
-             ad_terms(o.weights));
+  o.axis_interpolation = AxisInterpolation::kExtrapolated;
+  auto hand_terms = paper_cost_terms(o.weights);
+  auto tool_terms = ad_terms(o.weights);
+  if (GetParam()) {
+    hand_terms[1] = {std::make_shared<AxisCrossResidual>(), o.weights.axis_cross};
+    tool_terms[1] = {
+        std::make_shared<ToolSpaceResidual<AxisCross>>("axis_cross", AxisCross{}, false),
+        o.weights.axis_cross};
+  }
+  PpfcOcp hand(ppfc::testing::printing_panda(), ppfc::testing::cylinder_raster(), o, hand_terms);
+  PpfcOcp ad(ppfc::testing::printing_panda(), ppfc::testing::cylinder_raster(), o, tool_terms);
   const auto& path = hand.path();
   OcpState st;
   st.q = ppfc::testing::solve_ik(hand.chain(), path.point(5), path.axis(5));
@@ -83,6 +105,8 @@ TEST(ToolSpaceResidual, ReproducesTheHandDerivedTermsAndTheirGradients) {
     EXPECT_TRUE(nlp::check_derivatives(ad.problem(), x, opt).passed());
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(LetterAndCross, HandVersusAd, ::testing::Bool());
 
 TEST(CostTermRegistry, CreatesTheLettersTermsByNameAndRefusesUnknownOnes) {
   const CostTermRegistry reg = letter_term_registry();

@@ -97,7 +97,7 @@ TEST(Faults, LongSolverFailureDeceleratesToRestThenRecovers) {
   ASSERT_EQ(window.size(), 200u);
   EXPECT_NE(window.back()->event.find("decelerating"), std::string::npos) << window.back()->event;
   // At rest before the window ends (except for the external controller's normal motion).
-  EXPECT_LT(std::abs(window.back()->speed), 1e-4);
+  EXPECT_LT(std::abs(window.back()->tool_speed), 1e-4);
   // Back to normal right after, and moving along the path again.
   const auto after = during(r, 5.0, 10.0);
   ASSERT_FALSE(after.empty());

@@ -38,7 +38,7 @@ struct OcpWeights {
   double input_rate = 1.0e-3;       // k_du  [s^4/rad^2]   eq. 4
   double joint_velocity = 1.0e-1;   // k_q   [s^2/rad^2]   eq. 4
   // ppfc's forms (docs/ocp.md): k_n for |n x n_d|^2 and k_qd for |q' - q'_d|^2.
-  double axis_cross = 1.0e4;                 // k_n   [-]
+  double axis_cross = 1.0e3;                 // k_n   [-]
   double joint_velocity_deviation = 1.0e-1;  // k_qd  [s^2/rad^2]
 };
 
@@ -55,13 +55,16 @@ struct OcpOptions {
   // no longer change, or after max_outer_iterations.
   double outer_tolerance = 1e-6;
   int max_outer_iterations = 5;
-  // n_d outside the frozen segment: extrapolated (default; smooth cost, which the
-  // gradient-based inner solve needs) or clamped as eq. 7 is written (a kink at the
-  // segment ends that stalls line searches). docs/ocp.md discusses the choice.
-  AxisInterpolation axis_interpolation = AxisInterpolation::kExtrapolated;
-  // The forms of the axis and joint-velocity terms of default_cost_terms().
-  AxisTerm axis_term = AxisTerm::kAlignment;
-  VelocityTerm velocity_term = VelocityTerm::kJointVelocity;
+  // n_d outside the frozen segment: blended (default; extrapolated, and continuous
+  // across segment switches), extrapolated (smooth within a segment, which the
+  // gradient-based inner solve needs, but it jumps at a switch with the tool off the
+  // path) or clamped as eq. 7 is written (a kink at the segment ends that stalls line
+  // searches). docs/ocp.md discusses the choice.
+  AxisInterpolation axis_interpolation = AxisInterpolation::kBlended;
+  // The forms of the axis and joint-velocity terms of default_cost_terms(): ppfc's by
+  // default (no speed deficit, no axis bias; docs/ocp.md), the letter's by name.
+  AxisTerm axis_term = AxisTerm::kCross;
+  VelocityTerm velocity_term = VelocityTerm::kDeviation;
   // Margin kept inside the joint position and velocity limits (fraction of the range /
   // of the limit), so that the integration between controller periods cannot cross them.
   double limit_margin = 0.0;
