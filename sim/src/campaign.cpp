@@ -176,6 +176,11 @@ CampaignSummary summarize(const std::vector<CampaignRun>& runs) {
     c.worst_lateral_mm = std::max(c.worst_lateral_mm, s.lateral_error_mm.max_abs);
     c.worst_lateral_rms_mm = std::max(c.worst_lateral_rms_mm, s.lateral_error_mm.rms);
     c.worst_axis_deg = std::max(c.worst_axis_deg, s.axis_error_deg.max_abs);
+    if (s.tool_speed_mm_s.count > 0 && s.v_d_mm_s > 0.0) {
+      c.worst_tool_speed_error_percent =
+          std::max(c.worst_tool_speed_error_percent,
+                   100.0 * std::abs(s.tool_speed_error_mm_s.mean) / s.v_d_mm_s);
+    }
     c.worst_height_mm = std::max(c.worst_height_mm, s.height_error_mm.max_abs);
     c.solver_failure_periods += s.solver_failures;
     c.late_solves += s.late_solves;
@@ -202,6 +207,9 @@ std::string campaign_table(const CampaignSummary& c, const CampaignOptions& o) {
   os << "  worst |lateral error|   " << c.worst_lateral_mm << " mm (worst RMS "
      << c.worst_lateral_rms_mm << " mm)\n";
   os << "  worst |axis error|      " << c.worst_axis_deg << " deg\n";
+  os << "  worst |tool speed - v_d| " << std::setprecision(2) << c.worst_tool_speed_error_percent
+     << " % of v_d (run mean)\n"
+     << std::setprecision(4);
   os << "  worst |height error|    " << c.worst_height_mm << " mm\n";
   os << "  solver failure periods  " << c.solver_failure_periods << " (late " << c.late_solves
      << "), external controller holds " << c.external_holds << "\n";
@@ -233,6 +241,7 @@ std::string campaign_json(const CampaignSummary& c, const CampaignOptions& o) {
   j["worst_lateral_error_mm"] = c.worst_lateral_mm;
   j["worst_lateral_rms_mm"] = c.worst_lateral_rms_mm;
   j["worst_axis_error_deg"] = c.worst_axis_deg;
+  j["worst_tool_speed_error_percent"] = c.worst_tool_speed_error_percent;
   j["worst_height_error_mm"] = c.worst_height_mm;
   j["solver_failure_periods"] = c.solver_failure_periods;
   j["late_solves"] = c.late_solves;
@@ -248,7 +257,8 @@ std::string campaign_csv(const std::vector<CampaignRun>& runs) {
   os << std::setprecision(8);
   os << "index,seed,surface,translation_mm,rotation_deg,path_length_mm,faults,started,completed,"
         "periods,lateral_rms_mm,lateral_max_mm,axis_max_deg,height_max_mm,min_joint_margin_rad,"
-        "joint_limit_violations,solver_failures,failure,message\n";
+        "joint_limit_violations,solver_failures,desired_speed_mm_s,tool_speed_mean_mm_s,"
+        "tool_speed_error_rms_mm_s,axis_rms_deg,failure,message\n";
   for (const CampaignRun& r : runs) {
     const RunSummary& s = r.summary;
     os << r.index << ',' << r.seed << ',' << r.surface << ',' << r.translation_mm << ','
@@ -256,7 +266,9 @@ std::string campaign_csv(const std::vector<CampaignRun>& runs) {
        << s.completed << ',' << s.periods << ',' << s.lateral_error_mm.rms << ','
        << s.lateral_error_mm.max_abs << ',' << s.axis_error_deg.max_abs << ','
        << s.height_error_mm.max_abs << ',' << s.min_joint_margin << ',' << s.joint_limit_violations
-       << ',' << s.solver_failures << ',' << r.failure << ',' << csv_field(r.message) << '\n';
+       << ',' << s.solver_failures << ',' << s.v_d_mm_s << ',' << s.tool_speed_mm_s.mean << ','
+       << s.tool_speed_error_mm_s.rms << ',' << s.axis_error_deg.rms << ',' << r.failure << ','
+       << csv_field(r.message) << '\n';
   }
   return os.str();
 }

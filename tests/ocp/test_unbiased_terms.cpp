@@ -155,9 +155,15 @@ TEST(ProgressJointVelocity, RealisesVdAlongThePathAndTurnsTheAxisWithNd) {
     const Vector3d p = seg.p + 0.5 * seg.length * seg.e;
     const Vector3d n_d = path.local_geometry(k, p, problems::AxisInterpolation::kBlended).n_d;
     const VectorXd q = ppfc::testing::solve_ik(chain, p, n_d);
-    VectorXd qd(7);
-    problems::progress_joint_velocity(chain, kin, path, problems::AxisInterpolation::kBlended, q, k,
-                                      0.005, qd);
+    Eigen::MatrixXd qd_d(7, 2);
+    const std::size_t segments[] = {k, k + 1};
+    problems::progress_joint_velocity(chain, kin, path, problems::AxisInterpolation::kBlended, q,
+                                      segments, 0.005, qd_d);
+    // Column 1: along the next segment from the same state.
+    kinematics::compute_jacobian(chain, check, q);
+    const Vector3d next = check.jacobian.topRows<3>() * qd_d.col(1);
+    EXPECT_LT((next - 0.005 * path.segment(k + 1).e).norm(), 1e-7);
+    const VectorXd qd = qd_d.col(0);
     kinematics::compute_second_order(chain, check, q, qd);
     const auto geo = path.local_geometry(k, check.position, problems::AxisInterpolation::kBlended);
     EXPECT_NEAR(geo.e.dot(check.linear_velocity), 0.005, 1e-7);

@@ -80,11 +80,11 @@ struct PpfcOcp::Impl : nlp::PointListener {
   mutable std::unique_ptr<kinematics::ChainData> track_kin;
   bool needs_progress_velocity = false;  // a term reads StageContext::qd_d
 
-  // q'_d at the measured state (it changes with the state and with v_d).
+  // q'_d at the measured state (it changes with the state, v_d and the frozen segments).
   void update_progress_velocity() {
     if (!needs_progress_velocity) return;
     progress_joint_velocity(ocp->chain_, *track_kin, ocp->path_, ocp->options_.axis_interpolation,
-                            ocp->state_.q, ocp->state_.k0, context.v_d, context.qd_d);
+                            ocp->state_.q, segments, context.v_d, context.qd_d);
   }
 
   void on_new_point(const ConstVectorRef& x) override {
@@ -459,7 +459,7 @@ PpfcOcp::PpfcOcp(kinematics::Chain chain, Path path, OcpOptions options,
   const int hp = options_.hp;
 
   impl_->ocp = this;
-  impl_->context = StageContext{&path_, options_.dt, options_.v_d, hp, VectorXd::Zero(n_)};
+  impl_->context = StageContext{&path_, options_.dt, options_.v_d, hp, MatrixXd::Zero(n_, hp)};
   impl_->level = kinematics::Level::kPose;
   for (const auto& t : terms) {
     if (!t.residual) throw std::invalid_argument("PPFC OCP: null cost term");
@@ -586,6 +586,7 @@ void PpfcOcp::freeze_segments(const std::vector<std::size_t>& segments) {
   }
   if (segments != impl_->segments) {
     impl_->segments = segments;
+    impl_->update_progress_velocity();
     // The cost changed without x changing: make the problem re-evaluate.
     problem_->invalidate_point();
   }

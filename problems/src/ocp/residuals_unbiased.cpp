@@ -66,7 +66,7 @@ void AxisCrossResidual::calc_diff(const StageContext&, const StageData& d, Stage
 
 void JointVelocityDeviationResidual::calc(const StageContext& ctx, const StageData& d,
                                           Eigen::Ref<Eigen::VectorXd> r) const {
-  r = d.qd - ctx.qd_d;
+  r = d.qd - ctx.qd_d.col(d.step - 1);
 }
 
 void JointVelocityDeviationResidual::calc_diff(const StageContext&, const StageData&,
@@ -76,18 +76,22 @@ void JointVelocityDeviationResidual::calc_diff(const StageContext&, const StageD
 
 void progress_joint_velocity(const kinematics::Chain& chain, kinematics::ChainData& kin,
                              const Path& path, AxisInterpolation interpolation,
-                             const Eigen::VectorXd& q, std::size_t k, double v_d,
-                             Eigen::VectorXd& qd_d) {
+                             const Eigen::VectorXd& q, std::span<const std::size_t> segments,
+                             double v_d, Eigen::MatrixXd& qd_d) {
   kinematics::compute_jacobian(chain, kin, q);
-  const LocalGeometry g = path.local_geometry(k, kin.position, interpolation);
-  // The twist of a tool moving at v_d along e_k with its axis turning as n_d does.
-  Eigen::Matrix<double, 6, 1> twist;
-  twist.head<3>() = v_d * g.e;
-  twist.tail<3>() = v_d * g.n_d.cross(g.dn_d_dp * g.e);
   Eigen::Matrix<double, 6, 6> JJt = kin.jacobian.lazyProduct(kin.jacobian.transpose());
   JJt.diagonal().array() += kProgressDamping * kProgressDamping;
-  const Eigen::Matrix<double, 6, 1> y = JJt.ldlt().solve(twist);
-  qd_d.noalias() = kin.jacobian.transpose() * y;
+  const Eigen::LDLT<Eigen::Matrix<double, 6, 6>> ldlt(JJt);
+  for (std::size_t i = 0; i < segments.size(); ++i) {
+    // The twist of a tool moving at v_d along e_k with its axis turning as n_d does: per
+    // step, so that the reference turns with the path where the prediction does.
+    const LocalGeometry g = path.local_geometry(segments[i], kin.position, interpolation);
+    Eigen::Matrix<double, 6, 1> twist;
+    twist.head<3>() = v_d * g.e;
+    twist.tail<3>() = v_d * g.n_d.cross(g.dn_d_dp * g.e);
+    const Eigen::Matrix<double, 6, 1> y = ldlt.solve(twist);
+    qd_d.col(static_cast<Eigen::Index>(i)).noalias() = kin.jacobian.transpose() * y;
+  }
 }
 
 std::vector<WeightedResidual> default_cost_terms(const OcpOptions& o) {

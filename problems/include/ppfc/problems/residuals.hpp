@@ -7,6 +7,7 @@
 //   input             r = u_i                                      (eq. 4,  k_u)
 //   input_rate        r = u_i - u_{i-1}                            (eq. 4,  k_du)
 //   joint_velocity    r = q'_i                                     (eq. 4,  k_q)
+#include <span>
 #include <vector>
 
 #include "ppfc/kinematics/chain.hpp"
@@ -83,8 +84,9 @@ class JointVelocityResidual final : public StageResidual {
 // ppfc's forms without the letter's biases (docs/ocp.md, "Unbiased forms"):
 //   axis_cross                r = n(q_i) x n_d(p(q_i))      (k_n: quadratic in the angle)
 //   joint_velocity_deviation  r = q'_i - q'_d               (k_qd: does not oppose v_d)
-// q'_d = J^+(q_0) [v_d e_k0; v_d n_d x (dn_d/dp e_k0)] at the measured state: the joint
-// velocity that moves the tool along the path at v_d and turns its axis with n_d.
+// q'_d,i = J^+(q_0) [v_d e_ki; v_d n_d x (dn_d/dp e_ki)] at the measured state and the
+// frozen segment k_i of step i: the joint velocity that moves the tool along the path at
+// v_d and turns its axis with n_d (constant during a solve, so the term is affine).
 
 class AxisCrossResidual final : public StageResidual {
  public:
@@ -108,13 +110,14 @@ class JointVelocityDeviationResidual final : public StageResidual {
   void calc_diff(const StageContext&, const StageData& d, StagePartials& J) const override;
 };
 
-// The joint velocity q'_d of joint_velocity_deviation at joint positions q on segment k
-// (`kin`: a workspace for the chain; `qd_d` sized n). Damped least squares with a small
-// fixed damping (the arm is far from singular on the process paths). Allocation-free.
+// The joint velocities q'_d of joint_velocity_deviation at joint positions q, column i
+// for segment segments[i] (`kin`: a workspace for the chain; `qd_d` n x segments.size()).
+// Damped least squares with a small fixed damping (the arm is far from singular on the
+// process paths). Allocation-free.
 void progress_joint_velocity(const kinematics::Chain& chain, kinematics::ChainData& kin,
                              const Path& path, AxisInterpolation interpolation,
-                             const Eigen::VectorXd& q, std::size_t k, double v_d,
-                             Eigen::VectorXd& qd_d);
+                             const Eigen::VectorXd& q, std::span<const std::size_t> segments,
+                             double v_d, Eigen::MatrixXd& qd_d);
 
 // The six terms of the letter with the given weights, in the order above.
 std::vector<WeightedResidual> paper_cost_terms(const OcpWeights& weights);

@@ -45,9 +45,9 @@ struct StageContext {
   double dt = 0.0;
   double v_d = 0.0;
   int hp = 0;
-  // The joint velocity that realises v_d along the path at the measured state
-  // (progress_joint_velocity), per period; only if a term reads kReadsProgressVelocity.
-  Eigen::VectorXd qd_d;
+  // Column i-1: the joint velocity that realises v_d along segment k_i at the measured
+  // state (progress_joint_velocity), n x hp; only if a term reads kReadsProgressVelocity.
+  Eigen::MatrixXd qd_d;
 };
 
 // Partial derivatives of a stage residual (dimension x n each). Only the blocks the

@@ -54,6 +54,8 @@ struct CampaignSummary {
   long nonfinite_commands = 0;
   double worst_lateral_mm = 0.0, worst_axis_deg = 0.0, worst_height_mm = 0.0;  // max |.|
   double worst_lateral_rms_mm = 0.0;
+  // Largest |mean tool speed - v_d| / v_d over the runs with a speed window [%].
+  double worst_tool_speed_error_percent = 0.0;
   long solver_failure_periods = 0, late_solves = 0, external_holds = 0;
   std::map<std::string, long> modes;    // periods per control mode
   std::map<std::string, int> failures;  // runs per failure kind
