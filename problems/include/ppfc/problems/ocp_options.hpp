@@ -15,6 +15,21 @@ enum class Formulation {
 const char* to_string(Formulation f);
 Formulation formulation_from_string(const std::string& name);  // "condensed" | "sparse"
 
+// Which form of the axis term and of the joint-velocity regularisation the default cost
+// (default_cost_terms) uses; the names are the cost terms' (docs/ocp.md compares them).
+enum class AxisTerm {
+  kAlignment,  // the letter's "axis_alignment": 1 - n . n_d, quartic in the angle
+  kCross,      // "axis_cross": n x n_d, quadratic in the angle
+};
+enum class VelocityTerm {
+  kJointVelocity,  // the letter's "joint_velocity": q', which opposes the progress
+  kDeviation,      // "joint_velocity_deviation": q' - q'_d, q'_d realises v_d
+};
+const char* to_string(AxisTerm t);                        // the term names
+AxisTerm axis_term_from_string(const std::string& name);  // throws listing the known
+const char* to_string(VelocityTerm t);
+VelocityTerm velocity_term_from_string(const std::string& name);
+
 struct OcpWeights {
   double lateral_error = 2.0e7;     // k_d   [1/m^2]       eq. 12
   double axis_alignment = 2.0e7;    // k_a   [-]           eq. 12
@@ -22,6 +37,9 @@ struct OcpWeights {
   double input = 1.0e-3;            // k_u   [s^4/rad^2]   eq. 4
   double input_rate = 1.0e-3;       // k_du  [s^4/rad^2]   eq. 4
   double joint_velocity = 1.0e-1;   // k_q   [s^2/rad^2]   eq. 4
+  // ppfc's forms (docs/ocp.md): k_n for |n x n_d|^2 and k_qd for |q' - q'_d|^2.
+  double axis_cross = 1.0e3;                 // k_n   [-]
+  double joint_velocity_deviation = 1.0e-1;  // k_qd  [s^2/rad^2]
 };
 
 struct OcpOptions {
@@ -37,10 +55,16 @@ struct OcpOptions {
   // no longer change, or after max_outer_iterations.
   double outer_tolerance = 1e-6;
   int max_outer_iterations = 5;
-  // n_d outside the frozen segment: extrapolated (default; smooth cost, which the
-  // gradient-based inner solve needs) or clamped as eq. 7 is written (a kink at the
-  // segment ends that stalls line searches). docs/ocp.md discusses the choice.
-  AxisInterpolation axis_interpolation = AxisInterpolation::kExtrapolated;
+  // n_d outside the frozen segment: blended (default; extrapolated, and continuous
+  // across segment switches), extrapolated (smooth within a segment, which the
+  // gradient-based inner solve needs, but it jumps at a switch with the tool off the
+  // path) or clamped as eq. 7 is written (a kink at the segment ends that stalls line
+  // searches). docs/ocp.md discusses the choice.
+  AxisInterpolation axis_interpolation = AxisInterpolation::kBlended;
+  // The forms of the axis and joint-velocity terms of default_cost_terms(): ppfc's by
+  // default (no speed deficit, no axis bias; docs/ocp.md), the letter's by name.
+  AxisTerm axis_term = AxisTerm::kCross;
+  VelocityTerm velocity_term = VelocityTerm::kDeviation;
   // Margin kept inside the joint position and velocity limits (fraction of the range /
   // of the limit), so that the integration between controller periods cannot cross them.
   double limit_margin = 0.0;

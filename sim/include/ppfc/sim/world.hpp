@@ -32,7 +32,7 @@ namespace ppfc::sim {
 [[nodiscard]] nlp::SolverOptions make_solver_options(const SolverConfig& solver);
 
 /// The OCP's cost terms: ocp.costs created with `registry` (default: every built-in
-/// term), or paper_cost_terms(ocp.weights) when empty.
+/// term), or default_cost_terms(ocp) when empty.
 [[nodiscard]] std::vector<problems::WeightedResidual> make_cost_terms(
     const Scenario& scenario,
     const problems::CostTermRegistry& registry = problems::builtin_term_registry());
