@@ -48,6 +48,7 @@
 #include "ppfc/problems/residuals.hpp"
 #include "ppfc/problems/tool_residual.hpp"
 #include "ppfc/sim/closed_loop.hpp"
+#include "ppfc/sim/world.hpp"
 #include "ppfc/sim/scenario.hpp"
 #include "ppfc/testing/hs.hpp"
 #include "ppfc/testing/ocp_fixture.hpp"
@@ -135,7 +136,7 @@ void shift(const VectorXd& mu, int n, VectorXd& guess) {
 
 nlp::SolverOptions solver_config(const std::string& kind) {
   // The closed loop's settings (scenario solver section), Hessian per kind.
-  nlp::SolverOptions o = sim::solver_options(trajectory().scenario.solver);
+  nlp::SolverOptions o = sim::make_solver_options(trajectory().scenario.solver);
   o.hessian = nlp::HessianChoice::kGaussNewton;
   if (kind == "ipopt-lbfgs") o.hessian = nlp::HessianChoice::kQuasiNewton;
   if (kind == "gpsqp-dense") o.backend["linear_solver"] = std::string("dense");

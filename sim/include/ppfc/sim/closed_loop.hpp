@@ -146,9 +146,6 @@ class ClosedLoop {
 // Which periods the speed statistics cover, in words (summary.json "speed_window").
 const char* speed_window_description();
 
-// Converts the scenario's solver section.
-nlp::SolverOptions solver_options(const SolverConfig& config);
-
 // Output of a run (each file written to a temporary name and renamed, so a failed run
 // never leaves a half-written file behind).
 void write_records_csv(const std::vector<PeriodRecord>& records, const std::filesystem::path& file);
