@@ -37,32 +37,6 @@ const char* to_string(NormalProjection p) {
   return "?";
 }
 
-int limit_to_joint_limits(const kinematics::Chain& chain, const VectorXd& q, const VectorXd& qd_now,
-                          double dt, Eigen::Ref<VectorXd> qd) {
-  int limited = 0;
-  for (Eigen::Index a = 0; a < qd.size(); ++a) {
-    const double vmax = chain.velocity_limits()[a];
-    double lo = -vmax, up = vmax;
-    // Integrated over one period the position must stay inside its limits, whether the
-    // command is held from the start of the period or ramped to from the current
-    // velocity (a joint that is already outside may only move back in).
-    if (std::isfinite(chain.position_upper()[a])) {
-      const double room = std::max(0.0, chain.position_upper()[a] - q[a]);
-      up = std::min({up, room / dt, std::max(0.0, 2.0 * room / dt - qd_now[a])});
-    }
-    if (std::isfinite(chain.position_lower()[a])) {
-      const double room = std::min(0.0, chain.position_lower()[a] - q[a]);
-      lo = std::max({lo, room / dt, std::min(0.0, 2.0 * room / dt - qd_now[a])});
-    }
-    double v = qd[a];
-    if (!std::isfinite(v)) v = 0.0;
-    const double c = std::clamp(v, lo, up);
-    if (c != qd[a]) ++limited;
-    qd[a] = c;
-  }
-  return limited;
-}
-
 // --- PpfcController ------------------------------------------------------------------------
 
 PpfcController::PpfcController(std::shared_ptr<problems::PpfcOcp> ocp,

@@ -1,2 +1,4 @@
 ppfc_add_test(test_controller SOURCES test_controller.cpp
   LIBS ppfc::control ppfc::problems ppfc::solvers ppfc::testing)
+ppfc_add_test(test_joint_limits SOURCES test_joint_limits.cpp
+  LIBS ppfc::control ppfc::kinematics)

@@ -9,8 +9,9 @@
 //   (c) q'_c = (I - j_n^T j_n / (j_n j_n^T)) q'_ppfc with j_n = n^T J_p: no tool velocity
 //       along n from the PPFC
 //   (d) q'_dec = J^+ [p'_dec n; 0] from the external controller (damped pseudo-inverse)
-//   command q'_cmd = q'_c + q'_dec, then limited so that no joint position or velocity
-//   limit can be exceeded over the next period.
+//   command q'_cmd = q'_c + q'_dec, then limited (joint_limits.hpp) so that no joint
+//   position, velocity or acceleration limit is exceeded and every joint can still stop
+//   inside its range.
 // On a failed or unusable solve it degrades in steps: reuse the shifted previous
 // solution (up to hp - 1 periods), then decelerate to rest; it says so in the status.
 // At the end of the path it ramps the speed down, stops, and reports finished().
@@ -23,6 +24,7 @@
 #include <string_view>
 
 #include "ppfc/control/external.hpp"
+#include "ppfc/control/joint_limits.hpp"
 #include "ppfc/control/ocp_driver.hpp"
 #include "ppfc/kinematics/chain.hpp"
 #include "ppfc/kinematics/evaluate.hpp"
@@ -187,13 +189,5 @@ class TrackingController final : public Controller {
   Eigen::VectorXd twist_;
   ControlStatus status_;
 };
-
-// Limits a joint-velocity command so that over the next period of length dt, whether
-// the command is held from the start or ramped to from the current velocity qd_now, no
-// position limit is crossed and no velocity limit exceeded. Returns the number of
-// joints limited.
-int limit_to_joint_limits(const kinematics::Chain& chain, const Eigen::VectorXd& q,
-                          const Eigen::VectorXd& qd_now, double dt,
-                          Eigen::Ref<Eigen::VectorXd> qd_cmd);
 
 }  // namespace ppfc::control

@@ -1,0 +1,177 @@
+// The safety clamp from MOVING states at a limit, both signs, against an independent
+// computation: the period is integrated in fine substeps (the velocity ramped from q'_now
+// to the command, or held from the start), then the joint brakes at its acceleration
+// bound period by period, and the largest / smallest position reached is compared with
+// the limits.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "ppfc/control/joint_limits.hpp"
+#include "ppfc/kinematics/panda.hpp"
+
+namespace {
+
+using namespace ppfc;
+
+// Panda joint 4.
+constexpr double kMin = -3.0718, kMax = -0.0698, kVmax = 2.175, kAmax = 12.5, kDt = 0.01;
+
+struct Extremes {
+  double q_min = 1e300, q_max = -1e300;
+};
+
+// The worst case after commanding c: the period ramped (or held), then the hardest
+// braking the acceleration bound allows, each period a linear ramp, integrated in 100
+// substeps per period.
+Extremes simulate_stop(double q, double v0, double c, bool held, double amax = kAmax) {
+  Extremes e;
+  const int sub = 100;
+  auto period = [&](double va, double vb, bool hold) {
+    for (int s = 1; s <= sub; ++s) {
+      const double t0 = (s - 1.0) / sub, t1 = static_cast<double>(s) / sub;
+      const double v_0 = hold ? vb : va + t0 * (vb - va), v_1 = hold ? vb : va + t1 * (vb - va);
+      q += 0.5 * (v_0 + v_1) * kDt / sub;
+      e.q_min = std::min(e.q_min, q);
+      e.q_max = std::max(e.q_max, q);
+    }
+  };
+  period(v0, c, held);
+  double v = c;
+  const double A = amax * kDt;
+  while (v != 0.0) {
+    const double next = v > 0 ? std::max(0.0, v - A) : std::min(0.0, v + A);
+    period(v, next, false);
+    v = next;
+  }
+  return e;
+}
+
+bool crosses(double q, double v0, double c, double tol = 1e-12) {
+  for (bool held : {false, true}) {
+    const Extremes e = simulate_stop(q, v0, c, held);
+    if (e.q_max > kMax + tol || e.q_min < kMin - tol) return true;
+  }
+  return false;
+}
+
+control::CommandBounds bounds(double q, double v0) {
+  return control::safe_command_bounds(q, v0, kMin, kMax, kVmax, kAmax, kDt);
+}
+
+TEST(BrakingDistance, MatchesASimulatedStop) {
+  for (double v : {0.0, 0.01, 0.1249, 0.125, 0.3, 1.0, 2.175}) {
+    const Extremes e = simulate_stop(0.0, v, v, false);
+    // The first simulated period holds v: subtract it.
+    EXPECT_NEAR(control::braking_distance(v, kAmax, kDt), e.q_max - kDt * v, 1e-12) << v;
+    EXPECT_GE(control::braking_distance(v, kAmax, kDt), v * v / (2 * kAmax) - 1e-15);
+    EXPECT_LE(control::braking_distance(v, kAmax, kDt),
+              v * v / (2 * kAmax) + kAmax * kDt * kDt / 8 + 1e-15);
+  }
+}
+
+// Moving states at the upper (sign +1) and lower (sign -1) limit, approaching and
+// leaving, at every distance from "just viable" to "far": every clamped command keeps
+// the acceleration and velocity bounds, never crosses a limit in the worst-case stop,
+// and is not more conservative than it must be (a little more would cross).
+TEST(SafeCommand, MovingStatesAtBothLimitsNeverCrossAndKeepTheBraking) {
+  int binding = 0;
+  for (int sign : {+1, -1}) {
+    for (double speed : {0.05, 0.3, 1.0, 2.0, 2.175}) {
+      for (double extra : {1e-9, 1e-6, 1e-3, 0.01, 0.1}) {
+        // Approaching (v0 toward the limit) and leaving (away from it).
+        for (double dir : {+1.0, -1.0}) {
+          const double v0 = sign * dir * speed;
+          const double stop = dir > 0 ? control::braking_distance(speed, kAmax, kDt) : 0.0;
+          const double q = sign > 0 ? kMax - stop - extra : kMin + stop + extra;
+          const control::CommandBounds b = bounds(q, v0);
+          ASSERT_TRUE(b.viable) << q << " " << v0;
+          for (double wanted : {-kVmax, -1.0, 0.0, v0, 1.0, kVmax, 10.0, -10.0}) {
+            const double c = std::clamp(wanted, b.lower, b.upper);
+            EXPECT_LE(std::abs(c - v0), kAmax * kDt * (1 + 1e-12)) << q << " " << v0;
+            EXPECT_LE(std::abs(c), kVmax);
+            EXPECT_FALSE(crosses(q, v0, c)) << "q " << q << " v0 " << v0 << " c " << c;
+          }
+          // Tight: just beyond the bound toward the limit crosses (unless the bound is
+          // the acceleration or velocity one).
+          const double edge = sign > 0 ? b.upper : b.lower;
+          const bool other = std::abs(edge - v0) >= kAmax * kDt * (1 - 1e-9) ||
+                             std::abs(edge) >= kVmax * (1 - 1e-12);
+          if (!other) {
+            ++binding;
+            EXPECT_TRUE(crosses(q, v0, edge + sign * 1e-6, 0.0)) << q << " " << v0;
+          }
+        }
+      }
+    }
+  }
+  EXPECT_GT(binding, 10);  // the position bound was the active one in many cases
+}
+
+// The old clamp's failure: room below dt q'/2, moving fast toward the limit but still
+// able to stop. The command must brake at most at q''_max, not demand a stop at once.
+TEST(SafeCommand, KeepsTheBrakingAMovingJointNeeds) {
+  for (int sign : {+1, -1}) {
+    const double v0 = sign * 1.5;
+    const double room = control::braking_distance(1.5, kAmax, kDt) + 1e-9;
+    const double q = sign > 0 ? kMax - room : kMin + room;
+    const control::CommandBounds b = bounds(q, v0);
+    EXPECT_TRUE(b.viable);
+    // The hardest braking is allowed and a stop within one period is not possible.
+    EXPECT_NEAR(sign > 0 ? b.lower : b.upper, v0 - sign * kAmax * kDt, 1e-12);
+    EXPECT_GT(sign * (sign > 0 ? b.upper : b.lower), 1.5 - kAmax * kDt - 1e-9);
+    EXPECT_FALSE(crosses(q, v0, sign > 0 ? b.upper : b.lower));
+  }
+}
+
+// Too fast to stop: the acceleration bound wins and the joint brakes as hard as it can.
+TEST(SafeCommand, NonViableStateBrakesAsHardAsTheJointCan) {
+  for (int sign : {+1, -1}) {
+    const double v0 = sign * 2.0;
+    const double q = sign > 0 ? kMax - 0.01 : kMin + 0.01;
+    const control::CommandBounds b = bounds(q, v0);
+    EXPECT_FALSE(b.viable);
+    EXPECT_DOUBLE_EQ(b.lower, b.upper);
+    EXPECT_NEAR(b.lower, v0 - sign * kAmax * kDt, 1e-15);
+  }
+}
+
+// Past a limit at rest: it may stay or move back in, never further out.
+TEST(SafeCommand, PastALimitOnlyMovesBackIn) {
+  const control::CommandBounds up = bounds(kMax + 1e-3, 0.0);
+  EXPECT_LE(up.upper, 0.0);
+  EXPECT_NEAR(up.lower, -kAmax * kDt, 1e-15);
+  const control::CommandBounds lo = bounds(kMin - 1e-3, 0.0);
+  EXPECT_GE(lo.lower, 0.0);
+  EXPECT_NEAR(lo.upper, kAmax * kDt, 1e-15);
+}
+
+// Without an acceleration limit the bound is the one-period one: the held and the
+// ramped motions both end inside the range.
+TEST(SafeCommand, WithoutAccelerationLimitOnlyThePeriodCounts) {
+  const double inf = std::numeric_limits<double>::infinity();
+  const double q = kMax - 1e-3, v0 = 0.5;
+  const auto b = control::safe_command_bounds(q, v0, kMin, kMax, kVmax, inf, kDt);
+  EXPECT_NEAR(b.upper, std::min(2 * 1e-3 / kDt - v0, 1e-3 / kDt), 1e-12);
+  EXPECT_DOUBLE_EQ(b.lower, -kVmax);
+}
+
+TEST(SafeCommand, ClampCountsTheJointsItChanges) {
+  const auto chain = kinematics::panda_chain();
+  Eigen::VectorXd q = 0.5 * (chain.position_lower() + chain.position_upper());
+  q[3] = chain.position_upper()[3] - 1e-3;
+  const Eigen::VectorXd qd_now = Eigen::VectorXd::Zero(7);
+  Eigen::VectorXd cmd = Eigen::VectorXd::Constant(7, 10.0);
+  cmd[0] = 0.0;
+  cmd[1] = std::nan("");
+  EXPECT_EQ(control::limit_to_joint_limits(chain, q, qd_now, kDt, cmd), 6);
+  EXPECT_EQ(cmd[1], 0.0);
+  for (int a = 2; a < 7; ++a) {
+    EXPECT_LE(cmd[a], chain.acceleration_limits()[a] * kDt * (1 + 1e-15));
+  }
+  EXPECT_LE(q[3] + kDt * cmd[3], chain.position_upper()[3]);
+}
+
+}  // namespace
