@@ -66,6 +66,10 @@ PpfcController::PpfcController(std::shared_ptr<problems::PpfcOcp> ocp,
   qd_c_.setZero(n_);
   qd_dec_.setZero(n_);
   cmd_.setZero(n_);
+  lower_.setZero(n_);
+  upper_.setZero(n_);
+  base_.setZero(n_);
+  correction_.setZero(n_);
   twist_.setZero(6);
   jn_.setZero(n_);
 }
@@ -190,9 +194,27 @@ const VectorXd& PpfcController::update(const Measurement& m) {
   twist_.head<3>() = vn * kin_.axis;
   twist_.tail<3>().setZero();
   dls_.solve(kin_.jacobian, twist_, qd_dec_);
-  if (status_.mode == ControlMode::kStopped) qd_c_.setZero();
-  cmd_ = qd_c_ + qd_dec_;
-  status_.limited_joints = limit_to_joint_limits(chain_, m.q, m.qd, dt_, cmd_);
+  // The limits: the OCP's command (b) clamped, then (c)+(d) scaled as one correction so
+  // that its direction, the decoupling, is kept (joint_limits.hpp).
+  if (status_.mode == ControlMode::kStopped) {
+    base_.setZero();
+    correction_ = qd_dec_;
+  } else {
+    base_ = qd_ppfc_;
+    correction_ = qd_c_ + qd_dec_ - qd_ppfc_;
+  }
+  status_.nonviable_joints = safe_command_bounds(chain_, m.q, m.qd, dt_, lower_, upper_);
+  const CorrectionResult limited = limit_correction(lower_, upper_, base_, correction_, cmd_);
+  status_.limited_joints = limited.limited;
+  status_.correction_scale = limited.scale;
+  if (limited.scale < 1.0) {
+    char why[112];
+    std::snprintf(why, sizeof why,
+                  "blocks (c)+(d) scaled to %.3g: joint %d at its limit, decoupling not kept",
+                  limited.scale, limited.binding + 1);
+    if (!status_.message.empty()) status_.message += "; ";
+    status_.message += why;
+  }
   // The input actually applied this period, for the input-rate term of the next solve.
   u_prev_ = (cmd_ - m.qd) / dt_;
   if (!u_prev_.allFinite()) u_prev_.setZero();

@@ -74,6 +74,48 @@ CommandBounds safe_command_bounds(double q, double qd_now, double q_min, double 
   return b;
 }
 
+int safe_command_bounds(const kinematics::Chain& chain, const Eigen::VectorXd& q,
+                        const Eigen::VectorXd& qd_now, double dt, Eigen::VectorXd& lower,
+                        Eigen::VectorXd& upper) {
+  int nonviable = 0;
+  for (Eigen::Index a = 0; a < q.size(); ++a) {
+    const CommandBounds b =
+        safe_command_bounds(q[a], qd_now[a], chain.position_lower()[a], chain.position_upper()[a],
+                            chain.velocity_limits()[a], chain.acceleration_limits()[a], dt);
+    lower[a] = b.lower;
+    upper[a] = b.upper;
+    if (!b.viable) ++nonviable;
+  }
+  return nonviable;
+}
+
+CorrectionResult limit_correction(const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
+                                  const Eigen::VectorXd& base, const Eigen::VectorXd& correction,
+                                  Eigen::VectorXd& cmd) {
+  CorrectionResult r;
+  const Eigen::Index n = base.size();
+  for (Eigen::Index a = 0; a < n; ++a) {
+    const double b = std::clamp(std::isfinite(base[a]) ? base[a] : 0.0, lower[a], upper[a]);
+    const double d = std::isfinite(correction[a]) ? correction[a] : 0.0;
+    cmd[a] = b;
+    // The largest step along d that stays inside [lower, upper] from b.
+    double s = 1.0;
+    if (b + d > upper[a]) s = d > 0.0 ? (upper[a] - b) / d : 0.0;
+    if (b + d < lower[a]) s = d < 0.0 ? (lower[a] - b) / d : 0.0;
+    if (s < r.scale) {
+      r.scale = std::max(0.0, s);
+      r.binding = static_cast<int>(a);
+    }
+  }
+  for (Eigen::Index a = 0; a < n; ++a) {
+    const double d = std::isfinite(correction[a]) ? correction[a] : 0.0;
+    // The clamp guards against rounding in b + s d only.
+    cmd[a] = std::clamp(cmd[a] + r.scale * d, lower[a], upper[a]);
+    if (cmd[a] != base[a] + correction[a]) ++r.limited;
+  }
+  return r;
+}
+
 int limit_to_joint_limits(const kinematics::Chain& chain, const Eigen::VectorXd& q,
                           const Eigen::VectorXd& qd_now, double dt,
                           Eigen::Ref<Eigen::VectorXd> qd) {

@@ -174,4 +174,56 @@ TEST(SafeCommand, ClampCountsTheJointsItChanges) {
   EXPECT_LE(q[3] + kDt * cmd[3], chain.position_upper()[3]);
 }
 
+// Blocks (c)+(d) at a limit: the correction keeps its direction (the decoupling) and is
+// scaled just enough that no joint crosses, both signs; away from the limit it is kept.
+TEST(LimitCorrection, ScalesTheCorrectionAtAMovingLimitKeepingItsDirection) {
+  for (int sign : {+1, -1}) {
+    // Joint 0 moves toward its limit, just able to stop; joint 1 is free.
+    const double v0 = sign * 1.0;
+    const double room = control::braking_distance(1.0, kAmax, kDt) + 5e-3;
+    Eigen::VectorXd lower(2), upper(2), base(2), corr(2), cmd(2);
+    const auto b0 = bounds(sign > 0 ? kMax - room : kMin + room, v0);
+    const auto b1 = bounds(-1.5, 0.0);
+    lower << b0.lower, b1.lower;
+    upper << b0.upper, b1.upper;
+    // The OCP's command brakes a little; the correction pushes toward the limit.
+    base << v0 - sign * 0.08, 0.0;
+    corr << sign * 0.04, -0.02;
+    const control::CorrectionResult r = control::limit_correction(lower, upper, base, corr, cmd);
+    ASSERT_LT(r.scale, 1.0);
+    ASSERT_GT(r.scale, 0.0);
+    EXPECT_EQ(r.binding, 0);
+    // Direction kept: cmd - base is parallel to the correction.
+    EXPECT_NEAR((cmd - base).normalized().dot(corr.normalized()), 1.0, 1e-12);
+    // At the limit's edge exactly, and safe (the independent simulation).
+    EXPECT_NEAR(cmd[0], sign > 0 ? upper[0] : lower[0], 1e-12);
+    EXPECT_FALSE(crosses(sign > 0 ? kMax - room : kMin + room, v0, cmd[0]));
+    EXPECT_TRUE(crosses(sign > 0 ? kMax - room : kMin + room, v0, cmd[0] + sign * 1e-5, 0.0));
+    // The same correction leaving the limit is applied in full.
+    corr = -corr;
+    const control::CorrectionResult away = control::limit_correction(lower, upper, base, corr, cmd);
+    EXPECT_EQ(away.scale, 1.0);
+    EXPECT_EQ(away.limited, 0);
+    EXPECT_EQ(away.binding, -1);
+  }
+}
+
+// A base command outside the safe interval (the OCP's plan after a state it did not
+// predict) is clamped first; the correction then scales from there.
+TEST(LimitCorrection, BaseOutsideTheIntervalIsClampedFirst) {
+  Eigen::VectorXd lower(1), upper(1), base(1), corr(1), cmd(1);
+  lower << -0.5;
+  upper << 0.2;
+  base << 0.4;
+  corr << 0.1;
+  auto r = control::limit_correction(lower, upper, base, corr, cmd);
+  EXPECT_EQ(cmd[0], 0.2);
+  EXPECT_EQ(r.scale, 0.0);
+  EXPECT_EQ(r.limited, 1);
+  corr << -0.1;
+  r = control::limit_correction(lower, upper, base, corr, cmd);
+  EXPECT_NEAR(cmd[0], 0.1, 1e-15);
+  EXPECT_EQ(r.scale, 1.0);
+}
+
 }  // namespace

@@ -64,6 +64,9 @@ struct ControlStatus {
   double normal_velocity = 0.0;     // external controller output [m/s]
   std::string_view external_event;  // the external controller's event (empty: none)
   int limited_joints = 0;           // joints whose command was limited for safety
+  // Blocks (c)+(d) scaled by this to keep the limits (1: decoupling kept in full).
+  double correction_scale = 1.0;
+  int nonviable_joints = 0;  // joints that could not stop inside their range any more
   bool solve_failed = false;
   bool solve_late = false;  // the solution came after the deadline and was discarded
 };
@@ -148,6 +151,7 @@ class PpfcController final : public Controller {
   int reuse_ = 0;            // periods served from mu_prev_
   bool have_solution_ = false;
   Eigen::VectorXd u_prev_, u1_, mu_guess_, qd_ppfc_, qd_c_, qd_dec_, cmd_, twist_;
+  Eigen::VectorXd lower_, upper_, base_, correction_;  // the safety limits of the command
   Eigen::RowVectorXd jn_;
   ControlStatus status_;
   bool end_reached_ = false;

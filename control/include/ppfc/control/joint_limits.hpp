@@ -40,4 +40,25 @@ int limit_to_joint_limits(const kinematics::Chain& chain, const Eigen::VectorXd&
                           const Eigen::VectorXd& qd_now, double dt,
                           Eigen::Ref<Eigen::VectorXd> qd_cmd);
 
+// The safe interval of every joint (lower, upper: size n, preallocated). Returns the
+// number of joints whose state is not viable (CommandBounds::viable false).
+int safe_command_bounds(const kinematics::Chain& chain, const Eigen::VectorXd& q,
+                        const Eigen::VectorXd& qd_now, double dt, Eigen::VectorXd& lower,
+                        Eigen::VectorXd& upper);
+
+// Blocks (c) and (d) add a correction to the OCP's command (the normal-velocity removal
+// and the external controller's normal velocity). A correction cut joint by joint would
+// change its direction and so put tool velocity along n back (or take it away from the
+// external controller); instead the whole correction is scaled by the largest
+// s in [0, 1] that keeps every joint inside its safe interval, after the base command
+// itself was clamped into it. cmd = clamp(base) + s correction.
+struct CorrectionResult {
+  double scale = 1.0;  // s: 1 = the decoupling is kept in full
+  int limited = 0;     // joints whose command differs from base + correction
+  int binding = -1;    // the joint that set s < 1 (-1: none)
+};
+CorrectionResult limit_correction(const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
+                                  const Eigen::VectorXd& base, const Eigen::VectorXd& correction,
+                                  Eigen::VectorXd& cmd);
+
 }  // namespace ppfc::control
