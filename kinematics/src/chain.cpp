@@ -625,6 +625,25 @@ void Chain::set_acceleration_limits(const Eigen::VectorXd& qdd_max) {
   qdd_max_ = qdd_max;
 }
 
+void Chain::set_position_limits(const Eigen::VectorXd& lower, const Eigen::VectorXd& upper) {
+  if (lower.size() != num_joints() || upper.size() != num_joints()) {
+    throw KinematicsError("expected " + std::to_string(num_joints()) + " position limits, got " +
+                          std::to_string(lower.size()) + " lower and " +
+                          std::to_string(upper.size()) + " upper");
+  }
+  for (Eigen::Index i = 0; i < lower.size(); ++i) {
+    const Joint& j = joints_[static_cast<std::size_t>(i)];
+    if (!(lower[i] < upper[i]) || lower[i] < j.lower || upper[i] > j.upper) {
+      throw KinematicsError("position limits of joint '" + j.name + "': [" +
+                            std::to_string(lower[i]) + ", " + std::to_string(upper[i]) +
+                            "] must be an interval inside the URDF's [" + std::to_string(j.lower) +
+                            ", " + std::to_string(j.upper) + "]");
+    }
+  }
+  q_min_ = lower;
+  q_max_ = upper;
+}
+
 // Canonical form: joint j moves about (revolute) or along (prismatic) the z axis of a
 // frame rotated by A_j, where A_j e_z = axis_j. Then
 //   child_j = joint_j * Rot(axis_j, q) = (origin_j A_j) Rz(q) A_j^T,

@@ -350,6 +350,8 @@ void ClosedLoop::accumulate(RunState& state, double t) const {
   if (st.solve_failed) ++sum.solver_failures;
   if (st.solve_late) ++sum.late_solves;
   if (st.limited_joints > 0) ++sum.limited_commands;
+  if (st.correction_scale < 1.0) ++sum.scaled_corrections;
+  if (st.nonviable_joints > 0) ++sum.nonviable_periods;
   if (!state.reading.valid) ++sum.invalid_readings;
   const bool moving = st.mode == ControlMode::kNormal || st.mode == ControlMode::kReuse;
   const bool settled = t >= sc.simulation.settling_time;
@@ -410,6 +412,12 @@ RunSummary ClosedLoop::finish_summary(RunState& state) const {
   }
   sum.min_joint_margin = state.robot.min_limit_margin();
   sum.joint_limit_violations = state.robot.violations();
+  sum.velocity_limit_violations = state.robot.velocity_violations();
+  sum.acceleration_limit_violations = state.robot.acceleration_violations();
+  sum.jerk_limit_violations = state.robot.jerk_violations();
+  sum.max_velocity_ratio = state.robot.max_velocity_ratio();
+  sum.max_acceleration_ratio = state.robot.max_acceleration_ratio();
+  sum.max_jerk_ratio = state.robot.max_jerk_ratio();
   sum.saturated_commands = state.robot.saturated_steps();
   sum.process_metrics = state.monitor.metrics();
   return std::move(sum);

@@ -8,10 +8,21 @@
 
 namespace ppfc::sim {
 
+namespace {
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+// Relative tolerance of the limit checks: a command exactly at a limit is not a violation.
+constexpr double kRounding = 1e-9;
+}  // namespace
+
 void RobotOptions::validate() const {
   if (!std::isfinite(dt) || !(dt > 0.0)) throw std::invalid_argument("robot dt must be > 0");
   if (!std::isfinite(time_constant) || time_constant < 0.0) {
     throw std::invalid_argument("robot time_constant must be finite and >= 0");
+  }
+  for (Eigen::Index j = 0; j < jerk_limits.size(); ++j) {
+    if (!(jerk_limits[j] > 0.0)) {
+      throw std::invalid_argument("robot jerk limit " + std::to_string(j) + " must be > 0");
+    }
   }
 }
 
@@ -27,6 +38,13 @@ RobotSimulator::RobotSimulator(const kinematics::Chain& chain, const Eigen::Vect
       qd_max_(chain.velocity_limits()),
       qdd_max_(chain.acceleration_limits()) {
   options_.validate();
+  qdj_max_ = options_.jerk_limits.size() == 0
+                 ? Eigen::VectorXd::Constant(chain.num_joints(), kInfinity)
+                 : options_.jerk_limits;
+  if (qdj_max_.size() != chain.num_joints()) {
+    throw std::invalid_argument("robot: expected " + std::to_string(chain.num_joints()) +
+                                " jerk limits, got " + std::to_string(qdj_max_.size()));
+  }
   reset(q0, qd0);
 }
 
@@ -48,6 +66,33 @@ void RobotSimulator::reset(const Eigen::VectorXd& q0, const Eigen::VectorXd& qd0
   saturated_steps_ = 0;
   max_ratio_ = 0.0;
   max_acc_ratio_ = 0.0;
+  qd_old_ = qd0;
+  acc_ = Eigen::VectorXd::Zero(n);
+  have_acc_ = false;
+  velocity_violations_ = acceleration_violations_ = jerk_violations_ = 0;
+  max_vel_ratio_ = max_jerk_ratio_ = 0.0;
+}
+
+// q'' and q''' by differences of the robot's own samples, as its 1 kHz loop sees them.
+void RobotSimulator::check_derivatives(const Eigen::VectorXd& qd_old, double h) {
+  for (Eigen::Index j = 0; j < qd_.size(); ++j) {
+    const double vr = std::abs(qd_[j]) / qd_max_[j];
+    max_vel_ratio_ = std::max(max_vel_ratio_, vr);
+    if (vr > 1.0 + kRounding) ++velocity_violations_;
+    const double acc = (qd_[j] - qd_old[j]) / h;
+    if (std::isfinite(qdd_max_[j])) {
+      const double ar = std::abs(acc) / qdd_max_[j];
+      max_acc_ratio_ = std::max(max_acc_ratio_, ar);
+      if (ar > 1.0 + kRounding) ++acceleration_violations_;
+    }
+    if (have_acc_ && std::isfinite(qdj_max_[j])) {
+      const double jr = std::abs(acc - acc_[j]) / h / qdj_max_[j];
+      max_jerk_ratio_ = std::max(max_jerk_ratio_, jr);
+      if (jr > 1.0 + kRounding) ++jerk_violations_;
+    }
+    acc_[j] = acc;
+  }
+  have_acc_ = true;
 }
 
 double RobotSimulator::margin(const Eigen::VectorXd& q) const {
@@ -90,22 +135,20 @@ StepReport RobotSimulator::step(const Eigen::VectorXd& qd_cmd, double dt_step) {
   rep.substeps = substeps;
   rep.min_limit_margin = std::numeric_limits<double>::infinity();
   for (int s = 0; s < substeps; ++s) {
+    qd_old_ = qd_;
     if (tau > 0.0) {
       // Exact solution of tau q'' = c - q' over h.
       for (Eigen::Index j = 0; j < n; ++j) {
         const double e0 = qd_[j] - cmd_[j];
         q_[j] += h * cmd_[j] + tau * e0 * (1.0 - decay);
-        const double qd_new = cmd_[j] + e0 * decay;
-        if (std::isfinite(qdd_max_[j]) && qdd_max_[j] > 0.0) {
-          max_acc_ratio_ = std::max(max_acc_ratio_, std::abs(e0) / tau / qdd_max_[j]);
-        }
-        qd_[j] = qd_new;
+        qd_[j] = cmd_[j] + e0 * decay;
       }
     } else {
       qd_ = cmd_;
       q_ += h * qd_;
     }
     time_ += h;
+    check_derivatives(qd_old_, h);
     for (Eigen::Index j = 0; j < n; ++j) {
       if (q_[j] < q_min_[j] || q_[j] > q_max_[j]) {
         ++violations_;

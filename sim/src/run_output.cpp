@@ -116,6 +116,14 @@ std::string summary_json(const RunSummary& s) {
   j["limited_commands"] = s.limited_commands;
   j["min_joint_limit_margin_rad"] = s.min_joint_margin;
   j["joint_limit_violations"] = s.joint_limit_violations;
+  j["velocity_limit_violations"] = s.velocity_limit_violations;
+  j["acceleration_limit_violations"] = s.acceleration_limit_violations;
+  j["jerk_limit_violations"] = s.jerk_limit_violations;
+  j["max_velocity_ratio"] = s.max_velocity_ratio;
+  j["max_acceleration_ratio"] = s.max_acceleration_ratio;
+  j["max_jerk_ratio"] = s.max_jerk_ratio;
+  j["scaled_corrections"] = s.scaled_corrections;
+  j["nonviable_periods"] = s.nonviable_periods;
   j["robot_velocity_saturations"] = s.saturated_commands;
   j["invalid_sensor_readings"] = s.invalid_readings;
   j["late_solves"] = s.late_solves;
@@ -187,6 +195,15 @@ std::string summary_table(const RunSummary& s) {
   os << "\nminimum joint-limit margin " << std::setprecision(4) << s.min_joint_margin
      << " rad, joint-limit violations " << s.joint_limit_violations
      << ", commands limited for safety " << s.limited_commands << "\n";
+  os << "limit violations (1 ms samples): position " << s.joint_limit_violations << ", velocity "
+     << s.velocity_limit_violations << ", acceleration " << s.acceleration_limit_violations
+     << ", jerk " << s.jerk_limit_violations << "; peak / limit: velocity " << std::setprecision(3)
+     << s.max_velocity_ratio << ", acceleration " << s.max_acceleration_ratio << ", jerk "
+     << s.max_jerk_ratio << "\n";
+  if (s.scaled_corrections > 0 || s.nonviable_periods > 0) {
+    os << "blocks (c)+(d) scaled for the limits in " << s.scaled_corrections
+       << " periods; a joint unable to stop in range in " << s.nonviable_periods << "\n";
+  }
   if (!s.process_metrics.empty()) {
     os << "\nprocess metrics:\n";
     for (const auto& [k, v] : s.process_metrics) {

@@ -38,6 +38,8 @@ Scenario default_scenario() {
   s.simulation.start.nominal = panda_home();
   s.robot.acceleration_limits.assign(kinematics::kPandaAccelerationLimits.begin(),
                                      kinematics::kPandaAccelerationLimits.end());
+  s.robot.jerk_limits.assign(kinematics::kPandaJerkLimits.begin(),
+                             kinematics::kPandaJerkLimits.end());
   return s;
 }
 

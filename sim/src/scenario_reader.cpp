@@ -56,6 +56,15 @@ void read_robot(Reader r, RobotConfig& c, const std::filesystem::path& base) {
                 "must be > 0, got " + Reader::repr(c.acceleration_limits[i]));
     }
   }
+  r.numbers("jerk_limits", c.jerk_limits);
+  for (std::size_t i = 0; i < c.jerk_limits.size(); ++i) {
+    if (!(c.jerk_limits[i] > 0.0)) {
+      r.fail_at(r.child("jerk_limits") + "[" + std::to_string(i) + "]",
+                "must be > 0, got " + Reader::repr(c.jerk_limits[i]));
+    }
+  }
+  r.numbers("position_lower", c.position_lower);
+  r.numbers("position_upper", c.position_upper);
   r.number("time_constant", c.time_constant, kNonNegative, "must be >= 0");
   r.boolean("saturate_velocity", c.saturate_velocity);
   r.finish();
@@ -462,6 +471,9 @@ Scenario parse_scenario(std::string_view text, std::string_view source_view,
   if (s.robot.urdf != "embedded:panda" && !r.object("robot").has("acceleration_limits")) {
     s.robot.acceleration_limits.clear();
   }
+  if (s.robot.urdf != "embedded:panda" && !r.object("robot").has("jerk_limits")) {
+    s.robot.jerk_limits.clear();
+  }
   read_surface(r.object("surface"), s.surface);
   read_path(r.object("path"), s.path, base_directory);
   bool check_transform = false;
@@ -493,6 +505,9 @@ OcpProblemFile parse_ocp_problem(std::string_view text, std::string_view source_
   read_robot(r.object("robot"), s.robot, base_directory);
   if (s.robot.urdf != "embedded:panda" && !r.object("robot").has("acceleration_limits")) {
     s.robot.acceleration_limits.clear();
+  }
+  if (s.robot.urdf != "embedded:panda" && !r.object("robot").has("jerk_limits")) {
+    s.robot.jerk_limits.clear();
   }
   read_surface(r.object("surface"), s.surface);
   read_path(r.object("path"), s.path, base_directory);

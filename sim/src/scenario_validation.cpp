@@ -97,6 +97,13 @@ void check_with_chain(const std::string& source, Scenario& s) {
            "leaves no room inside the limits of joint " + std::to_string(j));
     }
   }
+  for (auto [key, v] : {std::pair{"robot.jerk_limits", &s.robot.jerk_limits},
+                        {"robot.position_lower", &s.robot.position_lower},
+                        {"robot.position_upper", &s.robot.position_upper}}) {
+    if (!v->empty() && static_cast<int>(v->size()) != n) {
+      fail(key, "expected " + std::to_string(n) + " values, got " + std::to_string(v->size()));
+    }
+  }
   if (!s.robot.acceleration_limits.empty() &&
       static_cast<int>(s.robot.acceleration_limits.size()) != n) {
     fail("robot.acceleration_limits", "expected " + std::to_string(n) + " values, got " +

@@ -96,6 +96,9 @@ void write_world_sections(const Scenario& s, ojson& j) {
                       {"yaw", t.yaw},
                       {"transform", transform_json(t.transform())}};
     r["acceleration_limits"] = s.robot.acceleration_limits;
+    r["jerk_limits"] = s.robot.jerk_limits;
+    if (!s.robot.position_lower.empty()) r["position_lower"] = s.robot.position_lower;
+    if (!s.robot.position_upper.empty()) r["position_upper"] = s.robot.position_upper;
     r["time_constant"] = s.robot.time_constant;
     r["saturate_velocity"] = s.robot.saturate_velocity;
     j["robot"] = r;

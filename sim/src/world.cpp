@@ -34,6 +34,25 @@ kinematics::Chain make_chain(const Scenario& s) {
         s.robot.acceleration_limits.data(),
         static_cast<Eigen::Index>(s.robot.acceleration_limits.size())));
   }
+  const auto& lo = s.robot.position_lower;
+  const auto& up = s.robot.position_upper;
+  if (!lo.empty() || !up.empty()) {
+    const Eigen::Index n = chain.num_joints();
+    for (auto [key, v] : {std::pair{"robot.position_lower", &lo}, {"robot.position_upper", &up}}) {
+      if (!v->empty() && static_cast<Eigen::Index>(v->size()) != n) {
+        throw ScenarioError(std::string(key) + ": expected " + std::to_string(n) + " values");
+      }
+    }
+    const Eigen::VectorXd lower =
+        lo.empty() ? chain.position_lower() : Eigen::Map<const Eigen::VectorXd>(lo.data(), n);
+    const Eigen::VectorXd upper =
+        up.empty() ? chain.position_upper() : Eigen::Map<const Eigen::VectorXd>(up.data(), n);
+    try {
+      chain.set_position_limits(lower, upper);
+    } catch (const std::exception& e) {
+      throw ScenarioError(std::string("robot.position_lower/position_upper: ") + e.what());
+    }
+  }
   return chain;
 }
 
@@ -120,6 +139,8 @@ RobotOptions make_robot_options(const Scenario& s) {
   o.dt = s.simulation.dt;
   o.time_constant = s.robot.time_constant;
   o.saturate = s.robot.saturate_velocity;
+  o.jerk_limits = Eigen::Map<const Eigen::VectorXd>(
+      s.robot.jerk_limits.data(), static_cast<Eigen::Index>(s.robot.jerk_limits.size()));
   return o;
 }
 

@@ -45,12 +45,51 @@ TEST(Robot, FirstOrderVelocityTracking) {
   const double tau = 0.02;
   EXPECT_NEAR(r.qd()[0], 0.5 * (1 - std::exp(-t / tau)), 1e-12);
   EXPECT_NEAR(r.q()[0] - q0[0], 0.5 * (t - tau * (1 - std::exp(-t / tau))), 1e-12);
-  EXPECT_NEAR(r.max_acceleration_ratio(), 0.5 / tau / 15.0, 1e-12);
+  // q'' by the difference over the first 1 ms substep (the largest: the step start).
+  EXPECT_NEAR(r.max_acceleration_ratio(), 0.5 * (1 - std::exp(-1e-3 / tau)) / 1e-3 / 15.0, 1e-9);
   // Same result with finer substeps (exact discretisation).
   o.dt = 1e-4;
   RobotSimulator fine(chain, q0, o);
   for (int i = 0; i < 5; ++i) (void)fine.step(cmd, 0.01);
   EXPECT_NEAR(fine.q()[0], r.q()[0], 1e-12);
+}
+
+// Each kind of limit is counted on its own, from the robot's samples.
+TEST(Robot, VelocityAccelerationAndJerkViolationsAreCountedSeparately) {
+  const auto chain = ppfc::kinematics::panda_chain();
+  RobotOptions o;
+  o.jerk_limits = Eigen::Map<const Eigen::VectorXd>(ppfc::kinematics::kPandaJerkLimits.data(), 7);
+  RobotSimulator r(chain, ppfc::sim::panda_home(), o);
+  // At the acceleration limit exactly (a ramp over 10 ms): nothing counted.
+  Eigen::VectorXd cmd = Eigen::VectorXd::Zero(7);
+  for (int s = 1; s <= 10; ++s) {
+    cmd[1] = 7.5 * 1e-3 * s;
+    (void)r.step(cmd, 1e-3);
+  }
+  EXPECT_NEAR(r.max_acceleration_ratio(), 1.0, 1e-9);
+  EXPECT_EQ(r.acceleration_violations(), 0);
+  // Acceleration 7.5 -> 0 in one sample: jerk 7500 rad/s^3 > 3750 (joint 2).
+  (void)r.step(cmd, 1e-3);
+  EXPECT_EQ(r.jerk_violations(), 1);
+  EXPECT_NEAR(r.max_jerk_ratio(), 2.0, 1e-6);
+  EXPECT_EQ(r.acceleration_violations(), 0);
+  // A velocity step of 0.1 rad/s in 1 ms on joint 1: 100 rad/s^2 > 15, and back.
+  cmd[0] = 0.1;
+  (void)r.step(cmd, 1e-3);
+  EXPECT_EQ(r.acceleration_violations(), 1);
+  EXPECT_EQ(r.jerk_violations(), 2);
+  EXPECT_EQ(r.velocity_violations(), 0);
+  EXPECT_EQ(r.violations(), 0);
+  // Beyond the velocity limit (not saturated): a velocity violation too.
+  RobotOptions pass;
+  pass.saturate = false;
+  RobotSimulator p(chain, ppfc::sim::panda_home(), pass);
+  cmd.setZero();
+  cmd[6] = 1.01 * chain.velocity_limits()[6];
+  (void)p.step(cmd, 2e-3);
+  EXPECT_EQ(p.velocity_violations(), 2);  // two samples
+  EXPECT_NEAR(p.max_velocity_ratio(), 1.01, 1e-12);
+  EXPECT_EQ(p.jerk_violations(), 0);  // no jerk limits given
 }
 
 TEST(Robot, SaturationIsReported) {

@@ -115,6 +115,11 @@ TEST(Scenario, ErrorsNameSourcePathAndProblem) {
   expect(R"({"robot": {"acceleration_limits": [1, 2, 3, 4, 5, 6, -7]}})",
          "robot.acceleration_limits[6]", "must be > 0");
   expect(R"({"robot": {"urdf": "embedded:kuka"}})", "robot.urdf", "unknown embedded robot");
+  expect(R"({"robot": {"jerk_limits": [1, 2, 3, 4, 5, 6, 0]}})", "robot.jerk_limits[6]",
+         "must be > 0");
+  expect(R"({"robot": {"position_upper": [1, 2]}})", "robot.position_upper", "expected 7 values");
+  expect(R"({"robot": {"position_upper": [2.8, 1.7, 2.8, -2.0, 2.8, 3.7, 9.0]}})",
+         "robot.position_lower/position_upper", "inside the URDF's");
   expect(R"({"external_controller": {"h_d": 0.2}})", "external_controller.h_d", "sensor range");
   expect(R"({"solver": {"backend": {"x": [1]}}})", "solver.backend.x", "expected an integer");
   expect(R"({"calibration": {"translation_direction": [0, 0, 0]}})",
@@ -162,6 +167,17 @@ TEST(Scenario, PivotAtRasterCenterAndRandomDirections) {
   const auto d = ppfc::sim::random_calibration_directions(4);
   EXPECT_EQ(s.calibration.translation_direction, d.translation_direction);
   // Written resolved, it reads back the same.
+  const std::string t = ppfc::sim::to_json(s);
+  EXPECT_EQ(ppfc::sim::to_json(ppfc::sim::parse_scenario(t)), t);
+}
+
+TEST(Scenario, NarrowerPositionLimitsReachTheChainAndRoundTrip) {
+  const auto s = ppfc::sim::parse_scenario(
+      R"({"robot": {"position_upper": [2.8973, 1.7628, 2.8973, -2.0, 2.8973, 3.7525, 2.8973]}})");
+  const auto w = ppfc::sim::build_world(s);
+  EXPECT_EQ(w.chain.position_upper()[3], -2.0);
+  EXPECT_EQ(w.chain.position_lower()[3], -3.0718);  // the URDF's
+  EXPECT_LE(w.q0[3], -2.0);
   const std::string t = ppfc::sim::to_json(s);
   EXPECT_EQ(ppfc::sim::to_json(ppfc::sim::parse_scenario(t)), t);
 }

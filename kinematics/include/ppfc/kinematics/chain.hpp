@@ -66,6 +66,10 @@ class Chain {
   const Eigen::VectorXd& acceleration_limits() const { return qdd_max_; }
   // Positive (possibly infinite) values, one per joint.
   void set_acceleration_limits(const Eigen::VectorXd& qdd_max);
+  // Narrower position limits than the URDF's (a cell's own limits, or a test that makes
+  // one bind): one pair per joint, lower < upper, inside the URDF range; throws
+  // KinematicsError naming the joint otherwise.
+  void set_position_limits(const Eigen::VectorXd& lower, const Eigen::VectorXd& upper);
 
   // Internal, canonical form used by the evaluation (see evaluate.cpp): every joint is
   // re-expressed so that it moves about / along its local z axis.

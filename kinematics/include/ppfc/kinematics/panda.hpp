@@ -16,6 +16,10 @@ inline constexpr const char* kPandaFlangeLink = "panda_link8";
 inline constexpr std::array<double, kPandaJoints> kPandaAccelerationLimits = {
     15.0, 7.5, 10.0, 12.5, 15.0, 20.0, 20.0};
 
+// Published joint jerk limits (rad/s^3): checked by the simulated robot (sim/robot.hpp).
+inline constexpr std::array<double, kPandaJoints> kPandaJerkLimits = {
+    7500.0, 3750.0, 5000.0, 6250.0, 7500.0, 10000.0, 10000.0};
+
 // The text of robots/panda.urdf as it was at build time.
 std::string_view panda_urdf();
 

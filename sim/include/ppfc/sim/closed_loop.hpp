@@ -73,7 +73,13 @@ struct RunSummary {
   std::map<std::string, long> modes;  // periods per control mode
   long limited_commands = 0;          // periods with a command limited for safety
   double min_joint_margin = 0.0;      // [rad], smallest distance to a position limit
-  long joint_limit_violations = 0;
+  long joint_limit_violations = 0;    // position: (1 ms sample, joint) pairs past a limit
+  // Measured from the robot's state at 1 ms (sim/robot.hpp), not from the commands.
+  long velocity_limit_violations = 0, acceleration_limit_violations = 0;
+  long jerk_limit_violations = 0;
+  double max_velocity_ratio = 0.0, max_acceleration_ratio = 0.0, max_jerk_ratio = 0.0;
+  long scaled_corrections = 0;  // periods whose blocks (c)+(d) were scaled to keep the limits
+  long nonviable_periods = 0;   // periods with a joint that could no longer stop in range
   long saturated_commands = 0;  // robot-side velocity saturations
   long invalid_readings = 0;
   long late_solves = 0;     // solutions discarded for missing controller.solve_deadline

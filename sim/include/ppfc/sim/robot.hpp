@@ -6,9 +6,11 @@
 //   tau q'' = sat(q'_cmd) - q'       (tau = 0: ideal tracking, q' = sat(q'_cmd)),
 // integrated exactly over each substep. sat() clips to the chain's velocity limits and
 // every clip is reported (StepReport, saturation counters): nothing is clipped
-// silently. Joint positions are NOT clipped: a position beyond [q_min, q_max] is counted
-// as a violation (the real robot would stop with a reflex error) and the smallest
-// margin to the position limits ever seen is kept.
+// silently. Nothing else is clipped either: every 1 ms sample of the robot's own state
+// is checked against the position limits, the velocity limits, the acceleration limits
+// (q'' as the finite difference of q' over the substep) and the jerk limits (the
+// difference of consecutive q''), each kind counted separately (the real robot would
+// stop with a reflex error), and the smallest margin to the position limits is kept.
 #include <Eigen/Core>
 
 #include "ppfc/kinematics/chain.hpp"
@@ -19,6 +21,8 @@ struct RobotOptions {
   double dt = 1e-3;            // [s] maximum integration substep
   double time_constant = 0.0;  // [s] velocity tracking time constant (0: ideal)
   bool saturate = true;        // clip commands to the velocity limits (always reported)
+  // [rad/s^3] per joint, for the jerk counters; empty: none (not checked).
+  Eigen::VectorXd jerk_limits;
   /// Throws std::invalid_argument naming the first bad value.
   void validate() const;
 };
@@ -57,6 +61,14 @@ class RobotSimulator {
 
   /// Number of (substep, joint) samples with q_j outside [q_min,j, q_max,j].
   [[nodiscard]] long violations() const { return violations_; }
+  /// Number of (substep, joint) samples beyond the velocity / acceleration / jerk limit
+  /// (relative tolerance 1e-9 for rounding), measured from the robot's state.
+  [[nodiscard]] long velocity_violations() const { return velocity_violations_; }
+  [[nodiscard]] long acceleration_violations() const { return acceleration_violations_; }
+  [[nodiscard]] long jerk_violations() const { return jerk_violations_; }
+  /// Largest |q'_j| / q'_max,j and |q'''_j| / q'''_max,j seen.
+  [[nodiscard]] double max_velocity_ratio() const { return max_vel_ratio_; }
+  [[nodiscard]] double max_jerk_ratio() const { return max_jerk_ratio_; }
   /// Per joint.
   [[nodiscard]] const Eigen::VectorXi& joint_violations() const { return joint_violations_; }
   /// Smallest min_j min(q_j - q_min,j, q_max,j - q_j) seen so far [rad] (negative once
@@ -65,8 +77,8 @@ class RobotSimulator {
   /// Number of steps whose command was beyond a velocity limit, and the worst ratio.
   [[nodiscard]] long saturated_steps() const { return saturated_steps_; }
   [[nodiscard]] double max_command_ratio() const { return max_ratio_; }
-  /// Largest |q''_j| / q''_max,j seen (only meaningful with time_constant > 0; 0 if
-  /// the chain has no finite acceleration limits).
+  /// Largest |q''_j| / q''_max,j seen (0 if the chain has no finite acceleration
+  /// limits).
   [[nodiscard]] double max_acceleration_ratio() const { return max_acc_ratio_; }
 
   /// Resets the state and all counters.
@@ -74,6 +86,7 @@ class RobotSimulator {
 
  private:
   double margin(const Eigen::VectorXd& q) const;
+  void check_derivatives(const Eigen::VectorXd& qd_old, double h);
 
   RobotOptions options_;
   Eigen::VectorXd q_min_, q_max_, qd_max_, qdd_max_;
@@ -85,6 +98,10 @@ class RobotSimulator {
   long saturated_steps_ = 0;
   double max_ratio_ = 0.0;
   double max_acc_ratio_ = 0.0;
+  Eigen::VectorXd qdj_max_, qd_old_, acc_;  // jerk limits; the last sample's q' and q''
+  bool have_acc_ = false;                   // acc_ holds a sample (jerk needs two)
+  long velocity_violations_ = 0, acceleration_violations_ = 0, jerk_violations_ = 0;
+  double max_vel_ratio_ = 0.0, max_jerk_ratio_ = 0.0;
 };
 
 }  // namespace ppfc::sim
