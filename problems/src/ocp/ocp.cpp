@@ -5,6 +5,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "limits.hpp"
 #include "ppfc/kinematics/evaluate.hpp"
 #include "ppfc/problems/residuals.hpp"
 
@@ -40,6 +41,9 @@ void OcpOptions::validate() const {
   if (!(outer_tolerance > 0.0)) fail("outer_tolerance must be > 0");
   if (max_outer_iterations < 1) fail("max_outer_iterations must be >= 1");
   if (!(limit_margin >= 0.0 && limit_margin < 0.5)) fail("limit_margin must be in [0, 0.5)");
+  if (!std::isfinite(position_slack_penalty) || position_slack_penalty < 0.0) {
+    fail("position_slack_penalty must be finite and >= 0");
+  }
 }
 
 // --- the prediction (eq. 2) --------------------------------------------------------------
@@ -265,88 +269,6 @@ class StageCost final : public nlp::LeastSquaresTerm {
   bool affine_jacobian_ready_ = false;
 };
 
-// Condensed formulation: joint position and velocity limits over the horizon as linear
-// rows in mu (eq. 14b-c), ordered joint-major so that each joint's rows touch only its
-// own inputs (block diagonal: n blocks of 2 hp rows x hp variables).
-class CondensedJointLimits final : public nlp::ConstraintSet {
- public:
-  CondensedJointLimits(const PpfcOcp& ocp)
-      : ConstraintSet("joint_limits", 2 * ocp.num_joints() * ocp.horizon(), {"mu"}), ocp_(ocp) {}
-  bool is_linear() const override { return true; }
-
-  Index row_q(int a, int i) const { return a * 2 * ocp_.horizon() + (i - 1); }
-  Index row_qd(int a, int i) const { return a * 2 * ocp_.horizon() + ocp_.horizon() + (i - 1); }
-
-  void bounds(VectorRef lower, VectorRef upper) const override {
-    const auto& c = ocp_.chain();
-    const auto& s = ocp_.state();
-    const int n = ocp_.num_joints(), hp = ocp_.horizon();
-    const double dt = ocp_.options().dt, margin = ocp_.options().limit_margin;
-    for (int a = 0; a < n; ++a) {
-      const double range = c.position_upper()[a] - c.position_lower()[a];
-      const double qlo = c.position_lower()[a] + (std::isfinite(range) ? margin * range : 0.0);
-      const double qup = c.position_upper()[a] - (std::isfinite(range) ? margin * range : 0.0);
-      const double vmax = c.velocity_limits()[a] * (1.0 - margin);
-      for (int i = 1; i <= hp; ++i) {
-        // Free response (mu = 0) moved to the bounds.
-        const double q_free = s.q[a] + i * dt * s.qd[a];
-        lower[row_q(a, i)] = qlo - q_free;
-        upper[row_q(a, i)] = qup - q_free;
-        lower[row_qd(a, i)] = -vmax - s.qd[a];
-        upper[row_qd(a, i)] = vmax - s.qd[a];
-      }
-    }
-  }
-
-  void evaluate(const ConstVectorRef& mu, VectorRef g) override {
-    const int n = ocp_.num_joints(), hp = ocp_.horizon();
-    const auto& pr = ocp_.prediction();
-    for (int a = 0; a < n; ++a) {
-      double qsum = 0.0, vsum = 0.0;
-      // Forced response of joint a: q_i = sum_j dt^2 (i - j + 1/2) u_j, q'_i = dt sum u_j.
-      double usum = 0.0;
-      for (int i = 1; i <= hp; ++i) {
-        const double u = mu[(i - 1) * n + a];
-        // q_i = q_{i-1} + dt q'_{i-1} + dt^2/2 u_i with zero initial state.
-        qsum = qsum + pr.dt() * vsum + 0.5 * pr.dt() * pr.dt() * u;
-        usum += u;
-        vsum = pr.dt() * usum;
-        g[row_q(a, i)] = qsum;
-        g[row_qd(a, i)] = vsum;
-      }
-    }
-  }
-
-  SparsityPattern jacobian_sparsity() const override {
-    SparsityPattern p;
-    p.rows = rows();
-    p.cols = local_size();
-    const int n = ocp_.num_joints(), hp = ocp_.horizon();
-    for (int a = 0; a < n; ++a) {
-      for (int i = 1; i <= hp; ++i) {
-        for (int j = 1; j <= i; ++j) p.add(row_q(a, i), (j - 1) * n + a);
-        for (int j = 1; j <= i; ++j) p.add(row_qd(a, i), (j - 1) * n + a);
-      }
-    }
-    return p;
-  }
-
-  void jacobian_values(const ConstVectorRef&, VectorRef values) override {
-    const int n = ocp_.num_joints(), hp = ocp_.horizon();
-    const auto& pr = ocp_.prediction();
-    Index k = 0;
-    for (int a = 0; a < n; ++a) {
-      for (int i = 1; i <= hp; ++i) {
-        for (int j = 1; j <= i; ++j) values[k++] = pr.dq_du(i, j);
-        for (int j = 1; j <= i; ++j) values[k++] = pr.dqd_du(i, j);
-      }
-    }
-  }
-
- private:
-  const PpfcOcp& ocp_;
-};
-
 // Sparse formulation: the model (eq. 1) as linear equalities
 //   q_i - q_{i-1} - dt q'_{i-1} - dt^2/2 u_i = 0,  q'_i - q'_{i-1} - dt u_i = 0,
 // with the measured x_0 moved to the bounds of the first step.
@@ -479,7 +401,8 @@ PpfcOcp::PpfcOcp(kinematics::Chain chain, Path path, OcpOptions options,
   problem_ = std::make_unique<nlp::CompositeProblem>();
   if (options_.formulation == Formulation::kCondensed) {
     problem_->add_variables(nlp::VariableSet("mu", -amax, amax, VectorXd::Zero(n_ * hp)));
-    problem_->add_constraints(std::make_shared<CondensedJointLimits>(*this));
+    add_slack_variables();
+    problem_->add_constraints(detail::make_condensed_limits(*this));
   } else {
     problem_->add_variables(nlp::VariableSet("u", -amax, amax, VectorXd::Zero(n_ * hp)));
     VectorXd slo(2 * n_ * hp), sup(2 * n_ * hp);
@@ -499,13 +422,25 @@ PpfcOcp::PpfcOcp(kinematics::Chain chain, Path path, OcpOptions options,
       s_init.segment(2 * n_ * i, n_) = state_.q;
       s_init.segment(2 * n_ * i + n_, n_).setZero();
     }
+    if (detail::has_position_slacks(*this)) {
+      // The position limits become rows with slacks (limits.hpp).
+      for (int i = 0; i < hp; ++i) {
+        slo.segment(2 * n_ * i, n_).setConstant(-nlp::kInfinity);
+        sup.segment(2 * n_ * i, n_).setConstant(nlp::kInfinity);
+      }
+    }
     problem_->add_variables(nlp::VariableSet("s", slo, sup, s_init));
+    add_slack_variables();
     problem_->add_constraints(std::make_shared<DynamicsConstraints>(*this));
+    if (auto limits = detail::make_sparse_position_limits(*this)) {
+      problem_->add_constraints(std::move(limits));
+    }
   }
   for (auto& t : terms) {
     problem_->add_cost(std::make_shared<StageCost>(std::move(t), *impl_, n_, hp,
                                                    options_.formulation, prediction_));
   }
+  if (detail::has_position_slacks(*this)) problem_->add_cost(detail::make_slack_penalty());
   problem_->add_point_listener(std::shared_ptr<nlp::PointListener>(impl_.get(), [](auto*) {}));
   problem_->finalize();
 
@@ -514,6 +449,13 @@ PpfcOcp::PpfcOcp(kinematics::Chain chain, Path path, OcpOptions options,
 }
 
 PpfcOcp::~PpfcOcp() = default;
+
+void PpfcOcp::add_slack_variables() {
+  if (!detail::has_position_slacks(*this)) return;
+  problem_->add_variables(nlp::VariableSet("sigma", VectorXd::Zero(2 * n_),
+                                           VectorXd::Constant(2 * n_, nlp::kInfinity),
+                                           VectorXd::Zero(2 * n_)));
+}
 
 std::vector<std::string> PpfcOcp::term_names() const {
   std::vector<std::string> names;
@@ -599,17 +541,19 @@ const std::vector<std::size_t>& PpfcOcp::frozen_segments() const {
 
 void PpfcOcp::variables_from_mu(const VectorXd& mu, VectorXd& x) const {
   x.resize(problem_->num_variables());
-  if (options_.formulation == Formulation::kCondensed) {
-    x = mu;
-    return;
-  }
   const int hp = options_.hp;
   x.head(n_ * hp) = mu;
+  const bool slacks = detail::has_position_slacks(*this);
+  if (options_.formulation == Formulation::kCondensed && !slacks) return;
   prediction_.predict(state_.q, state_.qd, mu, impl_->track_Q, impl_->track_Qd);
-  for (int i = 0; i < hp; ++i) {
-    x.segment(n_ * hp + 2 * n_ * i, n_) = impl_->track_Q.col(i);
-    x.segment(n_ * hp + 2 * n_ * i + n_, n_) = impl_->track_Qd.col(i);
+  if (options_.formulation == Formulation::kSparse) {
+    for (int i = 0; i < hp; ++i) {
+      x.segment(n_ * hp + 2 * n_ * i, n_) = impl_->track_Q.col(i);
+      x.segment(n_ * hp + 2 * n_ * i + n_, n_) = impl_->track_Qd.col(i);
+    }
   }
+  // The slacks come last: the smallest that make the prediction feasible.
+  if (slacks) detail::initial_slacks(*this, impl_->track_Q, impl_->track_Qd, x.tail(2 * n_));
 }
 
 void PpfcOcp::mu_from_variables(const VectorXd& x, VectorXd& mu) const {

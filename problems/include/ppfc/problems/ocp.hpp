@@ -70,7 +70,8 @@ class PpfcOcp {
   int num_inputs() const { return n_ * options_.hp; }  // size of mu
   const CondensedPrediction& prediction() const { return prediction_; }
 
-  // The NLP the solvers see (variables: "mu", or "u" and "s").
+  // The NLP the solvers see (variables: "mu", or "u" and "s"; then "sigma", the position
+  // slacks, when options().position_slack_penalty > 0).
   nlp::CompositeProblem& problem() { return *problem_; }
   // Names and weights of the cost terms, in problem().costs() order.
   std::vector<std::string> term_names() const;
@@ -116,6 +117,8 @@ class PpfcOcp {
   struct Impl;
 
  private:
+  void add_slack_variables();  // "sigma" (limits.hpp), when position_slack_penalty > 0
+
   kinematics::Chain chain_;
   Path path_;
   OcpOptions options_;

@@ -44,6 +44,14 @@ struct OcpOptions {
   // Margin kept inside the joint position and velocity limits (fraction of the range /
   // of the limit), so that the integration between controller periods cannot cross them.
   double limit_margin = 0.0;
+  // Viability (docs/ocp.md "Limits that bind"): a terminal braking row per joint, so
+  // that from every predicted state the joint can still stop inside its range at its
+  // acceleration limit (needs acceleration_bounds and finite limits).
+  bool braking_constraint = true;
+  // > 0: exact-penalty (L1) slacks on the position and braking rows with this weight
+  // [1/rad] (velocity and acceleration stay hard), so that a measured state outside the
+  // feasible set still gives a plan that steers back; 0: hard position limits.
+  double position_slack_penalty = 0.0;
 
   // Throws std::invalid_argument naming the first bad value.
   void validate() const;
