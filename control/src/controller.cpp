@@ -21,6 +21,8 @@ const char* to_string(ControlMode mode) {
       return "finishing";
     case ControlMode::kStopped:
       return "stopped";
+    case ControlMode::kSafeStop:
+      return "safe_stop";
   }
   return "?";
 }
@@ -68,16 +70,52 @@ PpfcController::PpfcController(std::shared_ptr<problems::PpfcOcp> ocp,
   cmd_.setZero(n_);
   lower_.setZero(n_);
   upper_.setZero(n_);
-  base_.setZero(n_);
-  correction_.setZero(n_);
+  wanted_.setZero(n_);
   twist_.setZero(6);
   jn_.setZero(n_);
 }
 
+// Braking to rest with every joint's velocity scaled by one common factor: the tool
+// keeps its direction of motion while it slows (braking joint by joint at each one's
+// own rate would turn it off the path). The factor is set by the joint that needs the
+// longest to stop at brake_fraction of its acceleration limit.
 void PpfcController::decelerate(const Measurement& m, VectorXd& u) const {
+  double keep = 0.0;  // the common factor q'_next = keep q'
   for (int a = 0; a < n_; ++a) {
-    const double amax = options_.brake_fraction * chain_.acceleration_limits()[a];
-    u[a] = std::clamp(-m.qd[a] / dt_, -amax, amax);
+    const double dv = options_.brake_fraction * chain_.acceleration_limits()[a] * dt_;
+    if (std::abs(m.qd[a]) > dv) keep = std::max(keep, 1.0 - dv / std::abs(m.qd[a]));
+  }
+  u = (keep - 1.0) / dt_ * m.qd;
+}
+
+void PpfcController::watch_for_safe_stop(const CorrectionResult& limited) {
+  if (!stop_code_.empty()) return;
+  char why[160];
+  const auto& path = ocp_->path();
+  const double lateral = path.lateral_error(status_.tracked.k, kin_.position);
+  if (std::abs(lateral) > options_.max_lateral_error) {
+    std::snprintf(why, sizeof why, "left_path: lateral error %.3g mm > %.3g mm: stopping",
+                  1e3 * std::abs(lateral), 1e3 * options_.max_lateral_error);
+    stop_code_ = "left_path";
+    stop_message_ = why;
+    return;
+  }
+  const bool moving = status_.mode == ControlMode::kNormal || status_.mode == ControlMode::kReuse;
+  if (!moving || limited.binding < 0) {
+    held_time_ = 0.0;
+    return;
+  }
+  if (held_time_ == 0.0) held_arc_ = status_.tracked.arc_length;
+  held_time_ += dt_;
+  const double advanced = status_.tracked.arc_length - held_arc_;
+  if (held_time_ >= options_.stall_time &&
+      advanced < 0.25 * ocp_->options().v_d * options_.stall_time) {
+    std::snprintf(why, sizeof why,
+                  "stalled_at_limit: joint %d held at its limit for %.3g s, the tool advanced "
+                  "%.3g mm: stopping",
+                  limited.binding + 1, held_time_, 1e3 * advanced);
+    stop_code_ = "stalled_at_limit";
+    stop_message_ = why;
   }
 }
 
@@ -104,9 +142,15 @@ const VectorXd& PpfcController::update(const Measurement& m) {
   // a tolerance the path end would be reached only in the limit (found by the campaigns).
   if (status_.tracked.past_end || remaining <= options_.end_tolerance) end_reached_ = true;
 
-  if (end_reached_) {
+  const bool at_rest = m.qd.lpNorm<Eigen::Infinity>() < options_.rest_speed;
+  if (!stop_code_.empty()) {
     decelerate(m, u1_);
-    const bool at_rest = m.qd.lpNorm<Eigen::Infinity>() < options_.rest_speed;
+    status_.mode = ControlMode::kSafeStop;
+    status_.message = stop_message_;
+    status_.stop_reason = stop_code_;
+    at_rest_stop_ = at_rest;
+  } else if (end_reached_) {
+    decelerate(m, u1_);
     status_.mode = at_rest ? ControlMode::kStopped : ControlMode::kFinishing;
   } else {
     // Slow down over the last stop_time seconds of path so that it ends at rest.
@@ -194,24 +238,19 @@ const VectorXd& PpfcController::update(const Measurement& m) {
   twist_.head<3>() = vn * kin_.axis;
   twist_.tail<3>().setZero();
   dls_.solve(kin_.jacobian, twist_, qd_dec_);
-  // The limits: the OCP's command (b) clamped, then (c)+(d) scaled as one correction so
-  // that its direction, the decoupling, is kept (joint_limits.hpp).
-  if (status_.mode == ControlMode::kStopped) {
-    base_.setZero();
-    correction_ = qd_dec_;
-  } else {
-    base_ = qd_ppfc_;
-    correction_ = qd_c_ + qd_dec_ - qd_ppfc_;
-  }
+  if (status_.mode == ControlMode::kStopped) qd_c_.setZero();
+  wanted_ = qd_c_ + qd_dec_;
+  // The limits, keeping the tool velocity along n (joint_limits.hpp).
   status_.nonviable_joints = safe_command_bounds(chain_, m.q, m.qd, dt_, lower_, upper_);
-  const CorrectionResult limited = limit_correction(lower_, upper_, base_, correction_, cmd_);
+  const CorrectionResult limited = limit_keeping_normal(lower_, upper_, wanted_, jn_, cmd_);
   status_.limited_joints = limited.limited;
-  status_.correction_scale = limited.scale;
-  if (limited.scale < 1.0) {
-    char why[112];
-    std::snprintf(why, sizeof why,
-                  "blocks (c)+(d) scaled to %.3g: joint %d at its limit, decoupling not kept",
-                  limited.scale, limited.binding + 1);
+  status_.decoupled = limited.decoupled;
+  watch_for_safe_stop(limited);
+  if (limited.binding >= 0) {
+    char why[128];
+    std::snprintf(why, sizeof why, "joint %d held at its limit%s", limited.binding + 1,
+                  limited.decoupled ? ", the others keep the normal velocity"
+                                    : ": normal velocity not kept (no free joint moves along n)");
     if (!status_.message.empty()) status_.message += "; ";
     status_.message += why;
   }

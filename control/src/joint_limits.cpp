@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 
 namespace ppfc::control {
@@ -9,6 +10,7 @@ namespace ppfc::control {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kPositionGuard = 1e-9;  // [rad]
 
 // Largest command c with which a joint at q, moving at v0, can still stop at or below
 // q_max (one period ramped or held, then braking); +inf when even c = v0 + A is safe.
@@ -16,8 +18,10 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 double upper_command(double q, double v0, double q_max, double a_max, double dt, bool& reachable) {
   reachable = true;
   if (!std::isfinite(q_max)) return kInf;
-  // A joint already past its limit is held at it: it may stop or move back in.
-  const double room = std::max(0.0, q_max - q);
+  // A joint already past its limit is held at it: it may stop or move back in. The
+  // guard keeps the robot's own integration (other rounding) from reading a joint that
+  // stops exactly at its limit as a violation.
+  const double room = std::max(0.0, q_max - kPositionGuard - q);
   if (!std::isfinite(a_max)) return std::min(2.0 * room / dt - v0, room / dt);
   const double A = a_max * dt;
   const auto excess = [&](double c) {
@@ -89,30 +93,44 @@ int safe_command_bounds(const kinematics::Chain& chain, const Eigen::VectorXd& q
   return nonviable;
 }
 
-CorrectionResult limit_correction(const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
-                                  const Eigen::VectorXd& base, const Eigen::VectorXd& correction,
-                                  Eigen::VectorXd& cmd) {
+CorrectionResult limit_keeping_normal(const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
+                                      const Eigen::VectorXd& wanted, const Eigen::RowVectorXd& jn,
+                                      Eigen::VectorXd& cmd) {
   CorrectionResult r;
-  const Eigen::Index n = base.size();
-  for (Eigen::Index a = 0; a < n; ++a) {
-    const double b = std::clamp(std::isfinite(base[a]) ? base[a] : 0.0, lower[a], upper[a]);
-    const double d = std::isfinite(correction[a]) ? correction[a] : 0.0;
-    cmd[a] = b;
-    // The largest step along d that stays inside [lower, upper] from b.
-    double s = 1.0;
-    if (b + d > upper[a]) s = d > 0.0 ? (upper[a] - b) / d : 0.0;
-    if (b + d < lower[a]) s = d < 0.0 ? (lower[a] - b) / d : 0.0;
-    if (s < r.scale) {
-      r.scale = std::max(0.0, s);
-      r.binding = static_cast<int>(a);
+  const Eigen::Index n = wanted.size();
+  for (Eigen::Index a = 0; a < n; ++a) cmd[a] = std::isfinite(wanted[a]) ? wanted[a] : 0.0;
+  const double target = jn.dot(cmd);
+  // Held joints: a bit mask (chains have far fewer than 64 joints; beyond, plain clamp).
+  std::uint64_t held = 0;
+  const bool maskable = n <= 64;
+  for (int round = 0; maskable && round <= n; ++round) {
+    bool left = false;
+    for (Eigen::Index a = 0; a < n; ++a) {
+      if ((held >> a) & 1U) continue;
+      if (cmd[a] > upper[a] || cmd[a] < lower[a]) {
+        cmd[a] = std::clamp(cmd[a], lower[a], upper[a]);
+        held |= std::uint64_t{1} << a;
+        if (r.binding < 0) r.binding = static_cast<int>(a);
+        left = true;
+      }
+    }
+    if (!left) break;
+    double jj = 0.0;
+    for (Eigen::Index a = 0; a < n; ++a) {
+      if (!((held >> a) & 1U)) jj += jn[a] * jn[a];
+    }
+    if (!(jj > 1e-12 * std::max(1.0, jn.squaredNorm()))) break;  // no free joint moves along n
+    const double step = (target - jn.dot(cmd)) / jj;
+    for (Eigen::Index a = 0; a < n; ++a) {
+      if (!((held >> a) & 1U)) cmd[a] += jn[a] * step;
     }
   }
   for (Eigen::Index a = 0; a < n; ++a) {
-    const double d = std::isfinite(correction[a]) ? correction[a] : 0.0;
-    // The clamp guards against rounding in b + s d only.
-    cmd[a] = std::clamp(cmd[a] + r.scale * d, lower[a], upper[a]);
-    if (cmd[a] != base[a] + correction[a]) ++r.limited;
+    cmd[a] = std::clamp(cmd[a], lower[a], upper[a]);
+    if (cmd[a] != wanted[a]) ++r.limited;
   }
+  r.normal_error = jn.dot(cmd) - target;
+  r.decoupled = std::abs(r.normal_error) <= 1e-9 * (1.0 + std::abs(target));
   return r;
 }
 

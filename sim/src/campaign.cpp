@@ -144,7 +144,7 @@ std::vector<CampaignRun> run_campaign(
         drawn.failure = "nonfinite_command";
       } else if (!s.completed) {
         drawn.failure = "incomplete";
-        drawn.message = "reached " + std::to_string(1e3 * s.progress) + " of " +
+        drawn.message = s.outcome + ": reached " + std::to_string(1e3 * s.progress) + " of " +
                         std::to_string(1e3 * s.path_length) + " mm";
       }
     } catch (const std::exception& e) {

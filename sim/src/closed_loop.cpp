@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <limits>
 #include <numeric>
@@ -192,7 +193,10 @@ RunSummary ClosedLoop::run() {
     state.sum.duration = t;
     state.sum.progress = rec.arc_length;
     if (state.controller->finished()) {
-      state.sum.completed = true;
+      const std::string_view reason = state.controller->stop_reason();
+      state.sum.completed = reason.empty();
+      state.sum.outcome = reason.empty() ? "completed" : std::string(reason);
+      state.sum.outcome_detail = reason.empty() ? "at rest at the path end" : rec.event;
       break;
     }
     apply_command(state, cmd);
@@ -226,6 +230,8 @@ std::unique_ptr<control::Controller> ClosedLoop::make_controller(RunState& state
   co.external_damping = sc.controller.external_damping;
   co.brake_fraction = sc.controller.brake_fraction;
   co.stop_time = sc.controller.stop_time;
+  co.stall_time = sc.controller.stall_time;
+  co.max_lateral_error = sc.controller.max_lateral_error;
   co.solve_deadline = sc.controller.solve_deadline;
   co.projection = sc.controller.projection;
   auto ppfc = std::make_unique<control::PpfcController>(
@@ -350,7 +356,7 @@ void ClosedLoop::accumulate(RunState& state, double t) const {
   if (st.solve_failed) ++sum.solver_failures;
   if (st.solve_late) ++sum.late_solves;
   if (st.limited_joints > 0) ++sum.limited_commands;
-  if (st.correction_scale < 1.0) ++sum.scaled_corrections;
+  if (st.limited_joints > 0 && !st.decoupled) ++sum.undecoupled_periods;
   if (st.nonviable_joints > 0) ++sum.nonviable_periods;
   if (!state.reading.valid) ++sum.invalid_readings;
   const bool moving = st.mode == ControlMode::kNormal || st.mode == ControlMode::kReuse;
@@ -394,6 +400,12 @@ void ClosedLoop::apply_command(RunState& state, const VectorXd& cmd) const {
 
 RunSummary ClosedLoop::finish_summary(RunState& state) const {
   RunSummary& sum = state.sum;
+  if (sum.outcome == "timeout") {
+    char why[128];
+    std::snprintf(why, sizeof why, "simulation.duration ran out at %.1f of %.1f mm",
+                  1e3 * sum.progress, 1e3 * sum.path_length);
+    sum.outcome_detail = why;
+  }
   sum.lateral_error_mm = statistic(state.lateral);
   sum.axis_error_deg = statistic(state.axis);
   sum.height_error_mm = statistic(state.height);

@@ -95,6 +95,8 @@ std::string summary_json(const RunSummary& s) {
   j["solver"] = s.solver;
   j["formulation"] = s.formulation;
   j["completed"] = s.completed;
+  j["outcome"] = s.outcome;
+  j["outcome_detail"] = s.outcome_detail;
   j["duration_s"] = s.duration;
   j["periods"] = s.periods;
   j["settling_time_s"] = s.settling_time;
@@ -122,7 +124,7 @@ std::string summary_json(const RunSummary& s) {
   j["max_velocity_ratio"] = s.max_velocity_ratio;
   j["max_acceleration_ratio"] = s.max_acceleration_ratio;
   j["max_jerk_ratio"] = s.max_jerk_ratio;
-  j["scaled_corrections"] = s.scaled_corrections;
+  j["undecoupled_periods"] = s.undecoupled_periods;
   j["nonviable_periods"] = s.nonviable_periods;
   j["robot_velocity_saturations"] = s.saturated_commands;
   j["invalid_sensor_readings"] = s.invalid_readings;
@@ -142,7 +144,8 @@ std::string summary_table(const RunSummary& s) {
      << " (" << s.formulation << ")\n";
   os << "path " << std::setprecision(1) << 1e3 * s.progress << " of " << 1e3 * s.path_length
      << " mm in " << std::setprecision(2) << s.duration << " s (" << s.periods
-     << " periods): " << (s.completed ? "completed" : "NOT completed") << "\n";
+     << " periods): " << (s.completed ? "completed" : "NOT completed: " + s.outcome) << "\n";
+  if (!s.completed) os << "  " << s.outcome_detail << "\n";
   os << "statistics after a settling phase of " << s.settling_time << " s\n\n";
   os << std::left << std::setw(30) << "" << std::right << std::setw(11) << "RMS" << std::setw(11)
      << "std" << std::setw(11) << "max" << std::setw(11) << "mean"
@@ -200,8 +203,8 @@ std::string summary_table(const RunSummary& s) {
      << ", jerk " << s.jerk_limit_violations << "; peak / limit: velocity " << std::setprecision(3)
      << s.max_velocity_ratio << ", acceleration " << s.max_acceleration_ratio << ", jerk "
      << s.max_jerk_ratio << "\n";
-  if (s.scaled_corrections > 0 || s.nonviable_periods > 0) {
-    os << "blocks (c)+(d) scaled for the limits in " << s.scaled_corrections
+  if (s.undecoupled_periods > 0 || s.nonviable_periods > 0) {
+    os << "normal velocity not kept at a limit in " << s.undecoupled_periods
        << " periods; a joint unable to stop in range in " << s.nonviable_periods << "\n";
   }
   if (!s.process_metrics.empty()) {

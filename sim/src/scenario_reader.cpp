@@ -294,6 +294,8 @@ void read_ocp(Reader r, problems::OcpOptions& o, std::vector<CostTermConfig>& co
   r.number(
       "limit_margin", o.limit_margin, [](double x) { return x >= 0.0 && x < 0.5; },
       "must be in [0, 0.5)");
+  r.boolean("braking_constraint", o.braking_constraint);
+  r.number("position_slack_penalty", o.position_slack_penalty, kNonNegative, "must be >= 0");
   r.finish();
   try {
     o.validate();
@@ -367,6 +369,8 @@ void read_controller(Reader r, ControllerConfig& c) {
       "brake_fraction", c.brake_fraction, [](double x) { return x > 0.0 && x <= 1.0; },
       "must be in (0, 1]");
   r.number("stop_time", c.stop_time, kPositive, "must be > 0");
+  r.number("stall_time", c.stall_time, kPositive, "must be > 0");
+  r.number("max_lateral_error", c.max_lateral_error, kPositive, "must be > 0");
   r.number("position_gain", c.position_gain, kNonNegative, "must be >= 0");
   r.number("orientation_gain", c.orientation_gain, kNonNegative, "must be >= 0");
   r.number("tracking_damping", c.tracking_damping, kNonNegative, "must be >= 0");

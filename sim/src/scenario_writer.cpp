@@ -183,6 +183,8 @@ void write_ocp_sections(const Scenario& s, ojson& j) {
     r["max_outer_iterations"] = o.max_outer_iterations;
     r["axis_interpolation"] = enum_name(o.axis_interpolation);
     r["limit_margin"] = o.limit_margin;
+    r["braking_constraint"] = o.braking_constraint;
+    r["position_slack_penalty"] = o.position_slack_penalty;
     if (!s.costs.empty()) {
       ojson costs = ojson::array();
       for (const CostTermConfig& c : s.costs) {
@@ -239,6 +241,8 @@ void write_loop_sections(const Scenario& s, ojson& j) {
                             {"external_damping", c.external_damping},
                             {"brake_fraction", c.brake_fraction},
                             {"stop_time", c.stop_time},
+                            {"stall_time", c.stall_time},
+                            {"max_lateral_error", c.max_lateral_error},
                             {"position_gain", c.position_gain},
                             {"orientation_gain", c.orientation_gain},
                             {"tracking_damping", c.tracking_damping},

@@ -154,7 +154,8 @@ TEST(SafeCommand, WithoutAccelerationLimitOnlyThePeriodCounts) {
   const double inf = std::numeric_limits<double>::infinity();
   const double q = kMax - 1e-3, v0 = 0.5;
   const auto b = control::safe_command_bounds(q, v0, kMin, kMax, kVmax, inf, kDt);
-  EXPECT_NEAR(b.upper, std::min(2 * 1e-3 / kDt - v0, 1e-3 / kDt), 1e-12);
+  const double room = 1e-3 - 1e-9;  // the clamp keeps 1e-9 rad for rounding
+  EXPECT_NEAR(b.upper, std::min(2 * room / kDt - v0, room / kDt), 1e-12);
   EXPECT_DOUBLE_EQ(b.lower, -kVmax);
 }
 
@@ -174,56 +175,70 @@ TEST(SafeCommand, ClampCountsTheJointsItChanges) {
   EXPECT_LE(q[3] + kDt * cmd[3], chain.position_upper()[3]);
 }
 
-// Blocks (c)+(d) at a limit: the correction keeps its direction (the decoupling) and is
-// scaled just enough that no joint crosses, both signs; away from the limit it is kept.
-TEST(LimitCorrection, ScalesTheCorrectionAtAMovingLimitKeepingItsDirection) {
+// Blocks (c)+(d) at a limit, from moving states at both limits: the joint that would
+// leave its safe interval is held at its edge (and does not cross in the simulated
+// worst-case stop), the tool velocity along n is kept exactly by the other joints.
+TEST(LimitKeepingNormal, AJointAtAMovingLimitIsHeldAndTheOthersKeepTheNormalVelocity) {
   for (int sign : {+1, -1}) {
-    // Joint 0 moves toward its limit, just able to stop; joint 1 is free.
     const double v0 = sign * 1.0;
     const double room = control::braking_distance(1.0, kAmax, kDt) + 5e-3;
-    Eigen::VectorXd lower(2), upper(2), base(2), corr(2), cmd(2);
-    const auto b0 = bounds(sign > 0 ? kMax - room : kMin + room, v0);
+    const double q = sign > 0 ? kMax - room : kMin + room;
+    Eigen::VectorXd lower(3), upper(3), wanted(3), cmd(3);
+    Eigen::RowVectorXd jn(3);
+    const auto b0 = bounds(q, v0);
     const auto b1 = bounds(-1.5, 0.0);
-    lower << b0.lower, b1.lower;
-    upper << b0.upper, b1.upper;
-    // The OCP's command brakes a little; the correction pushes toward the limit.
-    base << v0 - sign * 0.08, 0.0;
-    corr << sign * 0.04, -0.02;
-    const control::CorrectionResult r = control::limit_correction(lower, upper, base, corr, cmd);
-    ASSERT_LT(r.scale, 1.0);
-    ASSERT_GT(r.scale, 0.0);
+    lower << b0.lower, b1.lower, b1.lower;
+    upper << b0.upper, b1.upper, b1.upper;
+    jn << 0.3, -0.2, 0.1;
+    wanted << (sign > 0 ? b0.upper : b0.lower) + sign * 0.02, 0.01, -0.02;
+    const double target = jn.dot(wanted);
+    const control::CorrectionResult r =
+        control::limit_keeping_normal(lower, upper, wanted, jn, cmd);
     EXPECT_EQ(r.binding, 0);
-    // Direction kept: cmd - base is parallel to the correction.
-    EXPECT_NEAR((cmd - base).normalized().dot(corr.normalized()), 1.0, 1e-12);
-    // At the limit's edge exactly, and safe (the independent simulation).
-    EXPECT_NEAR(cmd[0], sign > 0 ? upper[0] : lower[0], 1e-12);
-    EXPECT_FALSE(crosses(sign > 0 ? kMax - room : kMin + room, v0, cmd[0]));
-    EXPECT_TRUE(crosses(sign > 0 ? kMax - room : kMin + room, v0, cmd[0] + sign * 1e-5, 0.0));
-    // The same correction leaving the limit is applied in full.
-    corr = -corr;
-    const control::CorrectionResult away = control::limit_correction(lower, upper, base, corr, cmd);
-    EXPECT_EQ(away.scale, 1.0);
+    EXPECT_TRUE(r.decoupled);
+    EXPECT_NEAR(jn.dot(cmd), target, 1e-15);
+    EXPECT_DOUBLE_EQ(cmd[0], sign > 0 ? upper[0] : lower[0]);
+    EXPECT_FALSE(crosses(q, v0, cmd[0]));
+    EXPECT_TRUE(crosses(q, v0, cmd[0] + sign * 1e-5, 0.0));
+    for (int a = 0; a < 3; ++a) {
+      EXPECT_GE(cmd[a], lower[a]);
+      EXPECT_LE(cmd[a], upper[a]);
+    }
+    // The others moved along j_n only: the minimum-norm change.
+    const Eigen::Vector2d change = cmd.tail(2) - wanted.tail(2);
+    EXPECT_NEAR(std::abs(change.normalized().dot(jn.tail(2).transpose().normalized())), 1.0, 1e-12);
+    // Leaving the limit nothing changes.
+    wanted[0] = v0 - sign * 0.1;
+    const control::CorrectionResult away =
+        control::limit_keeping_normal(lower, upper, wanted, jn, cmd);
     EXPECT_EQ(away.limited, 0);
-    EXPECT_EQ(away.binding, -1);
+    EXPECT_EQ(cmd, wanted);
   }
 }
 
-// A base command outside the safe interval (the OCP's plan after a state it did not
-// predict) is clamped first; the correction then scales from there.
-TEST(LimitCorrection, BaseOutsideTheIntervalIsClampedFirst) {
-  Eigen::VectorXd lower(1), upper(1), base(1), corr(1), cmd(1);
-  lower << -0.5;
-  upper << 0.2;
-  base << 0.4;
-  corr << 0.1;
-  auto r = control::limit_correction(lower, upper, base, corr, cmd);
-  EXPECT_EQ(cmd[0], 0.2);
-  EXPECT_EQ(r.scale, 0.0);
-  EXPECT_EQ(r.limited, 1);
-  corr << -0.1;
-  r = control::limit_correction(lower, upper, base, corr, cmd);
+// When the held joints leave no free joint that moves the tool along n, every joint is
+// clamped and the result says the decoupling was not kept.
+TEST(LimitKeepingNormal, NoFreeJointAlongTheNormalIsReported) {
+  Eigen::VectorXd lower(2), upper(2), wanted(2), cmd(2);
+  Eigen::RowVectorXd jn(2);
+  lower << -0.1, -0.1;
+  upper << 0.1, 0.1;
+  jn << 1.0, 0.0;  // only joint 1 moves the tool along n
+  wanted << 0.3, 0.05;
+  const control::CorrectionResult r = control::limit_keeping_normal(lower, upper, wanted, jn, cmd);
+  EXPECT_FALSE(r.decoupled);
+  EXPECT_NEAR(r.normal_error, -0.2, 1e-15);
+  EXPECT_EQ(cmd[0], 0.1);
+  EXPECT_EQ(cmd[1], 0.05);
+  // Two joints share it: the second takes over what the first cannot.
+  jn << 1.0, 1.0;
+  const control::CorrectionResult s = control::limit_keeping_normal(lower, upper, wanted, jn, cmd);
+  EXPECT_FALSE(s.decoupled);  // 0.35 needed, 0.2 possible
+  wanted << 0.12, 0.05;
+  const control::CorrectionResult t = control::limit_keeping_normal(lower, upper, wanted, jn, cmd);
+  EXPECT_TRUE(t.decoupled);
   EXPECT_NEAR(cmd[0], 0.1, 1e-15);
-  EXPECT_EQ(r.scale, 1.0);
+  EXPECT_NEAR(cmd[1], 0.07, 1e-15);
 }
 
 }  // namespace

@@ -16,6 +16,8 @@ void expect_acceptance(const sim::RunSummary& s) {
   EXPECT_LE(s.axis_error_deg.rms, 0.5);
   EXPECT_EQ(s.solver_failures, 0);
   EXPECT_EQ(s.joint_limit_violations, 0);
+  EXPECT_EQ(s.velocity_limit_violations, 0);
+  EXPECT_EQ(s.acceleration_limit_violations, 0);
   EXPECT_GT(s.min_joint_margin, 0.0);
   EXPECT_GT(s.height_error_mm.count, 100);
 }
@@ -26,6 +28,7 @@ TEST(ClosedLoop, DefaultScenarioWithGpsqpCompletesThePathWithinTheAcceptanceFigu
   sim::ClosedLoop loop(sim::default_scenario(), o);
   const auto s = loop.run();
   EXPECT_TRUE(s.completed) << "progress " << s.progress << " of " << s.path_length;
+  EXPECT_EQ(s.outcome, "completed");
   EXPECT_NEAR(s.progress, s.path_length, 1e-3);
   expect_acceptance(s);
   EXPECT_NEAR(s.speed_mm_s.mean, s.v_d_mm_s, 0.1 * s.v_d_mm_s);

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
 
 namespace {
@@ -46,6 +47,21 @@ TEST(SimulateCli, WritesLogSummaryScenarioPathAndPlots) {
   for (const auto& e : std::filesystem::directory_iterator(dir)) {
     EXPECT_NE(e.path().extension(), ".partial") << "half-written file left: " << e.path();
   }
+  std::filesystem::remove_all(dir);
+}
+
+// A run that ends short of the path end says how and exits with status 3.
+TEST(SimulateCli, SafeStopIsNamedAndNotASuccess) {
+  const auto dir = std::filesystem::temp_directory_path() / "ppfc_simulate_cli_safe_stop";
+  const auto r = run("simulate --quiet --no-timing --scenario " + std::string(PPFC_SOURCE_DIR) +
+                     "/scenarios/limit_binding.json --out " + dir.string());
+  EXPECT_EQ(r.status, 3) << r.output;
+  EXPECT_NE(r.output.find("NOT completed: stalled_at_limit"), std::string::npos) << r.output;
+  std::ifstream f(dir / "summary.json");
+  std::ostringstream text;
+  text << f.rdbuf();
+  const std::string summary = text.str();
+  EXPECT_NE(summary.find("\"outcome\": \"stalled_at_limit\""), std::string::npos);
   std::filesystem::remove_all(dir);
 }
 

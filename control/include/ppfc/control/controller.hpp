@@ -48,6 +48,7 @@ enum class ControlMode {
   kDecelerate,  // no usable solution left: braking to rest
   kFinishing,   // end of the path reached: braking to rest
   kStopped,     // at rest at the end of the path
+  kSafeStop,    // stopped short of the end (stalled at a limit, left the path): braking
 };
 const char* to_string(ControlMode mode);
 
@@ -64,11 +65,15 @@ struct ControlStatus {
   double normal_velocity = 0.0;     // external controller output [m/s]
   std::string_view external_event;  // the external controller's event (empty: none)
   int limited_joints = 0;           // joints whose command was limited for safety
-  // Blocks (c)+(d) scaled by this to keep the limits (1: decoupling kept in full).
-  double correction_scale = 1.0;
+  // False: a joint at its limit left no free joint to keep the tool velocity along n
+  // (the decoupling) while keeping the limits.
+  bool decoupled = true;
   int nonviable_joints = 0;  // joints that could not stop inside their range any more
   bool solve_failed = false;
   bool solve_late = false;  // the solution came after the deadline and was discarded
+  // Why the controller is stopping short of the path end (kSafeStop): "stalled_at_limit"
+  // or "left_path"; empty otherwise. The message says more.
+  std::string_view stop_reason;
 };
 
 // Block (c): how the tool velocity along n induced by the PPFC is removed.
@@ -93,6 +98,12 @@ struct ControllerOptions {
   double rest_speed = 1e-4;
   // [m] the path end counts as reached this close to it (along the path).
   double end_tolerance = 1e-6;
+  // Safe stops (docs/simulation.md "When a limit binds"): a joint held at its limit for
+  // stall_time [s] while the tool advanced less than a quarter of v_d stall_time is a
+  // stall ("stalled_at_limit"); a lateral error beyond max_lateral_error [m] is
+  // "left_path". Either brakes to rest and ends the run short of the path end.
+  double stall_time = 0.5;
+  double max_lateral_error = 0.005;
   // [s] a solution whose solve took longer is late: a real-time loop has already had
   // to act, so it is discarded like a failed one (reuse / decelerate). <= 0: no
   // deadline (the default: a simulation then does not depend on the machine's speed).
@@ -107,6 +118,8 @@ class Controller {
   virtual const Eigen::VectorXd& update(const Measurement& m) = 0;
   virtual const ControlStatus& status() const = 0;
   virtual bool finished() const = 0;
+  // Why it finished short of the path end (empty: it did not).
+  virtual std::string_view stop_reason() const { return {}; }
 };
 
 // Test and fault-injection hook: called with the OCP solution before it is used; may
@@ -121,7 +134,8 @@ class PpfcController final : public Controller {
   std::string name() const override { return "ppfc"; }
   const Eigen::VectorXd& update(const Measurement& m) override;
   const ControlStatus& status() const override { return status_; }
-  bool finished() const override { return status_.mode == ControlMode::kStopped; }
+  bool finished() const override { return status_.mode == ControlMode::kStopped || at_rest_stop_; }
+  std::string_view stop_reason() const override { return stop_code_; }
 
   void set_solution_hook(SolutionHook hook) { hook_ = std::move(hook); }
   problems::PpfcOcp& ocp() { return *ocp_; }
@@ -130,6 +144,7 @@ class PpfcController final : public Controller {
 
  private:
   void decelerate(const Measurement& m, Eigen::VectorXd& u) const;
+  void watch_for_safe_stop(const CorrectionResult& limited);
   void limit_command(const Measurement& m);
 
   std::shared_ptr<problems::PpfcOcp> ocp_;
@@ -151,10 +166,15 @@ class PpfcController final : public Controller {
   int reuse_ = 0;            // periods served from mu_prev_
   bool have_solution_ = false;
   Eigen::VectorXd u_prev_, u1_, mu_guess_, qd_ppfc_, qd_c_, qd_dec_, cmd_, twist_;
-  Eigen::VectorXd lower_, upper_, base_, correction_;  // the safety limits of the command
+  Eigen::VectorXd lower_, upper_, wanted_;  // the safety limits of the command
   Eigen::RowVectorXd jn_;
   ControlStatus status_;
   bool end_reached_ = false;
+  // Safe stop: its code ("stalled_at_limit", "left_path"; empty: none) and message, how
+  // long a joint has been held at its limit and the arc length when it started.
+  std::string stop_code_, stop_message_;
+  double held_time_ = 0.0, held_arc_ = 0.0;
+  bool at_rest_stop_ = false;
 };
 
 // The classical alternative the letter argues against: a time-parameterised reference

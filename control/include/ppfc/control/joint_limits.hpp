@@ -46,19 +46,23 @@ int safe_command_bounds(const kinematics::Chain& chain, const Eigen::VectorXd& q
                         const Eigen::VectorXd& qd_now, double dt, Eigen::VectorXd& lower,
                         Eigen::VectorXd& upper);
 
-// Blocks (c) and (d) add a correction to the OCP's command (the normal-velocity removal
-// and the external controller's normal velocity). A correction cut joint by joint would
-// change its direction and so put tool velocity along n back (or take it away from the
-// external controller); instead the whole correction is scaled by the largest
-// s in [0, 1] that keeps every joint inside its safe interval, after the base command
-// itself was clamped into it. cmd = clamp(base) + s correction.
+// Blocks (c) and (d) make the command's tool velocity along n, j_n q'_cmd (j_n = n^T J_p),
+// the external controller's (the decoupling). Clamping joint by joint would put the
+// OCP's normal velocity back, and scaling the corrections down would too (the tool
+// dives into the surface while a joint sits at its limit). Instead the joints that
+// leave their safe interval are held at its edge and the others take over their share
+// of the normal velocity: q'_F += j_F^T (target - j_n q') / (j_F j_F^T) over the free
+// joints F, repeated until none leaves (at most n rounds). The decoupling is kept
+// whenever some free joint can still move the tool along n; otherwise every joint is
+// clamped and the result says so.
 struct CorrectionResult {
-  double scale = 1.0;  // s: 1 = the decoupling is kept in full
-  int limited = 0;     // joints whose command differs from base + correction
-  int binding = -1;    // the joint that set s < 1 (-1: none)
+  int limited = 0;          // joints whose command differs from the wanted one
+  int binding = -1;         // the first joint held at its limit (-1: none)
+  bool decoupled = true;    // j_n q'_cmd equals j_n q'_wanted
+  double normal_error = 0;  // j_n (q'_cmd - q'_wanted) [m/s]
 };
-CorrectionResult limit_correction(const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
-                                  const Eigen::VectorXd& base, const Eigen::VectorXd& correction,
-                                  Eigen::VectorXd& cmd);
+CorrectionResult limit_keeping_normal(const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
+                                      const Eigen::VectorXd& wanted, const Eigen::RowVectorXd& jn,
+                                      Eigen::VectorXd& cmd);
 
 }  // namespace ppfc::control

@@ -58,7 +58,11 @@ Statistic statistic(const std::vector<double>& values);
 struct RunSummary {
   std::string scenario, controller, solver, formulation;
   bool completed = false;  // the path end was reached and the robot stopped
-  double duration = 0.0;   // simulated seconds
+  // How the run ended: "completed"; "stalled_at_limit" or "left_path" (the controller's
+  // safe stop, braked to rest); "timeout" (simulation.duration ran out). The detail says
+  // why in words.
+  std::string outcome = "timeout", outcome_detail;
+  double duration = 0.0;  // simulated seconds
   long periods = 0;
   double settling_time = 0.0;                // statistics ignore t < settling_time
   double path_length = 0.0, progress = 0.0;  // [m] arc length reached
@@ -78,9 +82,9 @@ struct RunSummary {
   long velocity_limit_violations = 0, acceleration_limit_violations = 0;
   long jerk_limit_violations = 0;
   double max_velocity_ratio = 0.0, max_acceleration_ratio = 0.0, max_jerk_ratio = 0.0;
-  long scaled_corrections = 0;  // periods whose blocks (c)+(d) were scaled to keep the limits
-  long nonviable_periods = 0;   // periods with a joint that could no longer stop in range
-  long saturated_commands = 0;  // robot-side velocity saturations
+  long undecoupled_periods = 0;  // periods the limits left the tool velocity along n unkept
+  long nonviable_periods = 0;    // periods with a joint that could no longer stop in range
+  long saturated_commands = 0;   // robot-side velocity saturations
   long invalid_readings = 0;
   long late_solves = 0;     // solutions discarded for missing controller.solve_deadline
   long external_holds = 0;  // periods the external controller held (invalid/stale/outlier)
