@@ -84,7 +84,8 @@ int run_campaign_command(CampaignCliOptions o) {
     if (replays > 0) std::cout << " and the scenarios of the " << replays << " failed runs";
     std::cout << "\n";
   }
-  const bool unsafe = summary.joint_limit_violations > 0 || summary.nonfinite_commands > 0 ||
+  const bool unsafe = summary.joint_limit_violations > 0 || summary.velocity_limit_violations > 0 ||
+                      summary.acceleration_limit_violations > 0 || summary.nonfinite_commands > 0 ||
                       summary.failures.count("exception") > 0;
   return unsafe ? 4 : 0;
 }

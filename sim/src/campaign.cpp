@@ -140,6 +140,8 @@ std::vector<CampaignRun> run_campaign(
       const RunSummary& s = drawn.summary;
       if (s.joint_limit_violations > 0) {
         drawn.failure = "joint_limit_violation";
+      } else if (s.velocity_limit_violations > 0 || s.acceleration_limit_violations > 0) {
+        drawn.failure = "velocity_acceleration_violation";
       } else if (s.nonfinite_commands > 0) {
         drawn.failure = "nonfinite_command";
       } else if (!s.completed) {
@@ -172,6 +174,8 @@ CampaignSummary summarize(const std::vector<CampaignRun>& runs) {
         first ? s.min_joint_margin : std::min(c.worst_joint_margin, s.min_joint_margin);
     first = false;
     c.joint_limit_violations += s.joint_limit_violations;
+    c.velocity_limit_violations += s.velocity_limit_violations;
+    c.acceleration_limit_violations += s.acceleration_limit_violations;
     c.nonfinite_commands += s.nonfinite_commands;
     c.worst_lateral_mm = std::max(c.worst_lateral_mm, s.lateral_error_mm.max_abs);
     c.worst_lateral_rms_mm = std::max(c.worst_lateral_rms_mm, s.lateral_error_mm.rms);
@@ -196,7 +200,9 @@ std::string campaign_table(const CampaignSummary& c, const CampaignOptions& o) {
   os << "  completed               " << c.completed << " of " << c.runs << " ("
      << std::setprecision(1) << (c.runs ? 100.0 * c.completed / c.runs : 0.0) << " %)\n";
   os << "  control periods         " << c.periods << "\n";
-  os << "  joint-limit violations  " << c.joint_limit_violations << "\n";
+  os << "  joint-limit violations  " << c.joint_limit_violations << " (velocity "
+     << c.velocity_limit_violations << ", acceleration " << c.acceleration_limit_violations
+     << ")\n";
   os << "  worst joint-limit margin " << std::setprecision(4) << c.worst_joint_margin << " rad\n";
   os << "  non-finite commands     " << c.nonfinite_commands << "\n";
   os << "  worst |lateral error|   " << c.worst_lateral_mm << " mm (worst RMS "
@@ -228,6 +234,8 @@ std::string campaign_json(const CampaignSummary& c, const CampaignOptions& o) {
   j["completion_rate"] = c.runs ? static_cast<double>(c.completed) / c.runs : 0.0;
   j["periods"] = c.periods;
   j["joint_limit_violations"] = c.joint_limit_violations;
+  j["velocity_limit_violations"] = c.velocity_limit_violations;
+  j["acceleration_limit_violations"] = c.acceleration_limit_violations;
   j["worst_joint_limit_margin_rad"] = c.worst_joint_margin;
   j["nonfinite_commands"] = c.nonfinite_commands;
   j["worst_lateral_error_mm"] = c.worst_lateral_mm;

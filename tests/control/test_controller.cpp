@@ -33,7 +33,7 @@ struct Loop {
   double t = 0;
   Vector3d offset = Vector3d(0, 0, 0.002);  // the true surface is 2 mm higher
 
-  explicit Loop(bool external = true, int lines = 2) {
+  explicit Loop(bool external = true, int lines = 2, control::ControllerOptions co = {}) {
     auto chain = ppfc::testing::printing_panda();
     auto path = ppfc::testing::cylinder_raster(lines);
     problems::OcpOptions o;
@@ -43,7 +43,7 @@ struct Loop {
     nlp::SolverOptions so;
     so.hessian = nlp::HessianChoice::kGaussNewton;
     controller = std::make_unique<control::PpfcController>(ocp, nlp::make_solver("ipopt", so),
-                                                           std::move(ext));
+                                                           std::move(ext), co);
     q = ppfc::testing::solve_ik(chain, path.point(0), path.axis(0));
     qd = VectorXd::Zero(7);
   }
@@ -161,6 +161,35 @@ TEST(PpfcController, SurvivesInjectedSolverFailuresByReuseThenDeceleration) {
   const auto& c = loop.ocp->chain();
   EXPECT_TRUE((loop.q.array() >= c.position_lower().array()).all());
   EXPECT_TRUE((loop.q.array() <= c.position_upper().array()).all());
+}
+
+// Beyond the documented lateral error bound the controller brakes to rest with every
+// joint scaled alike (the tool keeps its direction) and finishes as "left_path".
+TEST(PpfcController, LeavingTheLateralBoundIsASafeStopNotACompletion) {
+  control::ControllerOptions co;
+  co.max_lateral_error = 2e-4;
+  Loop loop(/*external=*/false, 2, co);
+  loop.q[0] += 0.003;  // about 1.5 mm off the path sideways
+  loop.qd = VectorXd::Zero(7);
+  loop.step();
+  EXPECT_EQ(loop.controller->stop_reason(), "left_path");
+  loop.qd = VectorXd::Constant(7, 0.05);  // moving when the stop begins
+  int periods = 0;
+  double previous_speed = 1e300;
+  while (!loop.controller->finished() && periods < 200) {
+    const VectorXd& cmd = loop.step();
+    EXPECT_EQ(loop.controller->status().mode, control::ControlMode::kSafeStop);
+    // The tool slows down all the way (block (c) still removes the velocity along n).
+    kinematics::ChainData d(loop.ocp->chain());
+    kinematics::compute_jacobian(loop.ocp->chain(), d, loop.q);
+    const double speed = (d.jacobian.topRows<3>() * cmd).norm();
+    EXPECT_LE(speed, previous_speed + 1e-12) << "period " << periods;
+    previous_speed = speed;
+    ++periods;
+  }
+  EXPECT_TRUE(loop.controller->finished());
+  EXPECT_EQ(loop.controller->stop_reason(), "left_path");
+  EXPECT_LT(loop.qd.lpNorm<Eigen::Infinity>(), 1e-4);
 }
 
 TEST(JointLimits, CommandNeverCrossesALimitWithinOnePeriod) {
