@@ -39,6 +39,7 @@ Scenario default_scenario() {
   s.robot.acceleration_limits.assign(kinematics::kPandaAccelerationLimits.begin(),
                                      kinematics::kPandaAccelerationLimits.end());
   // Recovery from a state outside the OCP's feasible set (docs/ocp.md "Limits that bind").
+  s.ocp.braking_constraint = true;
   s.ocp.position_slack_penalty = 1e6;
   s.robot.jerk_limits.assign(kinematics::kPandaJerkLimits.begin(),
                              kinematics::kPandaJerkLimits.end());

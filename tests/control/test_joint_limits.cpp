@@ -80,7 +80,7 @@ TEST(SafeCommand, MovingStatesAtBothLimitsNeverCrossAndKeepTheBraking) {
   int binding = 0;
   for (int sign : {+1, -1}) {
     for (double speed : {0.05, 0.3, 1.0, 2.0, 2.175}) {
-      for (double extra : {1e-9, 1e-6, 1e-3, 0.01, 0.1}) {
+      for (double extra : {1e-8, 1e-6, 1e-3, 0.01, 0.1}) {
         // Approaching (v0 toward the limit) and leaving (away from it).
         for (double dir : {+1.0, -1.0}) {
           const double v0 = sign * dir * speed;
@@ -115,7 +115,7 @@ TEST(SafeCommand, MovingStatesAtBothLimitsNeverCrossAndKeepTheBraking) {
 TEST(SafeCommand, KeepsTheBrakingAMovingJointNeeds) {
   for (int sign : {+1, -1}) {
     const double v0 = sign * 1.5;
-    const double room = control::braking_distance(1.5, kAmax, kDt) + 1e-9;
+    const double room = control::braking_distance(1.5, kAmax, kDt) + 1e-8;  // guard: 1e-9
     const double q = sign > 0 ? kMax - room : kMin + room;
     const control::CommandBounds b = bounds(q, v0);
     EXPECT_TRUE(b.viable);

@@ -165,8 +165,7 @@ TEST_P(OcpFormulation, ConstraintsAreExactlyThePredictedJointLimits) {
     qd = qd + dt * u;
     for (int a = 0; a < n; ++a) {
       if (GetParam() == problems::Formulation::kCondensed) {
-        // Per joint: hp position rows, hp velocity rows, the terminal braking row.
-        const int rq = a * (2 * hp + 1) + (i - 1), rv = rq + hp;
+        const int rq = a * 2 * hp + (i - 1), rv = rq + hp;
         // g_lower <= g <= g_upper  <=>  q_min <= q_i <= q_max (same offsets).
         EXPECT_NEAR(g[rq] - st.g_lower[rq], q[a] - chain.position_lower()[a], 1e-12);
         EXPECT_NEAR(st.g_upper[rq] - g[rq], chain.position_upper()[a] - q[a], 1e-12);
@@ -181,18 +180,9 @@ TEST_P(OcpFormulation, ConstraintsAreExactlyThePredictedJointLimits) {
       }
     }
   }
-  // The terminal braking row of each joint: q_hp + c q'_hp inside the position range,
-  // c = q'_max / (2 q''_max) + dt / 2 (the braking chord, problems/src/ocp/limits.hpp).
-  for (int a = 0; a < n; ++a) {
-    const double c = chain.velocity_limits()[a] / (2 * chain.acceleration_limits()[a]) + dt / 2;
-    const int rb = GetParam() == problems::Formulation::kCondensed ? a * (2 * hp + 1) + 2 * hp
-                                                                   : 2 * n * hp + a;
-    EXPECT_NEAR(g[rb] - st.g_lower[rb], q[a] + c * qd[a] - chain.position_lower()[a], 1e-12);
-    EXPECT_NEAR(st.g_upper[rb] - g[rb], chain.position_upper()[a] - q[a] - c * qd[a], 1e-12);
-  }
   if (GetParam() == problems::Formulation::kSparse) {
     // The simulated states satisfy the model equalities exactly.
-    for (int r = 0; r < 2 * n * hp; ++r) {
+    for (int r = 0; r < problem.num_constraints(); ++r) {
       EXPECT_NEAR(g[r], st.g_lower[r], 1e-12);
       EXPECT_EQ(st.g_lower[r], st.g_upper[r]);
     }

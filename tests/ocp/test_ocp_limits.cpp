@@ -24,6 +24,7 @@ constexpr int kJoint = 3;  // joint 4, whose upper limit (-0.0698 rad) binds her
 problems::OcpOptions limit_options(problems::Formulation f, double penalty) {
   problems::OcpOptions o;
   o.formulation = f;
+  o.braking_constraint = true;
   o.position_slack_penalty = penalty;
   return o;
 }
@@ -74,6 +75,41 @@ TEST_P(OcpLimits, SlackRowsAndPenaltyMatchFiniteDifferences) {
     opt.check_hessian = false;
     const auto all = nlp::check_derivatives(problem, x, opt);
     EXPECT_TRUE(all.passed()) << print(all);
+  }
+}
+
+// The terminal braking row of each joint against a direct simulation of eq. 1:
+// q_hp + c q'_hp inside the position range, c = q'_max / (2 q''_max) + dt / 2.
+TEST_P(OcpLimits, BrakingRowIsTheChordAtTheLastPredictedState) {
+  problems::PpfcOcp ocp(ppfc::testing::printing_panda(), ppfc::testing::cylinder_raster(),
+                        limit_options(GetParam(), 0.0));
+  const auto s = state_at_limit(ocp, -0.5, 0.3);
+  ocp.set_state(s);
+  std::mt19937 rng(2);
+  std::normal_distribution<double> g(0.0, 1.0);
+  const VectorXd mu = VectorXd::NullaryExpr(ocp.num_inputs(), [&] { return 3.0 * g(rng); });
+  VectorXd x;
+  ocp.variables_from_mu(mu, x);
+  auto& problem = ocp.problem();
+  const auto& st = problem.structure();
+  VectorXd rows(problem.num_constraints());
+  problem.constraints(x, rows);
+  const auto& chain = ocp.chain();
+  const double dt = ocp.options().dt;
+  const int hp = ocp.horizon(), n = 7;
+  VectorXd q = s.q, qd = s.qd;
+  for (int i = 0; i < hp; ++i) {
+    q += dt * qd + 0.5 * dt * dt * mu.segment(i * n, n);
+    qd += dt * mu.segment(i * n, n);
+  }
+  for (int a = 0; a < n; ++a) {
+    const double c = chain.velocity_limits()[a] / (2 * chain.acceleration_limits()[a]) + dt / 2;
+    // Condensed: per joint hp position, hp velocity rows, then the braking row; sparse:
+    // the model rows, then one braking row per joint.
+    const int r = GetParam() == problems::Formulation::kCondensed ? a * (2 * hp + 1) + 2 * hp
+                                                                  : 2 * n * hp + a;
+    EXPECT_NEAR(rows[r] - st.g_lower[r], q[a] + c * qd[a] - chain.position_lower()[a], 1e-12);
+    EXPECT_NEAR(st.g_upper[r] - rows[r], chain.position_upper()[a] - q[a] - c * qd[a], 1e-12);
   }
 }
 

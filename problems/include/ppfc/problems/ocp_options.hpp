@@ -46,8 +46,10 @@ struct OcpOptions {
   double limit_margin = 0.0;
   // Viability (docs/ocp.md "Limits that bind"): a terminal braking row per joint, so
   // that from every predicted state the joint can still stop inside its range at its
-  // acceleration limit (needs acceleration_bounds and finite limits).
-  bool braking_constraint = true;
+  // acceleration limit (needs acceleration_bounds and finite limits). Off here, on in
+  // every scenario (sim/scenario.cpp): with it, Ipopt at tolerance 1e-10 needs far more
+  // iterations on the unit tests' random states (docs/ocp.md "Limits that bind").
+  bool braking_constraint = false;
   // > 0: exact-penalty (L1) slacks on the position and braking rows with this weight
   // [1/rad] (velocity and acceleration stay hard), so that a measured state outside the
   // feasible set still gives a plan that steers back; 0: hard position limits.
