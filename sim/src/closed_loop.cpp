@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <limits>
 #include <numeric>
@@ -199,7 +200,10 @@ RunSummary ClosedLoop::run() {
     state.sum.duration = t;
     state.sum.progress = rec.arc_length;
     if (state.controller->finished()) {
-      state.sum.completed = true;
+      const std::string_view reason = state.controller->stop_reason();
+      state.sum.completed = reason.empty();
+      state.sum.outcome = reason.empty() ? "completed" : std::string(reason);
+      state.sum.outcome_detail = reason.empty() ? "at rest at the path end" : rec.event;
       break;
     }
     apply_command(state, cmd);
@@ -233,6 +237,8 @@ std::unique_ptr<control::Controller> ClosedLoop::make_controller(RunState& state
   co.external_damping = sc.controller.external_damping;
   co.brake_fraction = sc.controller.brake_fraction;
   co.stop_time = sc.controller.stop_time;
+  co.stall_time = sc.controller.stall_time;
+  co.max_lateral_error = sc.controller.max_lateral_error;
   co.solve_deadline = sc.controller.solve_deadline;
   co.projection = sc.controller.projection;
   auto ppfc = std::make_unique<control::PpfcController>(
@@ -360,6 +366,8 @@ void ClosedLoop::accumulate(RunState& state, double t) const {
   if (st.solve_failed) ++sum.solver_failures;
   if (st.solve_late) ++sum.late_solves;
   if (st.limited_joints > 0) ++sum.limited_commands;
+  if (st.limited_joints > 0 && !st.decoupled) ++sum.undecoupled_periods;
+  if (st.nonviable_joints > 0) ++sum.nonviable_periods;
   if (!state.reading.valid) ++sum.invalid_readings;
   const bool moving = st.mode == ControlMode::kNormal || st.mode == ControlMode::kReuse;
   const bool settled = t >= sc.simulation.settling_time;
@@ -403,6 +411,12 @@ void ClosedLoop::apply_command(RunState& state, const VectorXd& cmd) const {
 
 RunSummary ClosedLoop::finish_summary(RunState& state) const {
   RunSummary& sum = state.sum;
+  if (sum.outcome == "timeout") {
+    char why[128];
+    std::snprintf(why, sizeof why, "simulation.duration ran out at %.1f of %.1f mm",
+                  1e3 * sum.progress, 1e3 * sum.path_length);
+    sum.outcome_detail = why;
+  }
   sum.lateral_error_mm = statistic(state.lateral);
   sum.axis_error_deg = statistic(state.axis);
   sum.height_error_mm = statistic(state.height);
@@ -424,6 +438,12 @@ RunSummary ClosedLoop::finish_summary(RunState& state) const {
   }
   sum.min_joint_margin = state.robot.min_limit_margin();
   sum.joint_limit_violations = state.robot.violations();
+  sum.velocity_limit_violations = state.robot.velocity_violations();
+  sum.acceleration_limit_violations = state.robot.acceleration_violations();
+  sum.jerk_limit_violations = state.robot.jerk_violations();
+  sum.max_velocity_ratio = state.robot.max_velocity_ratio();
+  sum.max_acceleration_ratio = state.robot.max_acceleration_ratio();
+  sum.max_jerk_ratio = state.robot.max_jerk_ratio();
   sum.saturated_commands = state.robot.saturated_steps();
   sum.process_metrics = state.monitor.metrics();
   return std::move(sum);

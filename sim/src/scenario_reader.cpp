@@ -56,6 +56,15 @@ void read_robot(Reader r, RobotConfig& c, const std::filesystem::path& base) {
                 "must be > 0, got " + Reader::repr(c.acceleration_limits[i]));
     }
   }
+  r.numbers("jerk_limits", c.jerk_limits);
+  for (std::size_t i = 0; i < c.jerk_limits.size(); ++i) {
+    if (!(c.jerk_limits[i] > 0.0)) {
+      r.fail_at(r.child("jerk_limits") + "[" + std::to_string(i) + "]",
+                "must be > 0, got " + Reader::repr(c.jerk_limits[i]));
+    }
+  }
+  r.numbers("position_lower", c.position_lower);
+  r.numbers("position_upper", c.position_upper);
   r.number("time_constant", c.time_constant, kNonNegative, "must be >= 0");
   r.boolean("saturate_velocity", c.saturate_velocity);
   r.finish();
@@ -294,6 +303,8 @@ void read_ocp(Reader r, problems::OcpOptions& o, std::vector<CostTermConfig>& co
   r.number(
       "limit_margin", o.limit_margin, [](double x) { return x >= 0.0 && x < 0.5; },
       "must be in [0, 0.5)");
+  r.boolean("braking_constraint", o.braking_constraint);
+  r.number("position_slack_penalty", o.position_slack_penalty, kNonNegative, "must be >= 0");
   r.finish();
   try {
     o.validate();
@@ -375,6 +386,8 @@ void read_controller(Reader r, ControllerConfig& c) {
       "brake_fraction", c.brake_fraction, [](double x) { return x > 0.0 && x <= 1.0; },
       "must be in (0, 1]");
   r.number("stop_time", c.stop_time, kPositive, "must be > 0");
+  r.number("stall_time", c.stall_time, kPositive, "must be > 0");
+  r.number("max_lateral_error", c.max_lateral_error, kPositive, "must be > 0");
   r.number("position_gain", c.position_gain, kNonNegative, "must be >= 0");
   r.number("orientation_gain", c.orientation_gain, kNonNegative, "must be >= 0");
   r.number("tracking_damping", c.tracking_damping, kNonNegative, "must be >= 0");
@@ -465,11 +478,12 @@ void read_simulation(Reader r, SimulationConfig& c) {
 }
 
 // The defaults of default_scenario() that belong to the embedded Panda: for another
-// URDF, the acceleration limits are none (unless given) and the start postures follow
+// URDF, the acceleration and jerk limits are none (unless given) and the start postures follow
 // the chain (check_with_chain: the middle of each joint range).
 void forget_panda_defaults(Reader& r, Scenario& s) {
   if (s.robot.urdf == "embedded:panda") return;
   if (!r.object("robot").has("acceleration_limits")) s.robot.acceleration_limits.clear();
+  if (!r.object("robot").has("jerk_limits")) s.robot.jerk_limits.clear();
   s.simulation.start.q.resize(0);
   s.simulation.start.seed.resize(0);
   s.simulation.start.nominal.resize(0);

@@ -96,6 +96,9 @@ void write_world_sections(const Scenario& s, ojson& j) {
                       {"yaw", t.yaw},
                       {"transform", transform_json(t.transform())}};
     r["acceleration_limits"] = s.robot.acceleration_limits;
+    r["jerk_limits"] = s.robot.jerk_limits;
+    if (!s.robot.position_lower.empty()) r["position_lower"] = s.robot.position_lower;
+    if (!s.robot.position_upper.empty()) r["position_upper"] = s.robot.position_upper;
     r["time_constant"] = s.robot.time_constant;
     r["saturate_velocity"] = s.robot.saturate_velocity;
     j["robot"] = r;
@@ -184,6 +187,8 @@ void write_ocp_sections(const Scenario& s, ojson& j) {
     r["axis_term"] = problems::to_string(o.axis_term);
     r["velocity_term"] = problems::to_string(o.velocity_term);
     r["limit_margin"] = o.limit_margin;
+    r["braking_constraint"] = o.braking_constraint;
+    r["position_slack_penalty"] = o.position_slack_penalty;
     if (!s.costs.empty()) {
       ojson costs = ojson::array();
       for (const CostTermConfig& c : s.costs) {
@@ -240,6 +245,8 @@ void write_loop_sections(const Scenario& s, ojson& j) {
                             {"external_damping", c.external_damping},
                             {"brake_fraction", c.brake_fraction},
                             {"stop_time", c.stop_time},
+                            {"stall_time", c.stall_time},
+                            {"max_lateral_error", c.max_lateral_error},
                             {"position_gain", c.position_gain},
                             {"orientation_gain", c.orientation_gain},
                             {"tracking_damping", c.tracking_damping},
