@@ -48,8 +48,8 @@
 #include "ppfc/problems/residuals.hpp"
 #include "ppfc/problems/tool_residual.hpp"
 #include "ppfc/sim/closed_loop.hpp"
-#include "ppfc/sim/world.hpp"
 #include "ppfc/sim/scenario.hpp"
+#include "ppfc/sim/world.hpp"
 #include "ppfc/testing/hs.hpp"
 #include "ppfc/testing/ocp_fixture.hpp"
 
