@@ -7,16 +7,26 @@
 
 namespace ppfc::problems {
 
+namespace {
+
+// Registers a term without parameters: `make` creates its residual.
+template <class Make>
+void add_parameterless(CostTermRegistry& r, const std::string& name, Make make, const char* what) {
+  r.add(
+      name,
+      [name, make](const TermParameters& params) -> std::shared_ptr<const StageResidual> {
+        CostTermRegistry::check_parameters(name, params, {});
+        return make();
+      },
+      what);
+}
+
+}  // namespace
+
 CostTermRegistry letter_term_registry() {
   CostTermRegistry r;
   auto simple = [&r](const std::string& name, auto make, const char* what) {
-    r.add(
-        name,
-        [name, make](const TermParameters& params) -> std::shared_ptr<const StageResidual> {
-          CostTermRegistry::check_parameters(name, params, {});
-          return make();
-        },
-        what);
+    add_parameterless(r, name, make, what);
   };
   simple(
       "lateral_error", [] { return std::make_shared<LateralErrorResidual>(); },
@@ -41,14 +51,7 @@ CostTermRegistry letter_term_registry() {
 
 void register_unbiased_terms(CostTermRegistry& r) {
   auto simple = [&r](const std::string& name, auto make, const char* what) {
-    if (r.contains(name)) return;
-    r.add(
-        name,
-        [name, make](const TermParameters& params) -> std::shared_ptr<const StageResidual> {
-          CostTermRegistry::check_parameters(name, params, {});
-          return make();
-        },
-        what);
+    if (!r.contains(name)) add_parameterless(r, name, make, what);
   };
   simple(
       "axis_cross", [] { return std::make_shared<AxisCrossResidual>(); },
