@@ -113,6 +113,10 @@ const ppfc::app::CommandRegistration kCampaign{ppfc::app::Command{
       sub.add_option("--max-rotation-deg", o->campaign.max_rotation_deg,
                      "Calibration rotation error bound [deg]")
           ->check(finite_range(0.0, 30.0));
+      sub.add_option("--limit-binding", o->campaign.limit_binding_share,
+                     "Share of the runs with one joint pinned near its start value (a limit "
+                     "that binds; default 0.3, 0: none)")
+          ->check(finite_range(0.0, 1.0));
       sub.add_flag("--no-faults", o->no_faults, "Do not inject solver or sensor faults");
       sub.add_option("--segment-switching", o->segment_switching,
                      "Algorithm 1's switching rule (default: the scenario's)")

@@ -73,6 +73,11 @@ PpfcController::PpfcController(std::shared_ptr<problems::PpfcOcp> ocp,
   wanted_.setZero(n_);
   twist_.setZero(6);
   jn_.setZero(n_);
+  if (!(options_.stall_time > 0.0) || !std::isfinite(options_.stall_time)) {
+    throw std::invalid_argument("PPFC controller: stall_time must be finite and > 0");
+  }
+  const double periods = std::ceil(options_.stall_time / dt_ - 1e-9);
+  held_arcs_.assign(static_cast<std::size_t>(std::clamp(periods, 1.0, 1e6)) + 1, 0.0);
 }
 
 // Braking to rest with every joint's velocity scaled by one common factor: the tool
@@ -102,21 +107,36 @@ void PpfcController::watch_for_safe_stop(const CorrectionResult& limited) {
   }
   const bool moving = status_.mode == ControlMode::kNormal || status_.mode == ControlMode::kReuse;
   if (!moving || limited.binding < 0) {
-    held_time_ = 0.0;
+    held_periods_ = 0;
     return;
   }
-  if (held_time_ == 0.0) held_arc_ = status_.tracked.arc_length;
-  held_time_ += dt_;
-  const double advanced = status_.tracked.arc_length - held_arc_;
-  if (held_time_ >= options_.stall_time &&
-      advanced < 0.25 * ocp_->options().v_d * options_.stall_time) {
+  const auto window = static_cast<long>(held_arcs_.size());
+  held_arcs_[static_cast<std::size_t>(held_periods_ % window)] = status_.tracked.arc_length;
+  ++held_periods_;
+  if (held_periods_ < window) return;
+  // The oldest entry: stall_time ago.
+  const double advanced =
+      status_.tracked.arc_length - held_arcs_[static_cast<std::size_t>(held_periods_ % window)];
+  if (advanced < 0.25 * ocp_->options().v_d * options_.stall_time) {
     std::snprintf(why, sizeof why,
                   "stalled_at_limit: joint %d held at its limit for %.3g s, the tool advanced "
-                  "%.3g mm: stopping",
-                  limited.binding + 1, held_time_, 1e3 * advanced);
+                  "%.3g mm in the last %.3g s: stopping",
+                  limited.binding + 1, static_cast<double>(held_periods_) * dt_, 1e3 * advanced,
+                  options_.stall_time);
     stop_code_ = "stalled_at_limit";
     stop_message_ = why;
   }
+}
+
+void PpfcController::cap_degraded_speed() {
+  // Without a fresh plan (reuse, braking, safe stop, finishing) the tool moves no faster
+  // than v_d (issue 14): a plan reused open loop or a brake from a fast state must not
+  // carry the tool away from the path. The clamp after this keeps the acceleration
+  // bound, so a faster motion is braked as hard as the limits allow.
+  if (status_.mode == ControlMode::kNormal) return;
+  const double v = (kin_.jacobian.topRows<3>() * qd_c_).norm();
+  const double cap = ocp_->options().v_d;
+  if (v > cap) qd_c_ *= cap / v;
 }
 
 const VectorXd& PpfcController::update(const Measurement& m) {
@@ -227,6 +247,7 @@ const VectorXd& PpfcController::update(const Measurement& m) {
     projection_.solve(kin_.jacobian, twist_, qd_dec_);
     qd_c_ -= qd_dec_;
   }
+  cap_degraded_speed();
   // (d) the external controller on the decoupled DoF: translation along n only.
   ExternalInput in = m.process;
   in.time = m.time;

@@ -22,10 +22,25 @@ double upper_command(double q, double v0, double q_max, double a_max, double dt,
   // guard keeps the robot's own integration (other rounding) from reading a joint that
   // stops exactly at its limit as a violation.
   const double room = std::max(0.0, q_max - kPositionGuard - q);
-  if (!std::isfinite(a_max)) return std::min(2.0 * room / dt - v0, room / dt);
+  if (!std::isfinite(a_max)) {
+    // Any command is possible, but within a period the velocity is held or ramped from
+    // v0, and stopping from c takes one more ramp period (dt c / 2). For c >= 0:
+    // held 1.5 dt c <= room, ramped dt (v0 / 2 + c) <= room. Below that, a reversing ramp
+    // (v0 > 0 > c) peaks at 0.5 dt v0^2 / (v0 - c), which must stay inside too.
+    const double forward = std::min(room / (1.5 * dt), room / dt - 0.5 * v0);
+    if (forward >= 0.0 || v0 <= 0.0) return forward;
+    if (!(room > 0.0)) {
+      reachable = false;
+      return -v0;
+    }
+    return v0 - 0.5 * dt * v0 * v0 / room;
+  }
   const double A = a_max * dt;
   const auto excess = [&](double c) {
-    const double travel = std::max(0.5 * dt * (v0 + c), dt * c);
+    // The farthest point of the period: held c, or the ramp v0 -> c, whose peak is
+    // before the period's end when it reverses (v0 > 0 > c): 0.5 dt v0^2 / (v0 - c).
+    const double ramp = v0 > 0.0 && c < 0.0 ? 0.5 * dt * v0 * v0 / (v0 - c) : 0.5 * dt * (v0 + c);
+    const double travel = std::max(ramp, dt * c);
     return travel + braking_distance(std::max(c, 0.0), a_max, dt) - room;
   };
   double lo = v0 - A, hi = v0 + A;
@@ -46,7 +61,7 @@ double upper_command(double q, double v0, double q_max, double a_max, double dt,
 
 double braking_distance(double v, double a_max, double dt) {
   v = std::abs(v);
-  if (!std::isfinite(a_max)) return 0.0;
+  if (!std::isfinite(a_max)) return 0.5 * dt * v;
   const double A = a_max * dt;
   const double m = std::floor(v / A);
   const double r = std::max(0.0, v - m * A);

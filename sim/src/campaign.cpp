@@ -4,9 +4,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <iomanip>
 #include <random>
 #include <sstream>
+
+#include "ppfc/sim/world.hpp"
 
 namespace ppfc::sim {
 
@@ -18,6 +21,28 @@ std::uint64_t run_seed(std::uint64_t seed, int index) {
   z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
   z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
   return z ^ (z >> 31);
+}
+
+// Pins joint j to [q0_j - below, q0_j + above] around the start configuration q0 that
+// the scenario's IK finds, and starts there explicitly (the IK then no longer runs, so
+// the tighter band cannot change the start). A scenario whose world cannot be built is
+// left as it is: the run reports it as a setup failure.
+void bind_joint(Scenario& s, int j, double below, double above, CampaignRun& drawn) {
+  try {
+    const World w = build_world(s);
+    const auto n = w.chain.num_joints();
+    Eigen::VectorXd lo = w.chain.position_lower(), up = w.chain.position_upper();
+    lo[j] = std::max(lo[j], w.q0[j] - below);
+    up[j] = std::min(up[j], w.q0[j] + above);
+    s.robot.position_lower.assign(lo.data(), lo.data() + n);
+    s.robot.position_upper.assign(up.data(), up.data() + n);
+    s.simulation.start.mode = StartMode::kExplicit;
+    s.simulation.start.q = w.q0;
+    char text[64];
+    std::snprintf(text, sizeof text, "q%d -%.3f/+%.3f rad", j + 1, below, above);
+    drawn.limit_binding = text;
+  } catch (const std::exception&) {
+  }
 }
 
 }  // namespace
@@ -122,6 +147,12 @@ Scenario random_scenario(const CampaignOptions& o, int index, CampaignRun& drawn
   }
   s.simulation.settling_time = 3.0;
   s.simulation.duration = 120.0;
+  // Drawn last, so that the other draws of run i do not depend on the share.
+  if (o.limit_binding_share > 0.0 && uniform(0.0, 1.0) < o.limit_binding_share) {
+    const int j = pick(static_cast<int>(s.simulation.start.seed.size()));
+    const double below = uniform(0.003, 0.03), above = uniform(0.003, 0.03);
+    bind_joint(s, j, below, above, drawn);
+  }
   return s;
 }
 
@@ -184,12 +215,22 @@ CampaignSummary summarize(const std::vector<CampaignRun>& runs) {
     c.worst_lateral_mm = std::max(c.worst_lateral_mm, s.lateral_error_mm.max_abs);
     c.worst_lateral_rms_mm = std::max(c.worst_lateral_rms_mm, s.lateral_error_mm.rms);
     c.worst_axis_deg = std::max(c.worst_axis_deg, s.axis_error_deg.max_abs);
-    if (s.tool_speed_mm_s.count > 0 && s.v_d_mm_s > 0.0) {
+    // Over the completed runs: a safe stop's mean speed says nothing of the process.
+    if (s.completed && s.tool_speed_mm_s.count > 0 && s.v_d_mm_s > 0.0) {
       c.worst_tool_speed_error_percent =
           std::max(c.worst_tool_speed_error_percent,
                    100.0 * std::abs(s.tool_speed_error_mm_s.mean) / s.v_d_mm_s);
     }
     c.worst_height_mm = std::max(c.worst_height_mm, s.height_error_mm.max_abs);
+    if (!r.limit_binding.empty()) {
+      ++c.binding_runs;
+      c.binding_periods += s.periods;
+      c.limit_active_periods += s.limit_active_periods;
+      if (s.periods > 0 && s.limit_active_periods >= 0.05 * static_cast<double>(s.periods)) {
+        ++c.limit_active_runs;
+      }
+      ++c.binding_outcomes[s.outcome];
+    }
     c.solver_failure_periods += s.solver_failures;
     c.late_solves += s.late_solves;
     c.external_holds += s.external_holds;
@@ -221,12 +262,17 @@ std::string campaign_table(const CampaignSummary& c, const CampaignOptions& o) {
      << c.worst_lateral_rms_mm << " mm)\n";
   os << "  worst |axis error|      " << c.worst_axis_deg << " deg\n";
   os << "  worst |tool speed - v_d| " << std::setprecision(2) << c.worst_tool_speed_error_percent
-     << " % of v_d (run mean)\n"
+     << " % of v_d (run mean, completed runs)\n"
      << std::setprecision(4);
   os << "  worst |height error|    " << c.worst_height_mm << " mm\n";
   os << "  solver failure periods  " << c.solver_failure_periods << " (late " << c.late_solves
      << "), external controller holds " << c.external_holds << "\n";
-  os << "  modes:";
+  os << "  limit-binding runs      " << c.binding_runs << " (a limit active in >= 5 % of the "
+     << "periods: " << c.limit_active_runs << " of " << c.runs << " runs; " << c.binding_periods
+     << " periods, active in " << c.limit_active_periods << "); outcomes:";
+  if (c.binding_outcomes.empty()) os << " none";
+  for (const auto& [k, v] : c.binding_outcomes) os << " " << k << " " << v;
+  os << "\n  modes:";
   for (const auto& [k, v] : c.modes) os << " " << k << " " << v;
   os << "\n  injected faults (periods):";
   if (c.faults.empty()) os << " none";
@@ -262,6 +308,12 @@ std::string campaign_json(const CampaignSummary& c, const CampaignOptions& o) {
   j["solver_failure_periods"] = c.solver_failure_periods;
   j["late_solves"] = c.late_solves;
   j["external_controller_holds"] = c.external_holds;
+  j["limit_binding_share"] = o.limit_binding_share;
+  j["limit_binding_runs"] = c.binding_runs;
+  j["limit_active_runs"] = c.limit_active_runs;
+  j["limit_binding_periods"] = c.binding_periods;
+  j["limit_active_periods"] = c.limit_active_periods;
+  j["limit_binding_outcomes"] = c.binding_outcomes;
   j["modes"] = c.modes;
   j["fault_periods"] = c.faults;
   j["failures"] = c.failures;
@@ -274,7 +326,8 @@ std::string campaign_csv(const std::vector<CampaignRun>& runs) {
   os << "index,seed,surface,translation_mm,rotation_deg,path_length_mm,faults,started,completed,"
         "periods,lateral_rms_mm,lateral_max_mm,axis_max_deg,height_max_mm,min_joint_margin_rad,"
         "joint_limit_violations,solver_failures,desired_speed_mm_s,tool_speed_mean_mm_s,"
-        "tool_speed_error_rms_mm_s,axis_rms_deg,failure,message\n";
+        "tool_speed_error_rms_mm_s,axis_rms_deg,limit_binding,limit_active_periods,outcome,failure,"
+        "message\n";
   for (const CampaignRun& r : runs) {
     const RunSummary& s = r.summary;
     os << r.index << ',' << r.seed << ',' << r.surface << ',' << r.translation_mm << ','
@@ -283,7 +336,8 @@ std::string campaign_csv(const std::vector<CampaignRun>& runs) {
        << s.lateral_error_mm.max_abs << ',' << s.axis_error_deg.max_abs << ','
        << s.height_error_mm.max_abs << ',' << s.min_joint_margin << ',' << s.joint_limit_violations
        << ',' << s.solver_failures << ',' << s.v_d_mm_s << ',' << s.tool_speed_mm_s.mean << ','
-       << s.tool_speed_error_mm_s.rms << ',' << s.axis_error_deg.rms << ',' << r.failure << ','
+       << s.tool_speed_error_mm_s.rms << ',' << s.axis_error_deg.rms << ',' << r.limit_binding
+       << ',' << s.limit_active_periods << ',' << s.outcome << ',' << r.failure << ','
        << csv_field(r.message) << '\n';
   }
   return os.str();

@@ -402,10 +402,12 @@ void ClosedLoop::apply_command(RunState& state, const VectorXd& cmd) const {
   // one: joint velocities are continuous, and the motion over the period is the
   // constant-acceleration motion the OCP's model (eq. 1) predicts.
   const int n = state.substeps;
+  bool active = false;
   for (int s = 1; s <= n; ++s) {
     state.ramp = state.previous_cmd + (static_cast<double>(s) / n) * (cmd - state.previous_cmd);
-    state.robot.step(state.ramp, state.dt / n);
+    active = state.robot.step(state.ramp, state.dt / n).limit_active || active;
   }
+  if (active) ++state.sum.limit_active_periods;
   state.previous_cmd = cmd;
 }
 

@@ -74,16 +74,19 @@ void RobotSimulator::reset(const Eigen::VectorXd& q0, const Eigen::VectorXd& qd0
 }
 
 // q'' and q''' by differences of the robot's own samples, as its 1 kHz loop sees them.
-void RobotSimulator::check_derivatives(const Eigen::VectorXd& qd_old, double h) {
+bool RobotSimulator::check_derivatives(const Eigen::VectorXd& qd_old, double h) {
+  bool active = false;
   for (Eigen::Index j = 0; j < qd_.size(); ++j) {
     const double vr = std::abs(qd_[j]) / qd_max_[j];
     max_vel_ratio_ = std::max(max_vel_ratio_, vr);
     if (vr > 1.0 + kRounding) ++velocity_violations_;
+    active = active || vr >= kActiveRatio;
     const double acc = (qd_[j] - qd_old[j]) / h;
     if (std::isfinite(qdd_max_[j])) {
       const double ar = std::abs(acc) / qdd_max_[j];
       max_acc_ratio_ = std::max(max_acc_ratio_, ar);
       if (ar > 1.0 + kRounding) ++acceleration_violations_;
+      active = active || ar >= kActiveRatio;
     }
     if (have_acc_ && std::isfinite(qdj_max_[j])) {
       const double jr = std::abs(acc - acc_[j]) / h / qdj_max_[j];
@@ -93,6 +96,7 @@ void RobotSimulator::check_derivatives(const Eigen::VectorXd& qd_old, double h) 
     acc_[j] = acc;
   }
   have_acc_ = true;
+  return active;
 }
 
 double RobotSimulator::margin(const Eigen::VectorXd& q) const {
@@ -148,7 +152,7 @@ StepReport RobotSimulator::step(const Eigen::VectorXd& qd_cmd, double dt_step) {
       q_ += h * qd_;
     }
     time_ += h;
-    check_derivatives(qd_old_, h);
+    if (check_derivatives(qd_old_, h)) rep.limit_active = true;
     for (Eigen::Index j = 0; j < n; ++j) {
       if (q_[j] < q_min_[j] || q_[j] > q_max_[j]) {
         ++violations_;
@@ -158,6 +162,7 @@ StepReport RobotSimulator::step(const Eigen::VectorXd& qd_cmd, double dt_step) {
     }
     const double m = margin(q_);
     rep.min_limit_margin = std::min(rep.min_limit_margin, m);
+    if (m <= kActiveMargin) rep.limit_active = true;
     min_margin_ = std::min(min_margin_, m);
   }
   return rep;

@@ -131,6 +131,7 @@ std::string summary_json(const RunSummary& s) {
   j["max_jerk_ratio"] = s.max_jerk_ratio;
   j["undecoupled_periods"] = s.undecoupled_periods;
   j["nonviable_periods"] = s.nonviable_periods;
+  j["limit_active_periods"] = s.limit_active_periods;
   j["robot_velocity_saturations"] = s.saturated_commands;
   j["invalid_sensor_readings"] = s.invalid_readings;
   j["late_solves"] = s.late_solves;
@@ -210,6 +211,10 @@ std::string summary_table(const RunSummary& s) {
      << ", jerk " << s.jerk_limit_violations << "; peak / limit: velocity " << std::setprecision(3)
      << s.max_velocity_ratio << ", acceleration " << s.max_acceleration_ratio << ", jerk "
      << s.max_jerk_ratio << "\n";
+  if (s.limit_active_periods > 0) {
+    os << "a limit was active in " << s.limit_active_periods << " of " << s.periods
+       << " periods (within 5 mrad of a position limit or at 98 % of a rate limit)\n";
+  }
   if (s.undecoupled_periods > 0 || s.nonviable_periods > 0) {
     os << "normal velocity not kept at a limit in " << s.undecoupled_periods
        << " periods; a joint unable to stop in range in " << s.nonviable_periods << "\n";

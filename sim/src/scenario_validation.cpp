@@ -90,7 +90,8 @@ void check_with_chain(const std::string& source, Scenario& s) {
         s.simulation.start.mode == StartMode::kExplicit);
   sized("simulation.start.seed", s.simulation.start.seed, false);
   sized("simulation.start.nominal", s.simulation.start.nominal, false);
-  for (int j = 0; j < n; ++j) {
+  // The margin is the start IK's; an explicit start does not run it.
+  for (int j = 0; j < n && s.simulation.start.mode == StartMode::kAuto; ++j) {
     const double range = chain.position_upper()[j] - chain.position_lower()[j];
     if (2.0 * s.simulation.start.limit_margin >= range) {
       fail("simulation.start.limit_margin",

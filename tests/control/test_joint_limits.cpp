@@ -49,9 +49,9 @@ Extremes simulate_stop(double q, double v0, double c, bool held, double amax = k
   return e;
 }
 
-bool crosses(double q, double v0, double c, double tol = 1e-12) {
+bool crosses(double q, double v0, double c, double tol = 1e-12, double amax = kAmax) {
   for (bool held : {false, true}) {
-    const Extremes e = simulate_stop(q, v0, c, held);
+    const Extremes e = simulate_stop(q, v0, c, held, amax);
     if (e.q_max > kMax + tol || e.q_min < kMin - tol) return true;
   }
   return false;
@@ -110,6 +110,38 @@ TEST(SafeCommand, MovingStatesAtBothLimitsNeverCrossAndKeepTheBraking) {
   EXPECT_GT(binding, 10);  // the position bound was the active one in many cases
 }
 
+// Creeping into the limit, too close to stop by the period's end from q'_now > 0: the
+// command reverses within the period, and the ramp's peak (before the period ends) must
+// stay inside. The clamp once bounded only the period's end point, and a UR5e campaign
+// run crossed by nanoradians (found with `ppfc campaign --limit-binding`).
+// With and without an acceleration limit (a robot that states none, as the UR5e from
+// flags: the crossing was in that branch).
+TEST(SafeCommand, AReversalWithinThePeriodPeaksInsideTheLimit) {
+  constexpr double kNoLimit = std::numeric_limits<double>::infinity();
+  for (double amax : {kAmax, kNoLimit}) {
+    int reversing = 0;
+    for (int sign : {+1, -1}) {
+      for (double room : {2e-9, 5e-9, 1e-8, 1e-7}) {
+        for (double speed : {1e-6, 1e-5, 1e-4, 1e-3}) {
+          const double v0 = sign * speed;
+          const double q = sign > 0 ? kMax - room : kMin + room;
+          const control::CommandBounds b =
+              control::safe_command_bounds(q, v0, kMin, kMax, kVmax, amax, kDt);
+          if (!b.viable) continue;
+          const double edge = sign > 0 ? b.upper : b.lower;
+          if (sign * edge < 0.0) ++reversing;
+          for (double wanted : {10.0, 1.0, 0.0, v0, -1.0, -10.0}) {
+            const double c = std::clamp(sign * wanted, b.lower, b.upper);
+            EXPECT_FALSE(crosses(q, v0, c, 0.0, amax))
+                << "a_max " << amax << " room " << room << " v0 " << v0 << " c " << c;
+          }
+        }
+      }
+    }
+    EXPECT_GT(reversing, 8) << amax;  // the bound was a reversal in many of the cases
+  }
+}
+
 // The old clamp's failure: room below dt q'/2, moving fast toward the limit but still
 // able to stop. The command must brake at most at q''_max, not demand a stop at once.
 TEST(SafeCommand, KeepsTheBrakingAMovingJointNeeds) {
@@ -148,15 +180,19 @@ TEST(SafeCommand, PastALimitOnlyMovesBackIn) {
   EXPECT_NEAR(lo.upper, kAmax * kDt, 1e-15);
 }
 
-// Without an acceleration limit the bound is the one-period one: the held and the
-// ramped motions both end inside the range.
-TEST(SafeCommand, WithoutAccelerationLimitOnlyThePeriodCounts) {
+// Without an acceleration limit the joint can stop in one ramp period: the bound is the
+// period (held or ramped from v0) plus that one period to rest, and it is tight.
+TEST(SafeCommand, WithoutAccelerationLimitThePeriodAndOneRampToRestCount) {
   const double inf = std::numeric_limits<double>::infinity();
-  const double q = kMax - 1e-3, v0 = 0.5;
-  const auto b = control::safe_command_bounds(q, v0, kMin, kMax, kVmax, inf, kDt);
-  const double room = 1e-3 - 1e-9;  // the clamp keeps 1e-9 rad for rounding
-  EXPECT_NEAR(b.upper, std::min(2 * room / kDt - v0, room / kDt), 1e-12);
-  EXPECT_DOUBLE_EQ(b.lower, -kVmax);
+  for (double v0 : {0.5, 0.05, 0.0, -0.5}) {
+    const double q = kMax - 1e-3;
+    const auto b = control::safe_command_bounds(q, v0, kMin, kMax, kVmax, inf, kDt);
+    EXPECT_TRUE(b.viable) << v0;
+    EXPECT_DOUBLE_EQ(b.lower, -kVmax) << v0;
+    EXPECT_FALSE(crosses(q, v0, b.upper, 0.0, inf)) << v0;
+    EXPECT_TRUE(crosses(q, v0, b.upper + 1e-4, 0.0, inf)) << v0;
+  }
+  EXPECT_DOUBLE_EQ(control::braking_distance(0.3, inf, kDt), 0.5 * kDt * 0.3);
 }
 
 TEST(SafeCommand, ClampCountsTheJointsItChanges) {

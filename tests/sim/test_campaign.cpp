@@ -29,6 +29,42 @@ TEST(Campaign, RunIDependsOnlyOnTheSeedAndIndex) {
   EXPECT_LE(a.rotation_deg, o.max_rotation_deg);
 }
 
+// Limit-binding draws (issue 14): the pinned joint's band holds the start, the drawn
+// scenario replays as a file (`ppfc simulate --scenario run-<i>.json`), and in closed
+// loop the limits bind without a single violation, measured in the robot.
+TEST(Campaign, LimitBindingRunsKeepEveryLimitWhileOneIsActive) {
+  sim::CampaignOptions o;
+  o.seed = 21;
+  o.runs = 6;
+  o.limit_binding_share = 1.0;
+  o.faults = false;
+  for (int i = 0; i < o.runs; ++i) {
+    sim::CampaignRun drawn;
+    const auto sc = sim::random_scenario(o, i, drawn);
+    ASSERT_FALSE(drawn.limit_binding.empty()) << i;
+    ASSERT_EQ(sc.simulation.start.mode, sim::StartMode::kExplicit) << i;
+    for (Eigen::Index j = 0; j < sc.simulation.start.q.size(); ++j) {
+      EXPECT_GT(sc.simulation.start.q[j], sc.robot.position_lower[static_cast<std::size_t>(j)]);
+      EXPECT_LT(sc.simulation.start.q[j], sc.robot.position_upper[static_cast<std::size_t>(j)]);
+    }
+    const auto text = sim::to_json(sc);
+    EXPECT_EQ(sim::to_json(sim::parse_scenario(text, "run.json")), text) << i;
+  }
+  const auto runs = sim::run_campaign(o);
+  const auto s = sim::summarize(runs);
+  EXPECT_EQ(s.binding_runs, o.runs);
+  EXPECT_EQ(s.joint_limit_violations, 0);
+  EXPECT_EQ(s.velocity_limit_violations, 0);
+  EXPECT_EQ(s.acceleration_limit_violations, 0);
+  EXPECT_GE(s.worst_joint_margin, 0.0);
+  EXPECT_GE(s.limit_active_runs, o.runs / 2);
+  for (const auto& r : runs) {
+    EXPECT_TRUE(r.summary.completed || r.summary.outcome == "stalled_at_limit" ||
+                r.summary.outcome == "left_path")
+        << r.index << ": " << r.summary.outcome;
+  }
+}
+
 TEST(Campaign, SummaryCountsWhatTheRunsDid) {
   sim::CampaignOptions o;
   o.runs = 2;

@@ -22,6 +22,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "ppfc/control/external.hpp"
 #include "ppfc/control/joint_limits.hpp"
@@ -145,6 +146,7 @@ class PpfcController final : public Controller {
  private:
   void decelerate(const Measurement& m, Eigen::VectorXd& u) const;
   void watch_for_safe_stop(const CorrectionResult& limited);
+  void cap_degraded_speed();
   void limit_command(const Measurement& m);
 
   std::shared_ptr<problems::PpfcOcp> ocp_;
@@ -170,10 +172,12 @@ class PpfcController final : public Controller {
   Eigen::RowVectorXd jn_;
   ControlStatus status_;
   bool end_reached_ = false;
-  // Safe stop: its code ("stalled_at_limit", "left_path"; empty: none) and message, how
-  // long a joint has been held at its limit and the arc length when it started.
+  // Safe stop: its code ("stalled_at_limit", "left_path"; empty: none) and message; how
+  // many consecutive periods a joint has been held at its limit, and the arc lengths of
+  // the last stall_time of them (a ring: a stall is seen stall_time after progress stops).
   std::string stop_code_, stop_message_;
-  double held_time_ = 0.0, held_arc_ = 0.0;
+  long held_periods_ = 0;
+  std::vector<double> held_arcs_;
   bool at_rest_stop_ = false;
 };
 

@@ -23,7 +23,7 @@ namespace ppfc::control {
 // length dt ramps its velocity down by at most a_max dt (the last period by less):
 // with A = a_max dt, v = m A + r (0 <= r < A): D = dt (m^2 A / 2 + m r + r / 2), which
 // exceeds the continuous v^2 / (2 a_max) by r (A - r) dt / (2 A) <= a_max dt^2 / 8.
-// Zero for an infinite a_max.
+// For an infinite a_max the one ramp period to rest: dt |v| / 2 (the limit of the above).
 double braking_distance(double v, double a_max, double dt);
 
 // The interval of safe commands for one joint (see the file comment).

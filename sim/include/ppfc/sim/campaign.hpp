@@ -34,6 +34,11 @@ struct CampaignOptions {
   // of this (read and checked) scenario replace the Panda's in every run; the surfaces,
   // paths and faults are drawn as for the Panda, around the letter's workspace.
   std::optional<Scenario> robot_from;
+  // Limits that bind (issue 14, docs/simulation.md "Campaigns"): this share of the runs
+  // pins one joint to a band of 3 to 30 mrad on each side of its start value, so the
+  // OCP, the corrections (c)-(d) and the safety clamp have to keep a limit that is
+  // active. 0: none (the campaigns before issue 14).
+  double limit_binding_share = 0.3;
 };
 
 // What was drawn for one run, and how it went.
@@ -43,11 +48,12 @@ struct CampaignRun {
   std::string surface;
   double translation_mm = 0.0, rotation_deg = 0.0;
   double path_length_mm = 0.0;
-  std::string faults;    // the injected fault kinds, "+"-joined
-  std::string failure;   // empty: none; else the kind (see CampaignSummary::failures)
-  std::string message;   // details of the failure
-  RunSummary summary;    // valid when the run started
-  bool started = false;  // the world could be built (reachable start, valid path)
+  std::string faults;         // the injected fault kinds, "+"-joined
+  std::string limit_binding;  // the pinned joint and its band ("q3 -0.012/+0.021 rad"); empty: none
+  std::string failure;        // empty: none; else the kind (see CampaignSummary::failures)
+  std::string message;        // details of the failure
+  RunSummary summary;         // valid when the run started
+  bool started = false;       // the world could be built (reachable start, valid path)
 };
 
 struct CampaignSummary {
@@ -61,9 +67,15 @@ struct CampaignSummary {
   long nonfinite_commands = 0;
   double worst_lateral_mm = 0.0, worst_axis_deg = 0.0, worst_height_mm = 0.0;  // max |.|
   double worst_lateral_rms_mm = 0.0;
-  // Largest |mean tool speed - v_d| / v_d over the runs with a speed window [%].
+  // Largest |mean tool speed - v_d| / v_d over the completed runs with a speed window [%].
   double worst_tool_speed_error_percent = 0.0;
   long solver_failure_periods = 0, late_solves = 0, external_holds = 0;
+  // The limit-binding runs (CampaignOptions::limit_binding_share): how many were drawn,
+  // how many had a limit active in >= 5 % of their periods (RunSummary::
+  // limit_active_periods), their periods and their outcomes.
+  int binding_runs = 0, limit_active_runs = 0;
+  long binding_periods = 0, limit_active_periods = 0;
+  std::map<std::string, int> binding_outcomes;
   std::map<std::string, long> modes;    // periods per control mode
   std::map<std::string, int> failures;  // runs per failure kind
   std::map<std::string, long> faults;   // injected periods per fault kind

@@ -92,7 +92,9 @@ struct RunSummary {
   double max_velocity_ratio = 0.0, max_acceleration_ratio = 0.0, max_jerk_ratio = 0.0;
   long undecoupled_periods = 0;  // periods the limits left the tool velocity along n unkept
   long nonviable_periods = 0;    // periods with a joint that could no longer stop in range
-  long saturated_commands = 0;   // robot-side velocity saturations
+  // Periods in which the robot was at a limit (StepReport::limit_active, sim/robot.hpp).
+  long limit_active_periods = 0;
+  long saturated_commands = 0;  // robot-side velocity saturations
   long invalid_readings = 0;
   long late_solves = 0;     // solutions discarded for missing controller.solve_deadline
   long external_holds = 0;  // periods the external controller held (invalid/stale/outlier)

@@ -34,7 +34,15 @@ struct StepReport {
   bool limit_violated = false;     // q left [q_min, q_max] during this step
   int substeps = 0;
   double min_limit_margin = 0.0;  // smallest margin to the position limits in this step
+  // Some joint was at a limit in this step: within kActiveMargin of a position limit,
+  // or at kActiveRatio or more of its velocity or acceleration limit.
+  bool limit_active = false;
 };
+
+// When a limit counts as active (StepReport::limit_active, the summary's
+// limit_active_periods): 5 mrad (0.29 deg) from a position limit, 98 % of a rate limit.
+inline constexpr double kActiveMargin = 5e-3;
+inline constexpr double kActiveRatio = 0.98;
 
 class RobotSimulator {
  public:
@@ -86,7 +94,8 @@ class RobotSimulator {
 
  private:
   double margin(const Eigen::VectorXd& q) const;
-  void check_derivatives(const Eigen::VectorXd& qd_old, double h);
+  // Counts the rate violations of the last substep; true if a rate limit was active.
+  bool check_derivatives(const Eigen::VectorXd& qd_old, double h);
 
   RobotOptions options_;
   Eigen::VectorXd q_min_, q_max_, qd_max_, qdd_max_;
