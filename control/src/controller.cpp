@@ -76,8 +76,13 @@ PpfcController::PpfcController(std::shared_ptr<problems::PpfcOcp> ocp,
   if (!(options_.stall_time > 0.0) || !std::isfinite(options_.stall_time)) {
     throw std::invalid_argument("PPFC controller: stall_time must be finite and > 0");
   }
+  if (!(options_.max_tool_speed_factor >= 1.0)) {
+    throw std::invalid_argument("PPFC controller: max_tool_speed_factor must be >= 1");
+  }
   const double periods = std::ceil(options_.stall_time / dt_ - 1e-9);
-  held_arcs_.assign(static_cast<std::size_t>(std::clamp(periods, 1.0, 1e6)) + 1, 0.0);
+  const auto window = static_cast<std::size_t>(std::clamp(periods, 1.0, 1e6)) + 1;
+  window_arcs_.assign(window, 0.0);
+  window_held_.assign(window, 0);
 }
 
 // Braking to rest with every joint's velocity scaled by one common factor: the tool
@@ -95,7 +100,7 @@ void PpfcController::decelerate(const Measurement& m, VectorXd& u) const {
 
 void PpfcController::watch_for_safe_stop(const CorrectionResult& limited) {
   if (!stop_code_.empty()) return;
-  char why[160];
+  char why[224];
   const auto& path = ocp_->path();
   const double lateral = path.lateral_error(status_.tracked.k, kin_.position);
   if (std::abs(lateral) > options_.max_lateral_error) {
@@ -106,37 +111,47 @@ void PpfcController::watch_for_safe_stop(const CorrectionResult& limited) {
     return;
   }
   const bool moving = status_.mode == ControlMode::kNormal || status_.mode == ControlMode::kReuse;
-  if (!moving || limited.binding < 0) {
-    held_periods_ = 0;
+  if (!moving) {
+    window_filled_ = held_in_window_ = 0;
     return;
   }
-  const auto window = static_cast<long>(held_arcs_.size());
-  held_arcs_[static_cast<std::size_t>(held_periods_ % window)] = status_.tracked.arc_length;
-  ++held_periods_;
-  if (held_periods_ < window) return;
+  // The window: the arc lengths and holds of the last stall_time of moving periods. A
+  // stall is no progress over it with a joint held in at least half of its periods (the
+  // held joint may change, and a period may pass without one, while the arm is stuck).
+  const auto window = static_cast<long>(window_arcs_.size());
+  const auto slot = static_cast<std::size_t>(window_filled_ % window);
+  if (window_filled_ >= window) held_in_window_ -= window_held_[slot];
+  window_arcs_[slot] = status_.tracked.arc_length;
+  window_held_[slot] = limited.binding >= 0 ? 1 : 0;
+  held_in_window_ += window_held_[slot];
+  if (limited.binding >= 0) last_held_ = limited.binding;
+  ++window_filled_;
+  if (window_filled_ < window) return;
   // The oldest entry: stall_time ago.
   const double advanced =
-      status_.tracked.arc_length - held_arcs_[static_cast<std::size_t>(held_periods_ % window)];
-  if (advanced < 0.25 * ocp_->options().v_d * options_.stall_time) {
+      status_.tracked.arc_length - window_arcs_[static_cast<std::size_t>(window_filled_ % window)];
+  if (2 * held_in_window_ >= window &&
+      advanced < 0.25 * ocp_->options().v_d * options_.stall_time) {
     std::snprintf(why, sizeof why,
-                  "stalled_at_limit: joint %d held at its limit for %.3g s, the tool advanced "
-                  "%.3g mm in the last %.3g s: stopping",
-                  limited.binding + 1, static_cast<double>(held_periods_) * dt_, 1e3 * advanced,
-                  options_.stall_time);
+                  "stalled_at_limit: joint %d held at its limit in %ld of the last %ld periods, "
+                  "the tool advanced %.3g mm in %.3g s: stopping",
+                  last_held_ + 1, held_in_window_, window, 1e3 * advanced, options_.stall_time);
     stop_code_ = "stalled_at_limit";
     stop_message_ = why;
   }
 }
 
-void PpfcController::cap_degraded_speed() {
+bool PpfcController::cap_tool_speed(VectorXd& qd) const {
   // Without a fresh plan (reuse, braking, safe stop, finishing) the tool moves no faster
   // than v_d (issue 14): a plan reused open loop or a brake from a fast state must not
-  // carry the tool away from the path. The clamp after this keeps the acceleration
-  // bound, so a faster motion is braked as hard as the limits allow.
-  if (status_.mode == ControlMode::kNormal) return;
-  const double v = (kin_.jacobian.topRows<3>() * qd_c_).norm();
-  const double cap = ocp_->options().v_d;
-  if (v > cap) qd_c_ *= cap / v;
+  // carry the tool away from the path. With one, no faster than max_tool_speed_factor
+  // v_d (near a singular edge the limit-keeping corrections can ask for far more).
+  const double v = (kin_.jacobian.topRows<3>() * qd).norm();
+  const double cap = ocp_->options().v_d *
+                     (status_.mode == ControlMode::kNormal ? options_.max_tool_speed_factor : 1.0);
+  if (!(v > cap)) return false;
+  qd *= cap / v;
+  return true;
 }
 
 const VectorXd& PpfcController::update(const Measurement& m) {
@@ -247,7 +262,7 @@ const VectorXd& PpfcController::update(const Measurement& m) {
     projection_.solve(kin_.jacobian, twist_, qd_dec_);
     qd_c_ -= qd_dec_;
   }
-  cap_degraded_speed();
+  cap_tool_speed(qd_c_);
   // (d) the external controller on the decoupled DoF: translation along n only.
   ExternalInput in = m.process;
   in.time = m.time;
@@ -264,6 +279,13 @@ const VectorXd& PpfcController::update(const Measurement& m) {
   // The limits, keeping the tool velocity along n (joint_limits.hpp).
   status_.nonviable_joints = safe_command_bounds(chain_, m.q, m.qd, dt_, lower_, upper_);
   const CorrectionResult limited = limit_keeping_normal(lower_, upper_, wanted_, jn_, cmd_);
+  // Once more on the sum, then the limits again: the clamp's interval always holds the
+  // command actually sent, so a motion faster than the cap is braked as hard as the
+  // acceleration limits allow.
+  if (cap_tool_speed(cmd_)) {
+    cmd_ = cmd_.cwiseMax(lower_).cwiseMin(upper_);
+    status_.speed_capped = true;
+  }
   status_.limited_joints = limited.limited;
   status_.decoupled = limited.decoupled;
   watch_for_safe_stop(limited);

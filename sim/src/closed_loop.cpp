@@ -238,6 +238,7 @@ std::unique_ptr<control::Controller> ClosedLoop::make_controller(RunState& state
   co.brake_fraction = sc.controller.brake_fraction;
   co.stop_time = sc.controller.stop_time;
   co.stall_time = sc.controller.stall_time;
+  co.max_tool_speed_factor = sc.controller.max_tool_speed_factor;
   co.max_lateral_error = sc.controller.max_lateral_error;
   co.solve_deadline = sc.controller.solve_deadline;
   co.projection = sc.controller.projection;
@@ -368,6 +369,7 @@ void ClosedLoop::accumulate(RunState& state, double t) const {
   if (st.limited_joints > 0) ++sum.limited_commands;
   if (st.limited_joints > 0 && !st.decoupled) ++sum.undecoupled_periods;
   if (st.nonviable_joints > 0) ++sum.nonviable_periods;
+  if (st.speed_capped) ++sum.speed_capped_periods;
   if (!state.reading.valid) ++sum.invalid_readings;
   const bool moving = st.mode == ControlMode::kNormal || st.mode == ControlMode::kReuse;
   const bool settled = t >= sc.simulation.settling_time;

@@ -132,6 +132,7 @@ std::string summary_json(const RunSummary& s) {
   j["undecoupled_periods"] = s.undecoupled_periods;
   j["nonviable_periods"] = s.nonviable_periods;
   j["limit_active_periods"] = s.limit_active_periods;
+  j["speed_capped_periods"] = s.speed_capped_periods;
   j["robot_velocity_saturations"] = s.saturated_commands;
   j["invalid_sensor_readings"] = s.invalid_readings;
   j["late_solves"] = s.late_solves;
@@ -214,6 +215,10 @@ std::string summary_table(const RunSummary& s) {
   if (s.limit_active_periods > 0) {
     os << "a limit was active in " << s.limit_active_periods << " of " << s.periods
        << " periods (within 5 mrad of a position limit or at 98 % of a rate limit)\n";
+  }
+  if (s.speed_capped_periods > 0) {
+    os << "the command was slowed to the tool speed cap in " << s.speed_capped_periods
+       << " periods\n";
   }
   if (s.undecoupled_periods > 0 || s.nonviable_periods > 0) {
     os << "normal velocity not kept at a limit in " << s.undecoupled_periods

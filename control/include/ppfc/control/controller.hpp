@@ -69,7 +69,8 @@ struct ControlStatus {
   // False: a joint at its limit left no free joint to keep the tool velocity along n
   // (the decoupling) while keeping the limits.
   bool decoupled = true;
-  int nonviable_joints = 0;  // joints that could not stop inside their range any more
+  int nonviable_joints = 0;   // joints that could not stop inside their range any more
+  bool speed_capped = false;  // the sum command was slowed to the tool speed cap
   bool solve_failed = false;
   bool solve_late = false;  // the solution came after the deadline and was discarded
   // Why the controller is stopping short of the path end (kSafeStop): "stalled_at_limit"
@@ -104,6 +105,10 @@ struct ControllerOptions {
   // stall ("stalled_at_limit"); a lateral error beyond max_lateral_error [m] is
   // "left_path". Either brakes to rest and ends the run short of the path end.
   double stall_time = 0.5;
+  // The command's tool speed is capped at max_tool_speed_factor v_d with a fresh plan and
+  // at v_d without one (reuse, braking, safe stop, finishing): near a singular edge the
+  // plan's joint motion can carry the tool at hundreds of mm/s (scenarios/workspace_edge).
+  double max_tool_speed_factor = 4.0;
   double max_lateral_error = 0.005;
   // [s] a solution whose solve took longer is late: a real-time loop has already had
   // to act, so it is discarded like a failed one (reuse / decelerate). <= 0: no
@@ -146,7 +151,8 @@ class PpfcController final : public Controller {
  private:
   void decelerate(const Measurement& m, Eigen::VectorXd& u) const;
   void watch_for_safe_stop(const CorrectionResult& limited);
-  void cap_degraded_speed();
+  // Scales qd so that the tool's speed is at most the cap of the mode; true if it did.
+  bool cap_tool_speed(Eigen::VectorXd& qd) const;
   void limit_command(const Measurement& m);
 
   std::shared_ptr<problems::PpfcOcp> ocp_;
@@ -172,12 +178,14 @@ class PpfcController final : public Controller {
   Eigen::RowVectorXd jn_;
   ControlStatus status_;
   bool end_reached_ = false;
-  // Safe stop: its code ("stalled_at_limit", "left_path"; empty: none) and message; how
-  // many consecutive periods a joint has been held at its limit, and the arc lengths of
-  // the last stall_time of them (a ring: a stall is seen stall_time after progress stops).
+  // Safe stop: its code ("stalled_at_limit", "left_path"; empty: none) and message; the
+  // stall window, a ring over the last stall_time of moving periods: arc length and
+  // whether a joint was held, how many of them were, the last held joint.
   std::string stop_code_, stop_message_;
-  long held_periods_ = 0;
-  std::vector<double> held_arcs_;
+  long window_filled_ = 0, held_in_window_ = 0;
+  int last_held_ = -1;
+  std::vector<double> window_arcs_;
+  std::vector<int> window_held_;
   bool at_rest_stop_ = false;
 };
 

@@ -94,6 +94,8 @@ struct RunSummary {
   long nonviable_periods = 0;    // periods with a joint that could no longer stop in range
   // Periods in which the robot was at a limit (StepReport::limit_active, sim/robot.hpp).
   long limit_active_periods = 0;
+  // Periods whose command was slowed to the tool speed cap (controller.max_tool_speed_factor).
+  long speed_capped_periods = 0;
   long saturated_commands = 0;  // robot-side velocity saturations
   long invalid_readings = 0;
   long late_solves = 0;     // solutions discarded for missing controller.solve_deadline

@@ -194,15 +194,16 @@ struct ControllerConfig {
   ControllerKind kind = ControllerKind::kPpfc;
   // Block (c): task_space | joint_space (the letter's) | none.
   control::NormalProjection projection = control::NormalProjection::kTaskSpace;
-  double external_damping = 1e-3;    // damped pseudo-inverse of the external controller
-  double brake_fraction = 0.5;       // braking acceleration / acceleration limit
-  double stop_time = 0.5;            // [s] speed ramp before the path end
-  double stall_time = 0.5;           // [s] held at a limit without progress: safe stop
-  double max_lateral_error = 0.005;  // [m] beyond: safe stop ("left_path")
-  double position_gain = 20.0;       // [1/s] tracking baseline
-  double orientation_gain = 20.0;    // [1/s] tracking baseline
-  double tracking_damping = 1e-3;    // tracking baseline
-  double solve_deadline = 0.0;       // [s] later solutions are discarded; 0: no deadline
+  double external_damping = 1e-3;      // damped pseudo-inverse of the external controller
+  double brake_fraction = 0.5;         // braking acceleration / acceleration limit
+  double stop_time = 0.5;              // [s] speed ramp before the path end
+  double stall_time = 0.5;             // [s] held at a limit without progress: safe stop
+  double max_tool_speed_factor = 4.0;  // tool speed cap with a fresh plan [v_d]
+  double max_lateral_error = 0.005;    // [m] beyond: safe stop ("left_path")
+  double position_gain = 20.0;         // [1/s] tracking baseline
+  double orientation_gain = 20.0;      // [1/s] tracking baseline
+  double tracking_damping = 1e-3;      // tracking baseline
+  double solve_deadline = 0.0;         // [s] later solutions are discarded; 0: no deadline
 };
 
 struct StartConfig {
