@@ -2,7 +2,9 @@
 // bio-printing experiment), with a progress bar, a summary table like the letter's
 // Table II, and (with --out) the per-period log, JSON summary, resolved scenario, path
 // and plots.
+#include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <sstream>
@@ -27,6 +29,7 @@ struct SimulateOptions {
   std::string out;
   bool no_external = false;
   bool quiet = false;
+  double progress_lines = 0.0;  // > 0: a progress line every that many wall seconds
   bool no_timing = false;
   double duration = 0.0;
   ppfc::app::RobotPathFlags robot_path;
@@ -66,8 +69,23 @@ int run_simulate(const SimulateOptions& o) {
   if (ro.external_off) scenario.external_controller.kind = ppfc::sim::ExternalControllerKind::kNone;
 
   const auto start = std::chrono::steady_clock::now();
-  const bool tty = !o.quiet;
+  const bool tty = !o.quiet && o.progress_lines <= 0.0;
+  double next_line = o.progress_lines;
+  const double duration = scenario.simulation.duration;
   ro.progress = [&](double fraction, const ppfc::sim::PeriodRecord& r) {
+    if (o.progress_lines > 0.0) {
+      // For logs (scripts/report.sh): the run ends at the path end or at the duration,
+      // whichever comes first; the time left assumes the rate so far.
+      const double elapsed =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      if (elapsed < next_line) return;
+      next_line = elapsed + o.progress_lines;
+      const double done = std::clamp(std::max(fraction, r.time / duration), 1e-9, 1.0);
+      std::fprintf(stderr,
+                   "ppfc simulate: %3.0f %% (t = %.1f s simulated), %.0f s elapsed, ~%.0f s left\n",
+                   100.0 * done, r.time, elapsed, elapsed * (1.0 - done) / done);
+      return;
+    }
     if (!tty) return;
     const int width = 30;
     const int filled = static_cast<int>(fraction * width);
@@ -140,6 +158,10 @@ const ppfc::app::CommandRegistration kSimulate{ppfc::app::Command{
       ppfc::app::add_robot_path_flags(sub, o->robot_path);
       ppfc::app::add_plugin_option(sub, o->plugins);
       sub.add_flag("--quiet", o->quiet, "No progress bar");
+      sub.add_option("--progress-lines", o->progress_lines,
+                     "Instead of the bar: a progress line with the time left every S wall "
+                     "seconds (for logs)")
+          ->check(ppfc::app::positive_finite());
       sub.add_flag("--no-timing", o->no_timing,
                    "Write solve times as 0: the same scenario then gives bit-identical outputs");
       return [o] { return run_simulate(*o); };

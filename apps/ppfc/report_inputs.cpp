@@ -126,20 +126,23 @@ void check_summary_shape(const std::string& file, json& j) {
   if (j.contains("completed") && !j["completed"].is_boolean()) {
     wrong_shape(file, "completed", "true or false", j["completed"]);
   }
-  if (j.contains("solver_failures") && !j["solver_failures"].is_number_integer()) {
-    wrong_shape(file, "solver_failures", "an integer", j["solver_failures"]);
+  for (const char* key : {"solver_failures", "solves_over_period"}) {
+    if (j.contains(key) && !j[key].is_number_integer())
+      wrong_shape(file, key, "an integer", j[key]);
   }
   auto number = [&](json& v, const std::string& key) {
     if (v.is_null()) v = kNaN;
     if (!v.is_number()) wrong_shape(file, key, "a number", v);
   };
-  if (j.contains("duration_s")) number(j["duration_s"], "duration_s");
+  for (const char* key : {"duration_s", "control_period_ms"}) {
+    if (j.contains(key)) number(j[key], key);
+  }
   for (const char* key : {"lateral_error_mm", "axis_misalignment_deg", "layer_height_error_mm",
                           "solve_time_ms", "iterations"}) {
     if (!j.contains(key)) continue;
     json& stat = j[key];
     if (!stat.is_object()) wrong_shape(file, key, "an object", stat);
-    for (const char* field : {"rms", "max", "mean", "p99"}) {
+    for (const char* field : {"rms", "max", "mean", "p99", "count"}) {
       if (stat.contains(field)) number(stat[field], std::string(key) + "." + field);
     }
   }

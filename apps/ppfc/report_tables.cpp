@@ -227,15 +227,19 @@ void write_ocp_solve_table(const std::vector<OcpRow>& rows, ReportOutput& output
          "iterate); *failures*: unusable results / solves. *median* and *p95* are over the solves "
          "of one run (the median over "
          "repetitions when the benchmark was repeated); *mean* is Google Benchmark's time per "
-         "iteration. *mu err* is |mu - mu_ref|_inf against Ipopt at tolerance 1e-10 on the same "
-         "state (median / max over the solves whose reference converged). *vars*: NLP "
-         "variables.\n\n";
+         "iteration. *mu err* is |mu - mu_ref|_inf on the same state (median / max over the "
+         "solves with a reference). *mu_ref* per state is the first of: Ipopt at tolerance "
+         "1e-10 (150 iterations, 1 s), Ipopt at 1e-8 (300 iterations, 4 s), gpsqp at 1e-10; "
+         "the *reference* column counts the states per source and, when the tight one "
+         "failed, Ipopt's status (time_budget: the 1 s ran out, e.g. on a loaded machine; "
+         "max_iterations: the 150 iterations). *vars*: NLP variables.\n\n";
   Table t{{"solver", "formulation", "hp", "start", "vars", "median ms", "p95 ms", "max ms",
            "mean ms", "inner it", "outer it", "cost", "mu err median", "mu err max", "violation",
-           "unconverged", "failures"},
+           "unconverged", "failures", "reference"},
           {}};
   for (const auto& r : rows) {
     const Bench& b = *r.bench;
+    const std::string ref = b.label.rfind("ref: ", 0) == 0 ? b.label.substr(5) : "-";
     t.rows.push_back({r.solver, r.formulation, std::to_string(r.hp), r.start,
                       num(b.counter("variables"), 4), num(b.counter("t_median_ms")),
                       num(b.counter("t_p95_ms")), num(b.counter("t_max_ms")), num(b.real_ns * 1e-6),
@@ -243,7 +247,7 @@ void write_ocp_solve_table(const std::vector<OcpRow>& rows, ReportOutput& output
                       num(b.counter("cost")), num(b.counter("mu_error"), 2),
                       num(b.counter("mu_error_max"), 2), num(b.counter("violation"), 2),
                       num(b.counter("unconverged"), 4),
-                      num(b.counter("failures"), 4) + "/" + num(b.counter("solves"), 4)});
+                      num(b.counter("failures"), 4) + "/" + num(b.counter("solves"), 4), ref});
   }
   output.md << t.markdown() << "\n";
   output.save_csv("ocp_solve", t);
@@ -449,12 +453,34 @@ void write_other_benchmarks_table(const std::vector<Bench>& benches, ReportOutpu
   }
 }
 
+// The closed-loop row's solve-time cells against the control period: the solves over
+// it (count and share), p99 / period; `late` says whether the row gets the mark.
+struct PeriodCells {
+  std::string period, over, p99_ratio;
+  bool late = false;
+};
+
+PeriodCells period_cells(const json& j, double p99_ms) {
+  PeriodCells c{"-", "-", "-"};
+  if (!j.contains("control_period_ms") || !j["control_period_ms"].is_number()) return c;
+  const double period = j["control_period_ms"].get<double>();
+  const long over = j.value("solves_over_period", 0L);
+  const double solved = j.contains("solve_time_ms") ? j["solve_time_ms"].value("count", 0.0) : 0.0;
+  c.period = num(period);
+  c.over = std::to_string(over) +
+           (solved > 0 ? " (" + num(100.0 * static_cast<double>(over) / solved, 2) + " %)" : "");
+  c.p99_ratio = num(p99_ms / period, 2);
+  c.late = over > 0 || p99_ms > period;
+  return c;
+}
+
 void write_closed_loop_table(const std::vector<SimRun>& sims, ReportOutput& output) {
   if (sims.empty()) return;
   Table t{{"run", "controller", "solver", "completed", "simulated s", "lateral RMS mm",
            "axis RMS deg", "height RMS mm", "lateral max mm", "solve mean ms", "solve p99 ms",
-           "iterations mean", "failures"},
+           "period ms", "solves over period", "p99 / period", "iterations mean", "failures"},
           {}};
+  bool any_late = false;
   for (const auto& sim : sims) {
     const json& j = sim.summary;
     auto stat = [&](const char* key, const char* field) {
@@ -464,20 +490,34 @@ void write_closed_loop_table(const std::vector<SimRun>& sims, ReportOutput& outp
     if (run.rfind("sim-", 0) == 0) run = run.substr(4);
     const std::string controller = j.value("controller", "?");
     const bool tracking = controller == "tracking";
+    PeriodCells p =
+        tracking ? PeriodCells{"-", "-", "-"} : period_cells(j, stat("solve_time_ms", "p99"));
+    if (p.late) run += " (!)";
+    any_late = any_late || p.late;
     t.rows.push_back(
         {run, controller, tracking ? "-" : j.value("solver", "?"),
          j.value("completed", false) ? "yes" : "no", num(j.value("duration_s", kNaN), 4),
          num(stat("lateral_error_mm", "rms")), num(stat("axis_misalignment_deg", "rms")),
          num(stat("layer_height_error_mm", "rms")), num(stat("lateral_error_mm", "max")),
          tracking ? "-" : num(stat("solve_time_ms", "mean")),
-         tracking ? "-" : num(stat("solve_time_ms", "p99")),
+         tracking ? "-" : num(stat("solve_time_ms", "p99")), p.period, p.over, p.p99_ratio,
          tracking ? "-" : num(stat("iterations", "mean")),
          std::to_string(j.value("solver_failures", 0L))});
   }
   output.md << "## Closed loop (default bio-printing scenario)\n\n"
                "`ppfc simulate` per solver and with the time-parameterised tracking baseline. "
-               "RMS figures ignore the settling time; solve times are per control period.\n\n"
+               "RMS figures ignore the settling time; solve times are per control period. "
+               "*period*: the control period (ocp.dt); *solves over period*: solved periods "
+               "whose solve took longer (count and share of the solved periods); *p99 / "
+               "period*: above 1, more than 1 % of the solves miss the period.\n\n"
             << t.markdown() << "\n";
+  if (any_late) {
+    output.md << "(!) Solves longer than the control period: the simulation waits for them "
+                 "(the plant does not move on while the controller computes), so these runs' "
+                 "tracking figures are what the controller achieves with unlimited time per "
+                 "period; on a real robot these periods would miss their deadline (see "
+                 "`controller.solve_deadline`, docs/scenario.md, to simulate that).\n\n";
+  }
   output.save_csv("closed_loop", t);
 }
 

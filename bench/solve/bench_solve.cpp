@@ -52,85 +52,15 @@
 #include "ppfc/sim/world.hpp"
 #include "ppfc/testing/hs.hpp"
 #include "ppfc/testing/ocp_fixture.hpp"
+#include "progress.hpp"
+#include "recorded.hpp"
 
 namespace {
 
 using namespace ppfc;
 using Eigen::VectorXd;
 using problems::Formulation;
-
-int env_int(const char* name, int fallback) {
-  const char* v = std::getenv(name);
-  return v != nullptr && *v != '\0' ? std::atoi(v) : fallback;
-}
-double env_double(const char* name, double fallback) {
-  const char* v = std::getenv(name);
-  return v != nullptr && *v != '\0' ? std::atof(v) : fallback;
-}
-
-// ---- the recorded closed-loop trajectory -------------------------------------------
-
-struct Trajectory {
-  sim::Scenario scenario;
-  kinematics::Chain chain;
-  problems::Path path;
-  std::vector<problems::OcpState> states;
-};
-
-const Trajectory& trajectory() {
-  static const Trajectory t = [] {
-    const auto clock = std::chrono::steady_clock::now();
-    sim::Scenario sc = sim::default_scenario();
-    sc.solver.name = "gpsqp";
-    sc.controller.kind = sim::ControllerKind::kPpfc;
-    sc.simulation.duration = env_double("PPFC_BENCH_RECORD_S", 6.0);
-    sc.simulation.settling_time =
-        std::min(sc.simulation.settling_time, 0.5 * sc.simulation.duration);
-    sim::ClosedLoop loop(sc);
-    loop.run();
-    const auto& rec = loop.records();
-    const sim::World& world = loop.world();
-    Trajectory out{sc, world.chain, world.path, {}};
-    const double dt = sc.ocp.dt;
-    const std::size_t wanted =
-        static_cast<std::size_t>(std::max(2, env_int("PPFC_BENCH_STATES", 100)));
-    // Skip the first 0.5 s (start transient), then keep `wanted` consecutive periods.
-    const std::size_t first = std::min<std::size_t>(50, rec.empty() ? 0 : rec.size() - 1);
-    for (std::size_t k = std::max<std::size_t>(first, 1);
-         k < rec.size() && out.states.size() < wanted; ++k) {
-      problems::OcpState s;
-      s.q = rec[k].q;
-      s.qd = rec[k].qd;
-      s.u0 = (rec[k].qd - rec[k - 1].qd) / dt;  // the acceleration applied before period k
-      s.k0 = rec[k].segment;
-      out.states.push_back(s);
-    }
-    std::cerr << "bench_solve: recorded " << rec.size() << " periods (" << sc.simulation.duration
-              << " s simulated, gpsqp), using " << out.states.size() << " states; "
-              << std::chrono::duration<double>(std::chrono::steady_clock::now() - clock).count()
-              << " s\n";
-    if (out.states.size() < 2) {
-      std::cerr << "bench_solve: the recorded run is too short\n";
-      std::exit(1);
-    }
-    return out;
-  }();
-  return t;
-}
-
-problems::OcpOptions ocp_options(int hp, Formulation f) {
-  problems::OcpOptions o = trajectory().scenario.ocp;
-  o.hp = hp;
-  o.formulation = f;
-  return o;
-}
-
-void shift(const VectorXd& mu, int n, VectorXd& guess) {
-  const auto m = mu.size();
-  guess.resize(m);
-  guess.head(m - n) = mu.tail(m - n);
-  guess.tail(n) = mu.tail(n);
-}
+using namespace ppfc::bench;
 
 // ---- solvers ---------------------------------------------------------------------
 
@@ -152,61 +82,6 @@ std::unique_ptr<nlp::Solver> make(const std::string& kind) {
   return nlp::make_solver(backend, solver_config(kind));
 }
 
-// Solves per OCP benchmark (N = PPFC_BENCH_STATES, default 100), so that the default
-// set stays within a few minutes on 2 cores: N up to hp 12, 50 at hp 16, 20 at hp 24-32,
-// 8 at hp 64; gpsqp on the sparse formulation (10-50x slower than condensed) N up to
-// hp 8, 20 at hp 12-16, 6 at hp 24, 4 at hp 32 and beyond; ipopt-lbfgs at most 20.
-std::size_t states_for(int hp, bool gpsqp_sparse = false) {
-  const int n = std::max(2, env_int("PPFC_BENCH_STATES", 100));
-  int m = hp <= 12 ? n : hp <= 16 ? 50 : hp <= 32 ? 20 : 8;
-  if (gpsqp_sparse) m = hp <= 8 ? n : hp <= 16 ? 20 : hp <= 24 ? 6 : 4;
-  return static_cast<std::size_t>(std::clamp(m, 2, n));
-}
-
-// ---- the tight reference, per hp (the optimum does not depend on the formulation) --
-
-const std::vector<VectorXd>& reference(int hp) {
-  static std::map<int, std::vector<VectorXd>> cache;
-  auto it = cache.find(hp);
-  if (it != cache.end()) return it->second;
-  const auto clock = std::chrono::steady_clock::now();
-  const Trajectory& t = trajectory();
-  // Condensed up to hp 16; beyond, the sparse formulation (the same optimum, and Ipopt's
-  // sparse factorisation is much cheaper there). Capped: a state the reference cannot
-  // solve to 1e-10 (converged or acceptable) in 150 iterations / 1 s is left out of the error
-  // statistics.
-  problems::PpfcOcp ocp(t.chain, t.path,
-                        ocp_options(hp, hp <= 16 ? Formulation::kCondensed : Formulation::kSparse));
-  nlp::SolverOptions so;
-  so.tolerance = 1e-10;
-  so.max_iterations = 150;
-  so.time_budget = 1.0;
-  so.hessian = nlp::HessianChoice::kGaussNewton;
-  auto solver = nlp::make_solver("ipopt", so);
-  control::OcpDriver driver(ocp);
-  std::vector<VectorXd> ref;
-  VectorXd guess = VectorXd::Zero(ocp.num_inputs()), prev = guess;
-  int failed = 0;
-  const std::size_t count = std::min(t.states.size(), states_for(hp) + 1);
-  for (std::size_t i = 0; i < count; ++i) {
-    ocp.set_state(t.states[i]);
-    const control::OcpSolution sol = driver.solve(*solver, guess);
-    if (nlp::succeeded(sol.status)) {
-      ref.push_back(sol.mu);
-      prev = sol.mu;
-    } else {
-      ref.push_back(VectorXd::Constant(ocp.num_inputs(), std::numeric_limits<double>::quiet_NaN()));
-      ++failed;
-    }
-    shift(prev, ocp.num_joints(), guess);
-  }
-  std::cerr << "bench_solve: reference hp " << hp << " (ipopt, tol 1e-10): " << failed
-            << " failures, "
-            << std::chrono::duration<double>(std::chrono::steady_clock::now() - clock).count()
-            << " s\n";
-  return cache.emplace(hp, std::move(ref)).first->second;
-}
-
 double quantile(std::vector<double> v, double p) {
   if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
   std::sort(v.begin(), v.end());
@@ -224,7 +99,8 @@ bool gpsqp_sparse(const std::string& kind, Formulation f) {
 
 void BM_OcpSolve(benchmark::State& state, std::string kind, Formulation f, int hp, bool warm) {
   const Trajectory& t = trajectory();
-  const std::vector<VectorXd>& ref = reference(hp);
+  const Reference& refs = reference(hp);
+  const std::vector<VectorXd>& ref = refs.mu;
   problems::PpfcOcp ocp(t.chain, t.path, ocp_options(hp, f));
   auto solver = make(kind);
   control::OcpDriver driver(ocp);
@@ -305,6 +181,7 @@ void BM_OcpSolve(benchmark::State& state, std::string kind, Formulation f, int h
   state.counters["mu_error"] = quantile(errors, 0.5);
   state.counters["mu_error_max"] = quantile(errors, 1.0);
   state.counters["ref_states"] = static_cast<double>(errors.size());
+  state.SetLabel(reference_label(refs, count));
   state.counters["failures"] = static_cast<double>(failures);
   state.counters["unconverged"] = static_cast<double>(unconverged);
   state.counters["solves"] = static_cast<double>(solves);
@@ -440,8 +317,37 @@ const char* fname(Formulation f) {
   return f == Formulation::kCondensed ? "condensed" : "sparse";
 }
 
-void register_all(bool full) {
+// A-priori median solve time [ms] per solver kind and formulation, from a run on the
+// 2-core development machine (only for the progress estimate: the reporter rescales it
+// by what each family really takes).
+double predicted_solve_ms(const std::string& kind, Formulation f, int hp, bool warm) {
+  const double x = hp / 16.0;
+  const bool sparse = f == Formulation::kSparse;
+  double ms = kind == "ipopt-lbfgs" ? 220.0 * std::pow(x, 0.6)
+              : kind == "ipopt"     ? (sparse ? 25.0 * std::pow(x, 1.3) : 10.0 * std::pow(x, 1.5))
+                                    : (sparse ? 1.5 * std::pow(x, 2.7) : 0.5 * std::pow(x, 2.8));
+  return warm ? ms : 1.8 * ms;
+}
+
+// Registers the set and returns it as the progress reporter's plan.
+std::vector<ppfc::bench::PlannedBenchmark> register_all(bool full) {
+  std::vector<ppfc::bench::PlannedBenchmark> plan;
+  auto planned = [&](const std::string& name, double predicted_s) {
+    const auto second = name.find('/', name.find('/') + 1);
+    plan.push_back({name, name.substr(0, second), predicted_s});
+  };
   const std::vector<int> hps{4, 8, 12, 16, 24, 32, 64};
+  auto ocp_solve = [&](const std::string& kind, Formulation f, int hp, bool warm,
+                       benchmark::IterationCount iterations) {
+    const std::string name = "OcpSolve/" + kind + "/" + fname(f) + "/hp:" + std::to_string(hp) +
+                             "/" + (warm ? "warm" : "cold");
+    benchmark::RegisterBenchmark(name.c_str(), BM_OcpSolve, kind, f, hp, warm)
+        ->UseManualTime()
+        ->Iterations(iterations)
+        ->Unit(benchmark::kMillisecond);
+    planned(name,
+            1e-3 * static_cast<double>(iterations + 1) * predicted_solve_ms(kind, f, hp, warm));
+  };
   for (const std::string kind : {"gpsqp", "ipopt", "ipopt-lbfgs"}) {
     for (const Formulation f : {Formulation::kCondensed, Formulation::kSparse}) {
       for (const int hp : hps) {
@@ -449,16 +355,11 @@ void register_all(bool full) {
         if (!full && kind == "gpsqp" && f == Formulation::kSparse && hp > 32) continue;
         auto iterations =
             static_cast<benchmark::IterationCount>(states_for(hp, gpsqp_sparse(kind, f)));
-        if (kind == "ipopt-lbfgs") iterations = std::min<benchmark::IterationCount>(iterations, 20);
+        // L-BFGS: 0.1-0.3 s per solve and far from converged at 50 iterations (the
+        // report shows why it is not an option); 10 states say that.
+        if (kind == "ipopt-lbfgs") iterations = std::min<benchmark::IterationCount>(iterations, 10);
         if (!full && kind == "ipopt-lbfgs" && (hp > 16 || f == Formulation::kSparse)) continue;
-        for (const bool warm : {true, false}) {
-          const std::string name = "OcpSolve/" + kind + "/" + fname(f) +
-                                   "/hp:" + std::to_string(hp) + "/" + (warm ? "warm" : "cold");
-          benchmark::RegisterBenchmark(name.c_str(), BM_OcpSolve, kind, f, hp, warm)
-              ->UseManualTime()
-              ->Iterations(iterations)
-              ->Unit(benchmark::kMillisecond);
-        }
+        for (const bool warm : {true, false}) ocp_solve(kind, f, hp, warm, iterations);
       }
     }
   }
@@ -466,14 +367,13 @@ void register_all(bool full) {
   for (const std::string kind : {"gpsqp-dense", "gpsqp-cholmod"}) {
     for (const int hp : hps) {
       if (!full && hp > 24) continue;  // ~1 s and more per solve
-      const auto iterations = static_cast<benchmark::IterationCount>(states_for(hp, true));
-      const std::string name = "OcpSolve/" + kind + "/sparse/hp:" + std::to_string(hp) + "/warm";
-      benchmark::RegisterBenchmark(name.c_str(), BM_OcpSolve, kind, Formulation::kSparse, hp, true)
-          ->UseManualTime()
-          ->Iterations(iterations)
-          ->Unit(benchmark::kMillisecond);
+      ocp_solve(kind, Formulation::kSparse, hp, true,
+                static_cast<benchmark::IterationCount>(states_for(hp, true)));
     }
   }
+  // Minimum-time benchmarks: Google Benchmark's own iteration estimate roughly doubles
+  // the 0.05 s.
+  constexpr double kMinTimeWall = 0.12;
   for (const Formulation f : {Formulation::kCondensed, Formulation::kSparse}) {
     for (const int hp : hps) {
       const std::string suffix = std::string("/") + fname(f) + "/hp:" + std::to_string(hp);
@@ -492,34 +392,53 @@ void register_all(bool full) {
       benchmark::RegisterBenchmark(("GaussNewton" + suffix).c_str(), BM_GaussNewton, f, hp)
           ->MinTime(0.05)
           ->Unit(benchmark::kMicrosecond);
+      for (const char* family : {"Derivatives/analytic", "Derivatives/tool_ad",
+                                 "Derivatives/forward_fd", "GaussNewton"}) {
+        planned(family + suffix, kMinTimeWall);
+      }
     }
   }
   for (const std::string solver : {"ipopt", "gpsqp"}) {
     for (const auto& hs : ppfc::testing::hs::hs_problems()) {
-      benchmark::RegisterBenchmark(("HS/" + solver + "/" + hs.name).c_str(), BM_Hs, solver, &hs)
+      const std::string name = "HS/" + solver + "/" + hs.name;
+      benchmark::RegisterBenchmark(name.c_str(), BM_Hs, solver, &hs)
           ->MinTime(0.05)
           ->Unit(benchmark::kMicrosecond);
+      planned(name, kMinTimeWall);
     }
   }
+  return plan;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
   bool full = false;
+  bool console = true;  // progress lines only beside the console format (the default)
   int kept = 1;
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--ppfc_full") == 0) {
       full = true;
     } else {
+      const std::string arg = argv[i];
+      if (arg.rfind("--benchmark_format=", 0) == 0 && arg != "--benchmark_format=console") {
+        console = false;
+      }
       argv[kept++] = argv[i];
     }
   }
   argc = kept;
-  register_all(full);
+  auto plan = register_all(full);
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  benchmark::RunSpecifiedBenchmarks();
+  if (console) {
+    ppfc::bench::ProgressReporter reporter(
+        ppfc::bench::selected(std::move(plan), benchmark::GetBenchmarkFilter()),
+        env_double("PPFC_BENCH_PROGRESS_S", 10.0));
+    benchmark::RunSpecifiedBenchmarks(&reporter);
+  } else {
+    benchmark::RunSpecifiedBenchmarks();
+  }
   benchmark::Shutdown();
   return 0;
 }

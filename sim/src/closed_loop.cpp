@@ -425,6 +425,9 @@ RunSummary ClosedLoop::finish_summary(RunState& state) const {
   sum.tool_speed_error_mm_s = statistic(state.tool_speed);
   sum.arc_length_rate_mm_s = statistic(state.arc_rate);
   sum.solve_time_ms = statistic(state.solve_ms);
+  sum.control_period_ms = 1e3 * state.dt;
+  sum.solves_over_period = std::count_if(state.solve_ms.begin(), state.solve_ms.end(),
+                                         [&](double ms) { return ms > sum.control_period_ms; });
   sum.iterations = statistic(state.iters);
   sum.outer_iterations = statistic(state.outers);
   // Per solved period; structural counters (sizes) are the same every period.

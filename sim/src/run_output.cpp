@@ -114,6 +114,8 @@ std::string summary_json(const RunSummary& s) {
   j["speed_window"] = speed_window_description();
   j["desired_layer_height_mm"] = s.desired_height_mm;
   j["solve_time_ms"] = stat_json(s.solve_time_ms);
+  j["control_period_ms"] = s.control_period_ms;
+  j["solves_over_period"] = s.solves_over_period;
   j["iterations"] = stat_json(s.iterations);
   j["outer_iterations"] = stat_json(s.outer_iterations);
   if (!s.solve_phase_ms.empty()) j["solve_phase_ms_mean"] = s.solve_phase_ms;
@@ -177,6 +179,11 @@ std::string summary_table(const RunSummary& s) {
     os << "\nsolve time [ms]: mean " << std::setprecision(3) << s.solve_time_ms.mean << ", std "
        << s.solve_time_ms.std << ", p99 " << s.solve_time_ms.p99 << ", max "
        << s.solve_time_ms.max_abs << "  (" << s.machine << ")\n";
+    if (s.solves_over_period > 0) {
+      os << "solves over the " << std::setprecision(3) << s.control_period_ms
+         << " ms control period: " << s.solves_over_period << " of " << s.solve_time_ms.count
+         << "\n";
+    }
     os << "iterations per period: mean " << std::setprecision(2) << s.iterations.mean << ", max "
        << std::setprecision(0) << s.iterations.max_abs << "; Algorithm 2 outer iterations: mean "
        << std::setprecision(2) << s.outer_iterations.mean << ", max " << std::setprecision(0)

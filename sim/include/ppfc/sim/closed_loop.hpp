@@ -72,6 +72,10 @@ struct RunSummary {
   double settling_time = 0.0;                // statistics ignore t < settling_time
   double path_length = 0.0, progress = 0.0;  // [m] arc length reached
   Statistic lateral_error_mm, axis_error_deg, height_error_mm, solve_time_ms;
+  // The control period (ocp.dt) [ms] and the solved periods whose solve took longer
+  // (a real controller would have missed its deadline; 0 with record_timing off).
+  double control_period_ms = 0.0;
+  long solves_over_period = 0;
   // Over the speed window (speed_window_description()): the tool's speed along the path,
   // its deviation from v_d (rms: the RMS deviation), and the arc-length rate.
   Statistic tool_speed_mm_s, tool_speed_error_mm_s, arc_length_rate_mm_s;
