@@ -13,7 +13,8 @@ configure_file(src/panda_urdf_text.hpp.in
   ${CMAKE_CURRENT_BINARY_DIR}/generated/panda_urdf_text.hpp @ONLY)
 
 ppfc_add_library(kinematics
-  SOURCES src/chain.cpp src/evaluate.cpp src/panda.cpp src/text_file.cpp src/urdf_precheck.cpp
+  SOURCES src/chain.cpp src/evaluate.cpp src/panda.cpp src/text_file.cpp src/urdf_extensions.cpp
+          src/urdf_precheck.cpp
   PUBLIC_DEPS Eigen3::Eigen
   PRIVATE_DEPS urdfdom::urdfdom_model console_bridge::console_bridge ppfc_dep::tinyxml)
 target_include_directories(ppfc_kinematics PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)

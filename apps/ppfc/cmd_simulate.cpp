@@ -39,10 +39,10 @@ struct SimulateOptions {
 int run_simulate(const SimulateOptions& o) {
   // The cost terms a scenario may name: every built-in one and the plugins' ones.
   ppfc::problems::CostTermRegistry registry = ppfc::problems::builtin_term_registry();
-  ppfc::app::load_plugins(o.plugins, registry);
+  ppfc::sim::RunOptions ro;
+  ppfc::app::load_plugins(o.plugins, registry, &ro.external_controllers);
   ppfc::sim::Scenario scenario =
       ppfc::app::load_scenario_with_flags(o.scenario, o.robot_path, registry);
-  ppfc::app::warn_missing_limits(scenario, "ppfc simulate");
   if (o.duration > 0.0) {
     if (o.duration / scenario.ocp.dt > ppfc::sim::kMaxPeriods) {
       std::ostringstream os;
@@ -57,7 +57,6 @@ int run_simulate(const SimulateOptions& o) {
       scenario.simulation.settling_time = 0.5 * o.duration;
     }
   }
-  ppfc::sim::RunOptions ro;
   ro.solver = o.solver;
   if (!o.controller.empty()) {
     ro.controller = ppfc::sim::parse_enum<ppfc::sim::ControllerKind>(o.controller, "--controller");
@@ -103,6 +102,7 @@ int run_simulate(const SimulateOptions& o) {
       throw ppfc::sim::ScenarioError(o.scenario + ": " + e.what());
     }
   }();
+  ppfc::app::warn_missing_limits(scenario, loop.world().chain, "ppfc simulate");
   // The output folder is created only once the inputs are known to be good, so that a
   // refused scenario leaves nothing behind.
   const std::filesystem::path out =
@@ -120,7 +120,9 @@ int run_simulate(const SimulateOptions& o) {
   if (!out.empty()) {
     ppfc::sim::write_records_csv(loop.records(), out / "log.csv");
     ppfc::sim::write_text_file(out / "summary.json", ppfc::sim::summary_json(summary));
-    ppfc::sim::write_text_file(out / "scenario.json", ppfc::sim::to_json(scenario));
+    ppfc::sim::write_text_file(
+        out / "scenario.json",
+        ppfc::sim::to_json(ppfc::app::resolved_scenario(scenario, loop.world().chain)));
     ppfc::sim::write_text_file(out / "path.csv",
                                ppfc::problems::format_path_csv(loop.world().path));
     std::string message;

@@ -242,11 +242,32 @@ sim::Scenario load_scenario_with_flags(const std::string& scenario_file, const R
   return s;
 }
 
-void warn_missing_limits(const sim::Scenario& scenario, const std::string& command) {
-  if (!scenario.robot.acceleration_limits.empty()) return;
-  std::cerr << command << ": warning: no robot.acceleration_limits for " << scenario.robot.urdf
-            << ": the OCP bounds no joint acceleration and the plant counts no acceleration "
-               "violation (give them in the scenario, docs/scenario.md)\n";
+void warn_missing_limits(const sim::Scenario& scenario, const kinematics::Chain& chain,
+                         const std::string& command) {
+  std::string joints;
+  for (Eigen::Index j = 0; j < chain.num_joints(); ++j) {
+    if (std::isinf(chain.acceleration_limits()[j])) {
+      joints += (joints.empty() ? "" : ", ") + chain.joints()[static_cast<std::size_t>(j)].name;
+    }
+  }
+  if (joints.empty()) return;
+  std::cerr << command << ": warning: no acceleration limit for joint(s) " << joints << " of "
+            << scenario.robot.urdf
+            << ": the OCP bounds no acceleration and the plant counts no acceleration "
+               "violation there (give robot.acceleration_limits in the scenario, or "
+               "<limit ppfc:acceleration=\"...\"/> / drake:acceleration in the URDF; "
+               "docs/scenario.md)\n";
+}
+
+sim::Scenario resolved_scenario(sim::Scenario scenario, const kinematics::Chain& chain) {
+  auto fill = [](std::vector<double>& values, const Eigen::VectorXd& from_urdf) {
+    if (values.empty() && from_urdf.allFinite()) {
+      values.assign(from_urdf.data(), from_urdf.data() + from_urdf.size());
+    }
+  };
+  fill(scenario.robot.acceleration_limits, chain.acceleration_limits());
+  fill(scenario.robot.jerk_limits, chain.jerk_limits());
+  return scenario;
 }
 
 }  // namespace ppfc::app

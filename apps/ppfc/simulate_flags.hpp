@@ -7,6 +7,7 @@
 
 #include <string>
 
+#include "ppfc/kinematics/chain.hpp"
 #include "ppfc/sim/scenario.hpp"
 
 namespace ppfc::app {
@@ -32,8 +33,15 @@ sim::Scenario load_scenario_with_flags(const std::string& scenario_file,
                                        const RobotPathFlags& flags,
                                        const problems::CostTermRegistry& registry);
 
-// Warns on stderr (as `command`) when the robot has no acceleration limits: neither the
-// OCP nor the plant then bounds or counts joint accelerations.
-void warn_missing_limits(const sim::Scenario& scenario, const std::string& command);
+// Warns on stderr (as `command`) when a joint of `chain` (the scenario's robot, with the
+// scenario's limits applied) has no acceleration limit, neither from the scenario nor
+// from the URDF's extensions: the OCP then bounds and the plant counts none for it.
+void warn_missing_limits(const sim::Scenario& scenario, const kinematics::Chain& chain,
+                         const std::string& command);
+
+// The scenario as run: robot.acceleration_limits / jerk_limits filled from the URDF's
+// extension limits (chain) when the scenario gives none and the URDF gives them all,
+// so that the scenario.json written beside a run repeats it.
+sim::Scenario resolved_scenario(sim::Scenario scenario, const kinematics::Chain& chain);
 
 }  // namespace ppfc::app

@@ -39,6 +39,7 @@
 #include <map>
 #include <memory>
 #include <random>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -332,9 +333,9 @@ double predicted_solve_ms(const std::string& kind, Formulation f, int hp, bool w
 // Registers the set and returns it as the progress reporter's plan.
 std::vector<ppfc::bench::PlannedBenchmark> register_all(bool full) {
   std::vector<ppfc::bench::PlannedBenchmark> plan;
-  auto planned = [&](const std::string& name, double predicted_s) {
+  auto planned = [&](const std::string& name, double predicted_s, int reference_hp = 0) {
     const auto second = name.find('/', name.find('/') + 1);
-    plan.push_back({name, name.substr(0, second), predicted_s});
+    plan.push_back({name, name.substr(0, second), predicted_s, reference_hp});
   };
   const std::vector<int> hps{4, 8, 12, 16, 24, 32, 64};
   auto ocp_solve = [&](const std::string& kind, Formulation f, int hp, bool warm,
@@ -414,7 +415,8 @@ std::vector<ppfc::bench::PlannedBenchmark> register_all(bool full) {
 
 int main(int argc, char** argv) {
   bool full = false;
-  bool console = true;  // progress lines only beside the console format (the default)
+  bool console = true;   // progress lines only beside the console format (the default)
+  bool listing = false;  // --benchmark_list_tests: no references to compute
   int kept = 1;
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--ppfc_full") == 0) {
@@ -424,6 +426,7 @@ int main(int argc, char** argv) {
       if (arg.rfind("--benchmark_format=", 0) == 0 && arg != "--benchmark_format=console") {
         console = false;
       }
+      if (arg == "--benchmark_list_tests" || arg == "--benchmark_list_tests=true") listing = true;
       argv[kept++] = argv[i];
     }
   }
@@ -431,10 +434,18 @@ int main(int argc, char** argv) {
   auto plan = register_all(full);
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  plan = ppfc::bench::selected(std::move(plan), benchmark::GetBenchmarkFilter());
+  // The references first (each prints a line), so that benchmark times are only theirs.
+  std::set<int> reference_hps;
+  for (const auto& b : plan) {
+    if (b.reference_hp > 0) reference_hps.insert(b.reference_hp);
+  }
+  for (const int hp : reference_hps) {
+    if (!listing) reference(hp);
+  }
   if (console) {
-    ppfc::bench::ProgressReporter reporter(
-        ppfc::bench::selected(std::move(plan), benchmark::GetBenchmarkFilter()),
-        env_double("PPFC_BENCH_PROGRESS_S", 10.0));
+    ppfc::bench::ProgressReporter reporter(std::move(plan),
+                                           env_double("PPFC_BENCH_PROGRESS_S", 10.0));
     benchmark::RunSpecifiedBenchmarks(&reporter);
   } else {
     benchmark::RunSpecifiedBenchmarks();

@@ -3,8 +3,9 @@
 // as usual on stdout, and, at most every few seconds, a line with the benchmarks done and
 // an estimate of the time left. The estimate comes from a rough a-priori cost per
 // benchmark (PlannedBenchmark::predicted_s), rescaled per family by what the benchmarks
-// of that family done so far really took (their wall time, the untimed reference and
-// priming solves included), so that a loaded machine lengthens the estimate.
+// of that family done so far really took (their wall time, the untimed priming solves
+// included; the references are computed before the first benchmark), so that a loaded
+// machine lengthens the estimate.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -20,9 +21,10 @@
 namespace ppfc::bench {
 
 struct PlannedBenchmark {
-  std::string name;    // as registered (no /iterations: suffix)
-  std::string family;  // the group the estimate is rescaled over ("OcpSolve/ipopt", ...)
-  double predicted_s;  // a-priori wall time; only ratios within a family matter
+  std::string name;      // as registered (no /iterations: suffix)
+  std::string family;    // the group the estimate is rescaled over ("OcpSolve/ipopt", ...)
+  double predicted_s;    // a-priori wall time; only ratios within a family matter
+  int reference_hp = 0;  // > 0: needs the reference at this horizon (computed up front)
 };
 
 // The benchmarks of `plan` that --benchmark_filter selects (Google Benchmark's rule:

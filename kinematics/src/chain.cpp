@@ -14,6 +14,7 @@
 #include "ppfc/kinematics/chain.hpp"
 #include "ppfc/kinematics/error.hpp"
 #include "ppfc/kinematics/text_file.hpp"
+#include "urdf_extensions.hpp"
 #include "urdf_precheck.hpp"
 
 namespace ppfc::kinematics {
@@ -220,6 +221,7 @@ Chain Chain::from_urdf_string(const std::string& urdf_xml, const std::string& ba
     }
   }
   std::reverse(path.begin(), path.end());
+  const auto extensions = detail::read_extension_limits(urdf_xml);
 
   Chain chain;
   chain.robot_name_ = model->getName();
@@ -300,6 +302,11 @@ Chain Chain::from_urdf_string(const std::string& urdf_xml, const std::string& ba
       }
       if (v > 0.0) j.velocity = v;
     }
+    const auto ext = extensions.find(joint->name);
+    const detail::ExtensionLimits limits =
+        ext != extensions.end() ? ext->second : detail::ExtensionLimits{};
+    j.acceleration = limits.acceleration;
+    j.jerk = limits.jerk;
     chain.joints_.push_back(std::move(j));
   }
   if (chain.joints_.empty()) {
@@ -312,12 +319,15 @@ Chain Chain::from_urdf_string(const std::string& urdf_xml, const std::string& ba
   chain.q_min_.resize(n);
   chain.q_max_.resize(n);
   chain.qd_max_.resize(n);
-  chain.qdd_max_ = Eigen::VectorXd::Constant(n, kInf);
+  chain.qdd_max_.resize(n);
+  chain.qdj_max_.resize(n);
   for (Eigen::Index i = 0; i < n; ++i) {
     const Joint& j = chain.joints_[static_cast<std::size_t>(i)];
     chain.q_min_[i] = j.lower;
     chain.q_max_[i] = j.upper;
     chain.qd_max_[i] = j.velocity;
+    chain.qdd_max_[i] = j.acceleration;
+    chain.qdj_max_[i] = j.jerk;
   }
   chain.rebuild_canonical();
   return chain;

@@ -47,6 +47,11 @@ const char* speed_window_description() {
          "lowers the desired speed over the last v_d stop_time)";
 }
 
+namespace {
+std::unique_ptr<control::ExternalController> make_external_controller(const Scenario& sc,
+                                                                      const RunOptions& options);
+}  // namespace
+
 ClosedLoop::ClosedLoop(Scenario scenario, RunOptions options,
                        const problems::CostTermRegistry& registry)
     : scenario_(std::move(scenario)),
@@ -65,6 +70,8 @@ ClosedLoop::ClosedLoop(Scenario scenario, RunOptions options,
                           "\" refuses its options: " + refused);
     }
   }
+  // A registered external controller: its kind and params, before any output exists.
+  (void)make_external_controller(scenario_, options_);
 }
 
 ClosedLoop::ClosedLoop(Scenario scenario, RunOptions options)
@@ -75,10 +82,21 @@ ClosedLoop::~ClosedLoop() = default;
 namespace {
 
 std::unique_ptr<control::ExternalController> make_external_controller(const Scenario& sc,
-                                                                      bool external_off) {
+                                                                      const RunOptions& options) {
   const ExternalControllerConfig& ec = sc.external_controller;
-  if (external_off || ec.kind == ExternalControllerKind::kNone) {
+  if (options.external_off || ec.kind == ExternalControllerKind::kNone) {
     return std::make_unique<control::NoExternalController>();
+  }
+  if (ec.kind == ExternalControllerKind::kRegistered) {
+    try {
+      return options.external_controllers.create(ec.registered, ec.params);
+    } catch (const std::invalid_argument& e) {
+      // Unknown kind (a misspelling, or the plugin not loaded) or bad params.
+      const bool known = options.external_controllers.contains(ec.registered);
+      throw ScenarioError(
+          std::string(known ? "external_controller.params: " : "external_controller.kind: ") +
+          e.what());
+    }
   }
   if (ec.kind == ExternalControllerKind::kContactForce) {
     return std::make_unique<control::ContactForceController>(ec.gain, ec.desired_force,
@@ -222,7 +240,7 @@ std::unique_ptr<control::Controller> ClosedLoop::make_controller(RunState& state
     to.dt = dt;
     to.v_d = sc.ocp.v_d;
     return std::make_unique<control::TrackingController>(
-        world_.chain, world_.path, make_external_controller(sc, options_.external_off), to);
+        world_.chain, world_.path, make_external_controller(sc, options_), to);
   }
   auto terms = make_cost_terms(sc, registry_);
   if (!terms.empty() && std::any_of(sc.faults.begin(), sc.faults.end(), [](const FaultWindow& w) {
@@ -243,7 +261,7 @@ std::unique_ptr<control::Controller> ClosedLoop::make_controller(RunState& state
   co.projection = sc.controller.projection;
   auto ppfc = std::make_unique<control::PpfcController>(
       ocp, nlp::make_solver(state.solver_name, make_solver_options(sc.solver)),
-      make_external_controller(sc, options_.external_off), co);
+      make_external_controller(sc, options_), co);
   // The hook points into `state`, which owns the controller and so outlives it.
   ppfc->set_solution_hook([faults = &sc.faults, active = &state.active, dt,
                            user = options_.solution_hook](control::OcpSolution& sol) {

@@ -9,7 +9,6 @@
 namespace ppfc::sim {
 
 namespace {
-constexpr double kInfinity = std::numeric_limits<double>::infinity();
 // Relative tolerance of the limit checks: a command exactly at a limit is not a violation.
 constexpr double kRounding = 1e-9;
 }  // namespace
@@ -38,9 +37,8 @@ RobotSimulator::RobotSimulator(const kinematics::Chain& chain, const Eigen::Vect
       qd_max_(chain.velocity_limits()),
       qdd_max_(chain.acceleration_limits()) {
   options_.validate();
-  qdj_max_ = options_.jerk_limits.size() == 0
-                 ? Eigen::VectorXd::Constant(chain.num_joints(), kInfinity)
-                 : options_.jerk_limits;
+  // None given: the URDF's (extension attributes; +infinity where it has none).
+  qdj_max_ = options_.jerk_limits.size() == 0 ? chain.jerk_limits() : options_.jerk_limits;
   if (qdj_max_.size() != chain.num_joints()) {
     throw std::invalid_argument("robot: expected " + std::to_string(chain.num_joints()) +
                                 " jerk limits, got " + std::to_string(qdj_max_.size()));

@@ -171,7 +171,7 @@ const char* to_string(PathSource source) {
   return enum_name(source);
 }
 const char* to_string(ExternalControllerKind kind) {
-  return enum_name(kind);
+  return kind == ExternalControllerKind::kRegistered ? "registered" : enum_name(kind);
 }
 const char* to_string(ControllerKind kind) {
   return enum_name(kind);

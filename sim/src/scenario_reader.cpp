@@ -364,8 +364,34 @@ void read_solver(Reader r, SolverConfig& c) {
   r.finish();
 }
 
+// A kind that is not built in names a registered (plugin) controller: the ClosedLoop
+// checks it and its params against RunOptions::external_controllers.
 void read_external(Reader r, ExternalControllerConfig& c) {
-  r.choice("kind", c.kind);
+  std::string kind = to_string(c.kind);
+  r.string("kind", kind);
+  if (const auto builtin = enum_from_name<ExternalControllerKind>(kind)) {
+    c.kind = *builtin;
+  } else if (kind.empty() || kind == "registered") {
+    r.fail_at(r.child("kind"), "unknown value \"" + kind +
+                                   "\" (known: " + enum_names<ExternalControllerKind>() +
+                                   ", or a kind a plugin registers)");
+  } else {
+    c.kind = ExternalControllerKind::kRegistered;
+    c.registered = kind;
+  }
+  if (const json* params = r.get("params")) {
+    const std::string pp = r.child("params");
+    if (c.kind != ExternalControllerKind::kRegistered) {
+      r.fail_at(pp, "only for a registered (plugin) kind; \"" + kind + "\" has its own keys");
+    }
+    if (!params->is_object()) {
+      r.fail_at(pp, "expected an object of numbers, got " + std::string(type_name(*params)));
+    }
+    c.params.clear();
+    for (auto it = params->begin(); it != params->end(); ++it) {
+      c.params[it.key()] = r.number_value(it.value(), pp + "." + it.key());
+    }
+  }
   r.number("k_h", c.k_h, kNonNegative, "must be >= 0");
   r.number("h_d", c.h_d, kNonNegative, "must be >= 0");
   r.number("stiffness", c.stiffness, kPositive, "must be > 0");

@@ -225,11 +225,15 @@ void write_ocp_sections(const Scenario& s, ojson& j) {
 
 // external_controller, controller, sensor, simulation, faults (when given).
 void write_loop_sections(const Scenario& s, ojson& j) {
-  j["external_controller"] = ojson{{"kind", to_string(s.external_controller.kind)},
-                                   {"k_h", s.external_controller.k_h},
-                                   {"h_d", s.external_controller.h_d},
-                                   {"max_reading_age", s.external_controller.max_reading_age},
-                                   {"outlier_gate", s.external_controller.outlier_gate}};
+  const bool registered = s.external_controller.kind == ExternalControllerKind::kRegistered;
+  j["external_controller"] =
+      ojson{{"kind", registered ? s.external_controller.registered
+                                : std::string(to_string(s.external_controller.kind))},
+            {"k_h", s.external_controller.k_h},
+            {"h_d", s.external_controller.h_d},
+            {"max_reading_age", s.external_controller.max_reading_age},
+            {"outlier_gate", s.external_controller.outlier_gate}};
+  if (registered) j["external_controller"]["params"] = s.external_controller.params;
   if (s.external_controller.kind == ExternalControllerKind::kContactForce) {
     const ExternalControllerConfig& c = s.external_controller;
     j["external_controller"]["stiffness"] = c.stiffness;

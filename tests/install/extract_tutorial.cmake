@@ -1,7 +1,7 @@
 # extract_tutorial(MARKDOWN OUT_DIR): writes the fenced blocks of MARKDOWN whose info
 # string is "<language> tutorial-plugin" into OUT_DIR: the C++ ones, in order, into
-# lead_angle_plugin.cpp, the CMake one into CMakeLists.txt, the JSON one inside {} into
-# lead_angle.json. Verbatim: the tutorial is what gets compiled.
+# lead_angle_plugin.cpp, the CMake one into CMakeLists.txt, the JSON ones (members of
+# one object, joined by commas) inside {} into lead_angle.json. Verbatim: the tutorial is what gets compiled.
 function(extract_tutorial markdown out_dir)
   file(READ ${markdown} text)
   # One list element per line: ';' and brackets (which CMake's list splitting honours)
@@ -18,6 +18,10 @@ function(extract_tutorial markdown out_dir)
     if(language STREQUAL "")
       if(line MATCHES "^```(cpp|cmake|json) tutorial-plugin$")
         set(language ${CMAKE_MATCH_1})
+        # Several JSON blocks are members of one object: separate them.
+        if(language STREQUAL "json" AND NOT json STREQUAL "")
+          string(APPEND json ",\n")
+        endif()
       endif()
     elseif(line STREQUAL "```")
       set(language "")

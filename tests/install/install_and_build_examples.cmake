@@ -69,6 +69,9 @@ file(READ ${WORK_DIR}/tutorial/run/scenario.json resolved)
 if(NOT resolved MATCHES "\"lead_angle\"")
   message(FATAL_ERROR "the run's scenario.json does not list lead_angle")
 endif()
+if(NOT resolved MATCHES "\"deadband_height\"")
+  message(FATAL_ERROR "the run's scenario.json does not select deadband_height")
+endif()
 message(STATUS "tutorial plugin: built from the tutorial's text and run by ppfc simulate --plugin")
 
 # Compile-only, so once is enough: the sanitizer build skips it.

@@ -1,5 +1,6 @@
 ppfc_add_test(ppfc_kinematics_tests
   SOURCES test_chain.cpp test_derivatives.cpp test_panda.cpp test_ur5e.cpp
+          test_urdf_extensions.cpp
   LIBS ppfc::kinematics nlohmann_json::nlohmann_json)
 
 if(TARGET ppfc_cli)

@@ -26,6 +26,10 @@ struct Joint {
   double lower = 0.0;  // position limits (rad or m); +-infinity for continuous joints
   double upper = 0.0;
   double velocity = 0.0;  // velocity limit (rad/s or m/s); infinity if the URDF gives none
+  // From URDF extensions of <limit> (drake:acceleration, ppfc:acceleration, ppfc:jerk;
+  // docs/scenario.md); infinity where the URDF gives none.
+  double acceleration = 0.0;  // rad/s^2 or m/s^2
+  double jerk = 0.0;          // rad/s^3 or m/s^3
 };
 
 // URDF rpy: fixed-axis roll-pitch-yaw, R = Rz(yaw) Ry(pitch) Rx(roll).
@@ -59,11 +63,14 @@ class Chain {
   void set_tool(const Eigen::Isometry3d& tip_to_tool);
   void set_tool(double x, double y, double z, double roll, double pitch, double yaw);
 
-  // Limits, in chain order. Accelerations are not URDF data: +infinity until set.
+  // Limits, in chain order. Accelerations and jerks are not standard URDF data: the
+  // URDF's extension attributes (Joint::acceleration, Joint::jerk), +infinity where
+  // there are none; set_acceleration_limits replaces them (a scenario's own values).
   const Eigen::VectorXd& position_lower() const { return q_min_; }
   const Eigen::VectorXd& position_upper() const { return q_max_; }
   const Eigen::VectorXd& velocity_limits() const { return qd_max_; }
   const Eigen::VectorXd& acceleration_limits() const { return qdd_max_; }
+  const Eigen::VectorXd& jerk_limits() const { return qdj_max_; }
   // Positive (possibly infinite) values, one per joint.
   void set_acceleration_limits(const Eigen::VectorXd& qdd_max);
   // Narrower position limits than the URDF's (a cell's own limits, or a test that makes
@@ -93,7 +100,7 @@ class Chain {
   std::vector<Joint> joints_;
   Eigen::Isometry3d tip_offset_ = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d tool_ = Eigen::Isometry3d::Identity();
-  Eigen::VectorXd q_min_, q_max_, qd_max_, qdd_max_;
+  Eigen::VectorXd q_min_, q_max_, qd_max_, qdd_max_, qdj_max_;
 
   std::vector<Canonical> canonical_;
   Eigen::Matrix3d end_rotation_ = Eigen::Matrix3d::Identity();  // canonical last frame -> tool

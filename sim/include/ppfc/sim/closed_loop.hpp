@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "ppfc/control/controller.hpp"
+#include "ppfc/control/external_registry.hpp"
 #include "ppfc/problems/cost_registry.hpp"
 #include "ppfc/sim/robot.hpp"
 #include "ppfc/sim/scenario.hpp"
@@ -113,6 +114,9 @@ struct RunOptions {
   std::string solver;                        // a registered backend (nlp::solver_names())
   std::optional<ControllerKind> controller;  // ppfc | tracking
   bool external_off = false;
+  // The external controllers a scenario's external_controller.kind may name beyond the
+  // built-in ones (a plugin's: ppfc/control/plugin.hpp).
+  control::ExternalControllerRegistry external_controllers;
   // Fault injection (tests, reliability runs): called with every OCP solution.
   control::SolutionHook solution_hook;
   // Progress: called every `progress_every` periods with the fraction of path done.

@@ -21,7 +21,8 @@ struct RobotOptions {
   double dt = 1e-3;            // [s] maximum integration substep
   double time_constant = 0.0;  // [s] velocity tracking time constant (0: ideal)
   bool saturate = true;        // clip commands to the velocity limits (always reported)
-  // [rad/s^3] per joint, for the jerk counters; empty: none (not checked).
+  // [rad/s^3] per joint, for the jerk counters; empty: the chain's (the URDF's extension
+  // limits, kinematics::Chain::jerk_limits; +infinity: not checked).
   Eigen::VectorXd jerk_limits;
   /// Throws std::invalid_argument naming the first bad value.
   void validate() const;

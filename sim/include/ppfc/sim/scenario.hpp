@@ -72,7 +72,9 @@ struct RobotConfig {
 // ---- the enum-like fields ---------------------------------------------------------
 enum class SurfaceShape { kCylinder, kEllipsoid, kPlane, kFillet };
 enum class PathSource { kRaster, kCsv, kFillet };  // "raster" | "csv" | "fillet"
-enum class ExternalControllerKind { kLayerHeight, kContactForce, kNone };
+// kRegistered: a kind from a control::ExternalControllerRegistry (a plugin's), named by
+// ExternalControllerConfig::registered.
+enum class ExternalControllerKind { kLayerHeight, kContactForce, kNone, kRegistered };
 enum class ControllerKind { kPpfc, kTracking };  // "tracking": the time-parameterised baseline
 enum class StartMode { kAuto, kExplicit };
 const char* to_string(SurfaceShape shape);
@@ -179,6 +181,11 @@ struct ExternalControllerConfig {
   // layer_height: the reading guard (control::ReadingGuard).
   double max_reading_age = 0.1;  // [s] older (stale) readings hold the decoupled DoF
   double outlier_gate = 0.001;   // [m] jumps beyond are rejected as outliers
+  // kRegistered: the kind's name in the registry (RunOptions::external_controllers)
+  // and its parameters (external_controller.params), checked by its factory when the
+  // ClosedLoop is built.
+  std::string registered;
+  std::map<std::string, double> params;
 };
 
 /// One entry of ocp.costs: a cost term by its name in a problems::CostTermRegistry, its
