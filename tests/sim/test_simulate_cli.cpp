@@ -111,7 +111,10 @@ TEST(SimulateCli, RobotToolAndPathFromFlagsAlone) {
                      csv.string() + " --out " + out.string());
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("no --surface: printing on the plane"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("no robot.acceleration_limits"), std::string::npos) << r.output;
+  // Neither the scenario nor robots/ur5e.urdf gives acceleration limits: every joint named.
+  EXPECT_NE(r.output.find("no acceleration limit for joint(s) shoulder_pan, shoulder_lift, "),
+            std::string::npos)
+      << r.output;
   const nlohmann::json summary = nlohmann::json::parse(std::ifstream(out / "summary.json"));
   EXPECT_TRUE(summary.at("completed").get<bool>()) << summary.dump(1);
   EXPECT_LE(summary.at("lateral_error_mm").at("rms").get<double>(), 0.01);
