@@ -346,8 +346,11 @@ std::vector<ppfc::bench::PlannedBenchmark> register_all(bool full) {
         ->UseManualTime()
         ->Iterations(iterations)
         ->Unit(benchmark::kMillisecond);
-    planned(name,
-            1e-3 * static_cast<double>(iterations + 1) * predicted_solve_ms(kind, f, hp, warm));
+    // + the fixed cost of a benchmark: building the OCP and the solver, Google
+    // Benchmark's own work (0.2-0.8 s measured, more under load).
+    const double solves_s =
+        1e-3 * static_cast<double>(iterations + 1) * predicted_solve_ms(kind, f, hp, warm);
+    planned(name, 0.4 + solves_s, hp);
   };
   for (const std::string kind : {"gpsqp", "ipopt", "ipopt-lbfgs"}) {
     for (const Formulation f : {Formulation::kCondensed, Formulation::kSparse}) {
