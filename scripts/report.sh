@@ -2,7 +2,7 @@
 # The solver comparison report (issue 7): builds Release if needed, runs the benchmarks
 # (JSON), the closed loop with each solver and with the tracking baseline, and writes
 # OUT_DIR/report.md + CSV + SVG through `ppfc report`. bench/README.md explains it all.
-# About 3.5 min on the 2-core development machine (build excluded). Progress goes to
+# About 3 min on an idle 2-core machine, 5 min at a load average of 5-7 (build excluded). Progress goes to
 # stderr: a line per stage with the time left (a-priori stage costs rescaled by the
 # stages done), bench_solve's own lines (benchmarks done, time left) and the closed
 # loops' (`ppfc simulate --progress-lines`).
