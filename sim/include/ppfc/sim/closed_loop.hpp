@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "ppfc/control/controller.hpp"
+#include "ppfc/control/external_registry.hpp"
 #include "ppfc/problems/cost_registry.hpp"
 #include "ppfc/sim/robot.hpp"
 #include "ppfc/sim/scenario.hpp"
@@ -72,6 +73,10 @@ struct RunSummary {
   double settling_time = 0.0;                // statistics ignore t < settling_time
   double path_length = 0.0, progress = 0.0;  // [m] arc length reached
   Statistic lateral_error_mm, axis_error_deg, height_error_mm, solve_time_ms;
+  // The control period (ocp.dt) [ms] and the solved periods whose solve took longer
+  // (a real controller would have missed its deadline; 0 with record_timing off).
+  double control_period_ms = 0.0;
+  long solves_over_period = 0;
   // Over the speed window (speed_window_description()): the tool's speed along the path,
   // its deviation from v_d (rms: the RMS deviation), and the arc-length rate.
   Statistic tool_speed_mm_s, tool_speed_error_mm_s, arc_length_rate_mm_s;
@@ -113,6 +118,9 @@ struct RunOptions {
   std::string solver;                        // a registered backend (nlp::solver_names())
   std::optional<ControllerKind> controller;  // ppfc | tracking
   bool external_off = false;
+  // The external controllers a scenario's external_controller.kind may name beyond the
+  // built-in ones (a plugin's: ppfc/control/plugin.hpp).
+  control::ExternalControllerRegistry external_controllers;
   // Fault injection (tests, reliability runs): called with every OCP solution.
   control::SolutionHook solution_hook;
   // Progress: called every `progress_every` periods with the fraction of path done.
