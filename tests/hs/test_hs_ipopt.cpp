@@ -50,7 +50,11 @@ TEST_P(HsIpopt, ReachesThePublishedOptimum) {
   const auto& [name, hessian] = GetParam();
   const auto& info = hs::find_hs_problem(name);
   auto problem = info.build();
-  auto solver = nlp::make_solver("ipopt", hs::solver_options(hessian));
+  nlp::SolverOptions options = hs::solver_options(hessian);
+  // Unrelaxed bounds: Ipopt widens each by 1e-8 max(1, |bound|), which exceeds the
+  // harness's 1e-6 feasibility at HS114's x5 <= 2000 (active).
+  options.backend["bound_relax_factor"] = 0.0;
+  auto solver = nlp::make_solver("ipopt", options);
   const nlp::SolveResult r = solver->solve(*problem);
 
   const auto* exception = hs::find_exception(kKnownExceptions, name, hessian);

@@ -18,6 +18,26 @@ std::unique_ptr<nlp::CompositeProblem> make_problem(Vector x0) {
                       std::move(x0));
 }
 
+HsProblem make_entry(int number, std::string classification, std::string formulation,
+                     double f_star, std::function<void(nlp::CompositeProblem&)> terms,
+                     Vector lower, Vector upper, Vector x0, std::optional<Vector> x_star) {
+  HsProblem entry;
+  entry.name = "HS" + std::to_string(number);
+  entry.number = number;
+  entry.classification = std::move(classification);
+  entry.formulation = std::move(formulation);
+  entry.build = [terms = std::move(terms), lower = std::move(lower), upper = std::move(upper),
+                 x0 = std::move(x0)] {
+    auto p = make_problem(lower, upper, x0);
+    terms(*p);
+    p->finalize();
+    return p;
+  };
+  entry.f_star = f_star;
+  entry.x_star = std::move(x_star);
+  return entry;
+}
+
 // --- QuadraticCost -------------------------------------------------------------------
 
 QuadraticCost::QuadraticCost(std::string name, Matrix hessian, Vector linear, double constant)
@@ -165,6 +185,10 @@ const std::vector<HsProblem>& hs_problems() {
     detail::add_equality(all);
     detail::add_linear(all);
     detail::add_mixed(all);
+    detail::add_small(all);
+    detail::add_medium(all);
+    detail::add_scaled(all);
+    detail::add_scaled_large(all);
     std::sort(all.begin(), all.end(),
               [](const HsProblem& a, const HsProblem& b) { return a.number < b.number; });
     return all;

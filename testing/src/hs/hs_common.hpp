@@ -1,8 +1,10 @@
 #pragma once
 // Building blocks shared by the Hock-Schittkowski problems (private to testing/src/hs).
 #include <cmath>
+#include <functional>
 #include <initializer_list>
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -37,10 +39,36 @@ Eigen::Matrix<double, N, 1> fixed(std::initializer_list<double> values) {
   return v;
 }
 
+// A row-major matrix literal.
+inline Matrix mat(Index rows, Index cols, std::initializer_list<double> values) {
+  Matrix m(rows, cols);
+  Index k = 0;
+  for (double v : values) {
+    m(k / cols, k % cols) = v;
+    ++k;
+  }
+  return m;
+}
+
+// x^a for x > 0 as exp(a log x): Eigen's pow does not nest for second derivatives.
+template <class T>
+T power(const T& x, double a) {
+  using std::exp;
+  using std::log;
+  return exp(a * log(x));
+}
+
 // The problem skeleton: one variable set "x" with bounds and the starting point.
 std::unique_ptr<nlp::CompositeProblem> make_problem(Vector lower, Vector upper, Vector x0);
 // Unbounded variables.
 std::unique_ptr<nlp::CompositeProblem> make_problem(Vector x0);
+
+// A registry entry whose build() makes the skeleton (bounds, start), lets `terms` add the
+// cost terms and constraint sets, and finalises.
+HsProblem make_entry(int number, std::string classification, std::string formulation,
+                     double f_star, std::function<void(nlp::CompositeProblem&)> terms,
+                     Vector lower, Vector upper, Vector x0,
+                     std::optional<Vector> x_star = std::nullopt);
 
 // f = 0.5 x^T H x + c^T x + d with hand-written gradient and Hessian (H symmetric).
 class QuadraticCost final : public nlp::CostTerm {
@@ -124,5 +152,9 @@ void add_unconstrained(std::vector<HsProblem>& out);  // HS1-5, HS25, HS38, HS45
 void add_equality(std::vector<HsProblem>& out);       // HS6, 7, 26, 27, 39, 40
 void add_linear(std::vector<HsProblem>& out);         // HS21, 28, 35-37, 44, 48-52, 76
 void add_mixed(std::vector<HsProblem>& out);          // HS10-12, 14, 43, 65, 71, 100
+void add_small(std::vector<HsProblem>& out);  // HS15-34: two and three variables
+void add_medium(std::vector<HsProblem>& out);  // HS41-104
+void add_scaled(std::vector<HsProblem>& out);  // HS105-110: badly scaled
+void add_scaled_large(std::vector<HsProblem>& out);  // HS111-119
 
 }  // namespace ppfc::testing::hs::detail

@@ -10,16 +10,6 @@
 namespace ppfc::testing::hs::detail {
 namespace {
 
-Matrix mat(Index rows, Index cols, std::initializer_list<double> values) {
-  Matrix m(rows, cols);
-  Index k = 0;
-  for (double v : values) {
-    m(k / cols, k % cols) = v;
-    ++k;
-  }
-  return m;
-}
-
 struct NegativeProduct3 {
   template <class T>
   T operator()(const Eigen::Matrix<T, 3, 1>& x) const {
