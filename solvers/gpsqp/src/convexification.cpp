@@ -8,9 +8,12 @@
 
 namespace ppfc::solvers::gpsqp {
 
-// H + rho sum_A a a', with c - rho sum_A a b, leaves the QP solution unchanged while A
-// stays active, and makes H positive definite for a large enough rho at points
-// satisfying the second-order sufficient conditions (Debreu).
+// H + rho sum_A a a' / |a|^2, with c - rho sum_A a b / |a|^2, leaves the QP solution
+// unchanged while A stays active, and makes H positive definite for a large enough rho at
+// points satisfying the second-order sufficient conditions (Debreu). The normals are
+// scaled to unit length: with raw normals, rows whose gradients differ by orders of
+// magnitude (HS106: 2.5e-3 to 5e3) set rho by the largest one and the range tried never
+// reaches the small ones' curvature.
 bool QpModel::convexify(const ActiveGuess& guess, nlp::SolveCounters& counters) {
   const bool sp = factor.is_sparse();
   if (sp) {
@@ -33,17 +36,23 @@ bool QpModel::convexify(const ActiveGuess& guess, nlp::SolveCounters& counters) 
         return;
       }
       const Index r = id - n_;
+      double norm2 = 0.0;
+      for (Index k = qp.a.ptr[uz(r)]; k < qp.a.ptr[uz(r) + 1]; ++k) norm2 += qp.a.val[k] * qp.a.val[k];
+      if (norm2 == 0.0) return;
+      const double w = 1.0 / norm2;
       for (Index k = outer_ptr_[uz(r)]; k < outer_ptr_[uz(r) + 1]; ++k) {
         normals_outer_values_[outer_slot_[uz(k)]] +=
-            qp.a.val[outer_a_[uz(k)]] * qp.a.val[outer_b_[uz(k)]];
+            w * qp.a.val[outer_a_[uz(k)]] * qp.a.val[outer_b_[uz(k)]];
       }
-      qp.a.axpy(r, b, normals_times_bounds_.data());
+      qp.a.axpy(r, w * b, normals_times_bounds_.data());
       return;
     }
     normal_.setZero();
     WorkingSet::normal(qp, id, 1, normal_.data());
-    normals_outer_.noalias() += normal_ * normal_.transpose();
-    normals_times_bounds_ += b * normal_;
+    const double norm2 = normal_.squaredNorm();
+    if (norm2 == 0.0) return;
+    normals_outer_.noalias() += (normal_ / norm2) * normal_.transpose();
+    normals_times_bounds_ += (b / norm2) * normal_;
   };
   for (Index r = 0; r < m_; ++r) {
     if (qp.row_lo[r] == qp.row_hi[r]) accumulate(n_ + r, 1);

@@ -96,6 +96,7 @@ QpStatus ElasticQp::solve(const QpModel& model, const Vector& jac, double rho, c
 // --- merit and line search ----------------------------------------------------------------
 
 void Globalization::setup(Index n, Index m) {
+  penalties_.setZero(m);
   saved_row_lo_.setZero(m);
   saved_row_hi_.setZero(m);
   saved_step_.setZero(n);
@@ -104,18 +105,39 @@ void Globalization::setup(Index n, Index m) {
 void Globalization::start(bool feasible_path, const GpsqpOptions& o) {
   o_ = &o;
   feasible_path_ = feasible_path;
-  penalty_ = feasible_path ? 0.0 : o.penalty_initial;
+  penalties_.setConstant(feasible_path ? 0.0 : o.penalty_initial);
+}
+
+double Globalization::row_violation(const nlp::ProblemStructure& s, const Vector& g, Index r) {
+  // Violations at the level of rounding errors (1e-14 relative) do not count: a penalty
+  // times evaluation noise would otherwise swamp the decrease near a solution.
+  const double viol = std::max({0.0, s.g_lower[r] - g[r], g[r] - s.g_upper[r]});
+  return viol > 1e-14 * (1.0 + std::abs(g[r])) ? viol : 0.0;
 }
 
 double Globalization::violation_l1(const nlp::ProblemStructure& s, const Vector& g) {
   double v = 0.0;
-  // Violations at the level of rounding errors (1e-14 relative) do not count: a penalty
-  // times evaluation noise would otherwise swamp the decrease near a solution.
-  for (Index r = 0; r < s.num_constraints; ++r) {
-    const double viol = std::max({0.0, s.g_lower[r] - g[r], g[r] - s.g_upper[r]});
-    if (viol > 1e-14 * (1.0 + std::abs(g[r]))) v += viol;
-  }
+  for (Index r = 0; r < s.num_constraints; ++r) v += row_violation(s, g, r);
   return v;
+}
+
+double Globalization::weighted_violation(const nlp::ProblemStructure& s, const Vector& g) const {
+  double v = 0.0;
+  for (Index r = 0; r < s.num_constraints; ++r) v += penalties_[r] * row_violation(s, g, r);
+  return v;
+}
+
+// The merit decreases along the QP step when w_i >= |lambda_i| for every row.
+void Globalization::update_penalties(const Vector& qp_lambda) {
+  if (!o_->row_penalties) {
+    const double need = 1.1 * qp_lambda.lpNorm<Eigen::Infinity>() + 1e-6;
+    for (Index r = 0; r < penalties_.size(); ++r) penalties_[r] = std::max(penalties_[r], need);
+    return;
+  }
+  for (Index r = 0; r < penalties_.size(); ++r) {
+    const double need = 1.1 * std::abs(qp_lambda[r]) + 1e-6;
+    penalties_[r] = std::max(need, 0.5 * (penalties_[r] + need));
+  }
 }
 
 void Globalization::evaluate_trial(Evaluator& eval, const nlp::ProblemStructure& s,
@@ -136,26 +158,24 @@ LineSearchResult Globalization::search(Evaluator& eval, const nlp::ProblemStruct
                                        int print_level) {
   const GpsqpOptions& o = *o_;
   const QpData& qp = model.qp;
-  const double viol0 = violation_l1(s, at.g);
+  if (!feasible_path_) update_penalties(qp_lambda);
+  const double viol0 = weighted_violation(s, at.g);
   double lin_viol = 0.0;
   if (elastic) {
     for (Index r = 0; r < s.num_constraints; ++r) {
       const double ad = qp.a.dot(r, d.data());
-      lin_viol += std::max({0.0, qp.row_lo[r] - ad, ad - qp.row_hi[r]});
+      lin_viol += penalties_[r] * std::max({0.0, qp.row_lo[r] - ad, ad - qp.row_hi[r]});
     }
   }
-  if (!feasible_path_) {
-    penalty_ = std::max(penalty_, 1.1 * qp_lambda.lpNorm<Eigen::Infinity>() + 1e-6);
-  }
-  const double phi0 = at.f + penalty_ * viol0;
-  double dphi = at.grad.dot(d) - penalty_ * (viol0 - lin_viol);
+  const double phi0 = at.f + viol0;
+  double dphi = at.grad.dot(d) - (viol0 - lin_viol);
   dphi = std::min(dphi, 0.0);
   step_norm_ = d.lpNorm<Eigen::Infinity>();
   LineSearchResult res;
   bool tried_soc = false;
   for (;;) {
     evaluate_trial(eval, s, at, d, res.alpha, trial);
-    const double phi = trial.f + penalty_ * violation_l1(s, trial.g);
+    const double phi = trial.f + weighted_violation(s, trial.g);
     // Armijo, relaxed by 10 eps |phi| for rounding errors (as Ipopt's line search).
     const double noise = 10.0 * std::numeric_limits<double>::epsilon() * std::abs(phi0);
     if (print_level > 1) {
@@ -206,7 +226,7 @@ bool Globalization::second_order_correction(Evaluator& eval, const nlp::ProblemS
   bool ok = false;
   if (st == QpStatus::kOptimal) {
     evaluate_trial(eval, s, at, d, 1.0, trial);
-    const double phi = trial.f + penalty_ * violation_l1(s, trial.g);
+    const double phi = trial.f + weighted_violation(s, trial.g);
     ok = phi <= phi0 + o_->armijo * dphi;
   }
   qp.row_lo = saved_row_lo_;

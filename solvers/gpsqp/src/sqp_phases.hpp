@@ -337,16 +337,19 @@ struct LineSearchResult {
   double alpha = 1.0;
 };
 
-// l1 merit phi = f + penalty sum viol_i, backtracking line search with one second-order
-// correction. On the feasible path (all constraints linear) the merit is f.
+// l1 merit phi = f + sum w_i viol_i (one weight per row, or one uniform weight),
+// backtracking line search with one second-order correction. On the feasible path (all
+// constraints linear) the merit is f.
 class Globalization {
  public:
   void setup(Index n, Index m);  // allocates
   void start(bool feasible_path, const GpsqpOptions& o);
   // sum of the constraint violations above the rounding level.
   static double violation_l1(const nlp::ProblemStructure& s, const Vector& g);
+  // Row r's violation above the rounding level (0 below it).
+  static double row_violation(const nlp::ProblemStructure& s, const Vector& g, Index r);
   // Backtracks from alpha = 1 along d from `at`; the accepted point is in `trial`
-  // (objective and constraints evaluated). qp_lambda raises the penalty.
+  // (objective and constraints evaluated). qp_lambda sets the penalty weights.
   LineSearchResult search(Evaluator& eval, const nlp::ProblemStructure& s, QpModel& model,
                           const Iterate& at, Iterate& trial, Vector& d, const Vector& qp_lambda,
                           bool elastic, CorrectionQp& correction, nlp::SolveCounters& counters,
@@ -354,6 +357,8 @@ class Globalization {
   double last_step_norm() const { return step_norm_; }
 
  private:
+  void update_penalties(const Vector& qp_lambda);
+  double weighted_violation(const nlp::ProblemStructure& s, const Vector& g) const;
   void evaluate_trial(Evaluator& eval, const nlp::ProblemStructure& s, const Iterate& at,
                       const Vector& d, double alpha, Iterate& trial);
   bool second_order_correction(Evaluator& eval, const nlp::ProblemStructure& s, QpModel& model,
@@ -362,7 +367,7 @@ class Globalization {
 
   const GpsqpOptions* o_ = nullptr;
   bool feasible_path_ = false;
-  double penalty_ = 0.0;
+  Vector penalties_;  // w_i, one per row
   double step_norm_ = 0.0;
   Vector saved_row_lo_, saved_row_hi_, saved_step_;
 };
