@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iostream>
 #include <sstream>
 #include <string>
 
@@ -26,7 +27,45 @@ constexpr hs::KnownException kKnownExceptions[] = {
      "Rosenbrock's function on the bound x2 = 1.5, x = (-1.2210263, 1.5), f = 4.94123; the "
      "published x* = (1.2243707, 1.5), f* = 0.0504262, is the global one. BFGS, whose first "
      "step is a scaled gradient step, reaches the global one."},
+    {"HS33", HessianChoice::kExact, -4.0,
+     "x0 = (0, 0, 3) has x2 = 0, and the problem is symmetric in x2 -> -x2, so every SQP "
+     "iterate keeps x2 = 0 and the run ends at the KKT point (0, 0, 2), f = -4, a saddle "
+     "along x2; Ipopt's interior start moves x2 off its bound and reaches x* = (0, 1.414, "
+     "1.414)."},
+    {"HS33", HessianChoice::kQuasiNewton, -4.0,
+     "as with the exact Hessian: x2 stays 0 by symmetry, the run ends at the KKT point "
+     "(0, 0, 2), f = -4."},
 };
+
+// Runs that do not reach f* (counted against the 95 % of the acceptance, docs/gpsqp.md):
+// the test requires them still to miss it, so a fix is noticed and the list shrinks.
+struct KnownFailure {
+  const char* problem;
+  HessianChoice hessian;
+  const char* reason;
+};
+constexpr KnownFailure kUnsolved[] = {
+    {"HS116", HessianChoice::kExact,
+     "full steps, but the objective creeps from 130.4 to 129.8 in 500 iterations (the shifted "
+     "Hessian of 13 variables from 1e-4 to 1e3)"},
+    {"HS108", HessianChoice::kQuasiNewton,
+     "the QP breaks down on a dependent working set after 10 iterations (13 rows in 9 "
+     "variables, several degenerate at the hexagon)"},
+    {"HS116", HessianChoice::kQuasiNewton, "iteration cap, as with the exact Hessian"},
+};
+
+bool unsolved(const std::string& problem, HessianChoice hessian) {
+  for (const auto& u : kUnsolved) {
+    if (problem == u.problem && hessian == u.hessian) return true;
+  }
+  return false;
+}
+
+bool reaches(const hs::HsProblem& info, const nlp::SolveResult& r) {
+  return nlp::succeeded(r.status) &&
+         std::abs(r.objective - info.f_star) <= 1e-6 * std::max(1.0, std::abs(info.f_star)) &&
+         r.constraint_violation <= 1e-6;
+}
 
 // Problems whose minimizer is flat to high order, so that x is determined only to about
 // f-accuracy^(1/p): the objective is checked, x is not. HS49: (x5 - 1)^6 and (x4 - 1)^4.
@@ -54,8 +93,13 @@ TEST_P(HsGpsqp, ReachesThePublishedOptimum) {
   cell << r.iterations << " / " << r.counters.qp_iterations;
   if (r.status != nlp::SolveStatus::kConverged) cell << " (" << nlp::to_string(r.status) << ")";
   if (exception != nullptr) cell << " *";
+  if (unsolved(name, hessian)) cell << " x";
   g_table.set(info, hessian, cell.str());
 
+  if (unsolved(name, hessian)) {
+    EXPECT_FALSE(reaches(info, r)) << name << " now reaches f*: remove it from kUnsolved";
+    return;
+  }
   if (!hs::check_published_optimum(info, r, exception)) return;
   if (info.x_star && !flat_minimum(name)) {
     EXPECT_LT((r.x - *info.x_star).lpNorm<Eigen::Infinity>(), 1e-3) << name;
@@ -69,6 +113,23 @@ INSTANTIATE_TEST_SUITE_P(All, HsGpsqp, hs::all_params(),
                          [](const testing::TestParamInfo<hs::HsParam>& p) {
                            return hs::param_name(p.param, "bfgs");
                          });
+
+// The acceptance of issue 17: f* on at least 95 % of the set, with each Hessian.
+TEST(HsGpsqpSet, ReachesFStarOnAtLeast95PercentOfTheSet) {
+  for (const auto hessian : {HessianChoice::kExact, HessianChoice::kQuasiNewton}) {
+    int reached = 0, run = 0;
+    for (const auto& info : hs::hs_problems()) {
+      auto problem = info.build();
+      const auto r = solvers::make_gpsqp_solver(hs::solver_options(hessian))->solve(*problem);
+      reached += reaches(info, r) ? 1 : 0;
+      ++run;
+    }
+    std::cout << (hessian == HessianChoice::kExact ? "exact" : "bfgs") << ": " << reached << " / "
+              << run << " reach f*\n";
+    EXPECT_GE(reached, 0.95 * run);
+    EXPECT_GE(run, 60);
+  }
+}
 
 // The feasible path: on every problem whose constraints are all linear, the iterate
 // after k SQP iterations (k = 0..6, stopped by the iteration cap) is feasible.
@@ -102,6 +163,8 @@ TEST(HsGpsqpSparse, EveryProblemOnTheCholmodPath) {
     o.backend["linear_solver"] = std::string("sparse");
     const auto r = solvers::make_gpsqp_solver(o)->solve(*problem);
     EXPECT_EQ(r.counters.sparse_linear_algebra, 1.0);
+    // HS108 also ends on a dependent working set here (as with BFGS on the dense path).
+    if (unsolved(info.name, HessianChoice::kExact) || info.name == "HS108") continue;
     const auto* e = hs::find_exception(kKnownExceptions, info.name, HessianChoice::kExact);
     const double target = e != nullptr ? e->reached : info.f_star;
     EXPECT_TRUE(nlp::succeeded(r.status)) << info.name << ": " << r.message;

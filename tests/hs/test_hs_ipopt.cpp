@@ -37,6 +37,15 @@ constexpr hs::KnownException kKnownExceptions[] = {
      "ends at the vertex x = (3, 0, 4, 0), f = -13, a strict local minimizer (KKT point, "
      "converged); the global one is x* = (0, 3, 0, 4), f* = -15, which the limited-memory "
      "run reaches."},
+    {"HS105", HessianChoice::kQuasiNewton, 1136.307235,
+     "limited-memory BFGS reaches f* but hits the 3000-iteration cap without meeting the "
+     "tolerance (the likelihood is flat along the mixture weights)."},
+    {"HS108", HessianChoice::kExact, -0.6749814279,
+     "from x0 = 1 Ipopt ends at a local maximiser of the hexagon area, f = -0.67498 (a KKT "
+     "point, converged); the published x* (f* = -sqrt(3)/2) is the regular hexagon, which "
+     "gpsqp's exact-Hessian run reaches."},
+    {"HS108", HessianChoice::kQuasiNewton, -0.6749814279,
+     "as with the exact Hessian: the local solution f = -0.67498."},
 };
 
 hs::ResultTable& g_table = hs::add_result_table(

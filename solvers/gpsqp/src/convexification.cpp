@@ -37,7 +37,8 @@ bool QpModel::convexify(const ActiveGuess& guess, nlp::SolveCounters& counters) 
       }
       const Index r = id - n_;
       double norm2 = 0.0;
-      for (Index k = qp.a.ptr[uz(r)]; k < qp.a.ptr[uz(r) + 1]; ++k) norm2 += qp.a.val[k] * qp.a.val[k];
+      for (Index k = qp.a.ptr[uz(r)]; k < qp.a.ptr[uz(r) + 1]; ++k)
+        norm2 += qp.a.val[k] * qp.a.val[k];
       if (norm2 == 0.0) return;
       const double w = 1.0 / norm2;
       for (Index k = outer_ptr_[uz(r)]; k < outer_ptr_[uz(r) + 1]; ++k) {

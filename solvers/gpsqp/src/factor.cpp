@@ -31,6 +31,7 @@ void SpdFactor::setup_dense(Index n) {
   h_.setZero(n, n);
   hs_.setZero(n, n);
   h_factored_.setZero(n, n);
+  shift_w_.setOnes(n);
   tmp_.setZero(n);
   factor_ok_ = false;
 }
@@ -40,6 +41,7 @@ void SpdFactor::setup_sparse(Index n, std::vector<Index> col_ptr, std::vector<In
   n_ = n;
   cp_ = std::move(col_ptr);
   ri_ = std::move(row);
+  shift_w_.setOnes(n);
   diag_.assign(uz(n), -1);
   for (Index j = 0; j < n; ++j) {
     for (Index k = cp_[uz(j)]; k < cp_[uz(j) + 1]; ++k) {
@@ -97,6 +99,11 @@ double SpdFactor::max_abs_diagonal() const {
   return m;
 }
 
+void SpdFactor::set_shift_metric(const Vector& x, bool relative) {
+  for (Index j = 0; j < n_; ++j) shift_w_[j] = relative ? 1.0 / std::max(1.0, x[j] * x[j]) : 1.0;
+  factor_ok_ = false;
+}
+
 bool SpdFactor::factor(double shift) {
   if (factor_ok_ && shift == shift_ && (sparse_ ? hv_ == hv_factored_ : h_ == h_factored_)) {
     ++reused_;
@@ -107,7 +114,7 @@ bool SpdFactor::factor(double shift) {
   if (!sparse_) {
     h_factored_ = h_;
     hs_ = h_;
-    hs_.diagonal().array() += shift;
+    hs_.diagonal() += shift * shift_w_;
     // In place, L in the lower triangle of hs_. Small matrices use the unblocked column
     // algorithm (gemv updates): at n = 56 Eigen's blocked LLT spent most of its time in
     // the overhead of small matrix products. Larger ones use the blocked algorithm.
@@ -121,7 +128,7 @@ bool SpdFactor::factor(double shift) {
   }
   hv_factored_ = hv_;
   hs_values_ = hv_;
-  for (Index j = 0; j < n_; ++j) hs_values_[diag_[uz(j)]] += shift;
+  for (Index j = 0; j < n_; ++j) hs_values_[diag_[uz(j)]] += shift * shift_w_[j];
   cholmod_sparse a = shifted_view();
   const int ok = cholmod_factorize(&a, factor_, &cc_);
   factor_ok_ = ok != 0 && cc_.status == CHOLMOD_OK &&
@@ -210,10 +217,10 @@ void SpdFactor::multiply(const double* x, double* y) const {
   Eigen::Map<Vector> ym(y, n_);
   if (!sparse_) {
     ym.noalias() = h_ * xm;
-    ym += shift_ * xm;
+    ym += shift_ * shift_w_.cwiseProduct(xm);
     return;
   }
-  ym = shift_ * xm;
+  ym = shift_ * shift_w_.cwiseProduct(xm);
   for (Index j = 0; j < n_; ++j) {
     for (Index k = cp_[uz(j)]; k < cp_[uz(j) + 1]; ++k) {
       const Index i = ri_[uz(k)];

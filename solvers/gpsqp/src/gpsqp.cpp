@@ -65,7 +65,8 @@ struct GpsqpSolver::Impl final : CorrectionQp {
   bool project_start(const nlp::ProblemStructure& s);
   void start_reduction(const nlp::ProblemStructure& s);
   void build_model(const nlp::ProblemStructure& s);
-  void factor_model();
+  // Returns true when the model was convexified (exact Hessians).
+  bool factor_model(bool allow_convexification);
   QpStatus solve_qp(bool allow_cauchy);
   QpStatus solve_elastic(double rho);
   QpStatus solve_correction() override;
@@ -160,6 +161,9 @@ void GpsqpSolver::Impl::start_point(const nlp::ProblemStructure& s, const SolveR
   }
   if (!x.allFinite()) throw nlp::ProblemError("the start point is not finite");
   for (Index j = 0; j < n; ++j) x[j] = std::clamp(x[j], s.x_lower[j], s.x_upper[j]);
+  // Exact Hessians only: Gauss-Newton and BFGS matrices need a shift only when singular.
+  model.factor.set_shift_metric(
+      x, o->relative_shift && model.mode() == nlp::HessianMode::kExact && !model.quasi_newton());
 }
 
 void GpsqpSolver::Impl::evaluate_all(const Iterate& at_x, Iterate& out) {
@@ -228,27 +232,29 @@ void GpsqpSolver::Impl::build_model(const nlp::ProblemStructure& s) {
 // Hessians on the full space), or H + shift I. Gauss-Newton (and BFGS) matrices are
 // positive semidefinite by construction: a failed factor means singular, not indefinite,
 // and a small shift is the right repair.
-void GpsqpSolver::Impl::factor_model() {
+bool GpsqpSolver::Impl::factor_model(bool allow_convexification) {
   Timer t(timers, &nlp::SolveTimers::factorization);
   SpdFactor& f = reducing ? reduction.factor : model.factor;
   if (f.factor(0.0)) {
     last_shift = 0.0;
-    return;
+    return false;
   }
   // H_GN + S is not positive definite: forget S and use the Gauss-Newton matrix.
   if (hessian_update.drop_secant(f.dense()) && f.factor(0.0)) {
     last_shift = 0.0;
-    return;
+    return false;
   }
-  if (!reducing && model.mode() == nlp::HessianMode::kExact && !model.quasi_newton() &&
-      (guess.size > 0 || model.num_constraints() > 0) && model.convexify(guess, counters)) {
+  if (allow_convexification && !reducing && model.mode() == nlp::HessianMode::kExact &&
+      !model.quasi_newton() && (guess.size > 0 || model.num_constraints() > 0) &&
+      model.convexify(guess, counters)) {
     last_shift = 0.0;
-    return;
+    return true;
   }
   last_shift = regularize(f, last_shift, *o,
                           reducing ? "the reduced QP Hessian could not be made positive definite"
                                    : "the QP Hessian could not be made positive definite",
                           counters);
+  return false;
 }
 
 QpStatus GpsqpSolver::Impl::solve_qp(bool allow_cauchy) {
@@ -370,7 +376,7 @@ void GpsqpSolver::Impl::iterate(const nlp::ProblemStructure& s, SolveResult& res
       return;
     }
     build_model(s);
-    factor_model();
+    const bool convexified = factor_model(true);
     QpStatus qst = solve_qp(true);
     bool elastic = false;
     if (qst == QpStatus::kInfeasible) {
@@ -394,9 +400,25 @@ void GpsqpSolver::Impl::iterate(const nlp::ProblemStructure& s, SolveResult& res
       ls = globalization.search(*eval, s, model, current, trial, step, qp_multipliers.lambda,
                                 elastic, *this, counters, so->print_level);
     }
+    // The convexified QP's step need not descend when a predicted-active row is inactive
+    // (it is pulled towards it; HS66): once, the model again with the diagonal shift.
+    if (!ls.accepted && convexified && !elastic) {
+      build_model(s);
+      factor_model(false);
+      qst = solve_qp(true);
+      if (qst == QpStatus::kOptimal || qst == QpStatus::kIterationLimit) {
+        Timer t(timers, &nlp::SolveTimers::line_search);
+        ls = globalization.search(*eval, s, model, current, trial, step, qp_multipliers.lambda,
+                                  false, *this, counters, so->print_level);
+      }
+    }
     if (!ls.accepted) {
-      status = SolveStatus::kNumericalFailure;
-      message = "the line search failed";
+      // At an acceptable point the merit's decrease is below its evaluation noise (seen on
+      // HS111, whose rows' gradients reach 1e-9): the point is the answer, not a failure.
+      const bool acc = convergence.acceptable();
+      status = acc ? SolveStatus::kAcceptable : SolveStatus::kNumericalFailure;
+      message = acc ? "acceptable point (the line search failed below the acceptable tolerance)"
+                    : "the line search failed";
       return;
     }
     accept(ls.alpha, feasible_path);

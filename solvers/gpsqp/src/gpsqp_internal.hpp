@@ -82,10 +82,14 @@ class SpdFactor {
   // Factors H + shift I; false if it is not (numerically) positive definite. When H and
   // the shift equal those of the last successful factorisation, the factor is reused.
   bool factor(double shift);
+  // The shift's metric: H + shift W with W = I, or W = diag(1 / max(1, x_j^2)) (relative):
+  // a shift that damps every variable alike relative to its magnitude, for problems whose
+  // variables span orders of magnitude (HS114: 1e-5 to 1.6e4). Invalidates the factor.
+  void set_shift_metric(const Vector& x, bool relative);
   double shift() const { return shift_; }
   void lsolve(double* v) const;                     // v <- L^{-1} P v
   void ltsolve(double* v) const;                    // v <- P^T L^{-T} v
-  void multiply(const double* x, double* y) const;  // y = (H + shift I) x
+  void multiply(const double* x, double* y) const;  // y = (H + shift W) x
 
  private:
   bool sparse_ = false;
@@ -94,6 +98,7 @@ class SpdFactor {
   Matrix h_, hs_, h_factored_;  // hs_: H + shift I, then its Cholesky factor (lower)
   std::vector<Index> cp_, ri_, diag_;
   Vector hv_, hs_values_, hv_factored_;
+  Vector shift_w_;  // W
   // The CSC matrix H + shift I (values in hs_values_) as CHOLMOD sees it.
   cholmod_sparse shifted_view();
   long reused_ = 0;

@@ -98,6 +98,8 @@ GpsqpOptions parse_gpsqp_options(const SolverOptions& options) {
       o.min_step = as_double(name, v);
     } else if (name == "penalty_initial") {
       o.penalty_initial = as_double(name, v);
+    } else if (name == "relative_shift") {
+      o.relative_shift = as_bool(name, v);
     } else if (name == "row_penalties") {
       o.row_penalties = as_bool(name, v);
     } else if (name == "elastic_penalty") {

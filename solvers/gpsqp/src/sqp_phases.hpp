@@ -441,6 +441,8 @@ class ConvergenceTest {
   bool decide(const nlp::ProblemStructure& s, const QpModel& model, const Iterate& at,
               const KktMeasures& kkt, bool elastic, bool stalled, const GpsqpOptions& o,
               double tolerance, SolveStatus& status, const char*& message);
+  // The last point decide() saw met the acceptable tolerance.
+  bool acceptable() const { return acceptable_count_ > 0; }
 
  private:
   bool violation_stationary(const nlp::ProblemStructure& s, const QpModel& model,

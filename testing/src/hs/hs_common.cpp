@@ -18,9 +18,9 @@ std::unique_ptr<nlp::CompositeProblem> make_problem(Vector x0) {
                       std::move(x0));
 }
 
-HsProblem make_entry(int number, std::string classification, std::string formulation,
-                     double f_star, std::function<void(nlp::CompositeProblem&)> terms,
-                     Vector lower, Vector upper, Vector x0, std::optional<Vector> x_star) {
+HsProblem make_entry(int number, std::string classification, std::string formulation, double f_star,
+                     std::function<void(nlp::CompositeProblem&)> terms, Vector lower, Vector upper,
+                     Vector x0, std::optional<Vector> x_star) {
   HsProblem entry;
   entry.name = "HS" + std::to_string(number);
   entry.number = number;

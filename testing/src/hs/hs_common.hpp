@@ -65,10 +65,9 @@ std::unique_ptr<nlp::CompositeProblem> make_problem(Vector x0);
 
 // A registry entry whose build() makes the skeleton (bounds, start), lets `terms` add the
 // cost terms and constraint sets, and finalises.
-HsProblem make_entry(int number, std::string classification, std::string formulation,
-                     double f_star, std::function<void(nlp::CompositeProblem&)> terms,
-                     Vector lower, Vector upper, Vector x0,
-                     std::optional<Vector> x_star = std::nullopt);
+HsProblem make_entry(int number, std::string classification, std::string formulation, double f_star,
+                     std::function<void(nlp::CompositeProblem&)> terms, Vector lower, Vector upper,
+                     Vector x0, std::optional<Vector> x_star = std::nullopt);
 
 // f = 0.5 x^T H x + c^T x + d with hand-written gradient and Hessian (H symmetric).
 class QuadraticCost final : public nlp::CostTerm {
@@ -152,9 +151,9 @@ void add_unconstrained(std::vector<HsProblem>& out);  // HS1-5, HS25, HS38, HS45
 void add_equality(std::vector<HsProblem>& out);       // HS6, 7, 26, 27, 39, 40
 void add_linear(std::vector<HsProblem>& out);         // HS21, 28, 35-37, 44, 48-52, 76
 void add_mixed(std::vector<HsProblem>& out);          // HS10-12, 14, 43, 65, 71, 100
-void add_small(std::vector<HsProblem>& out);  // HS15-34: two and three variables
-void add_medium(std::vector<HsProblem>& out);  // HS41-104
-void add_scaled(std::vector<HsProblem>& out);  // HS105-110: badly scaled
-void add_scaled_large(std::vector<HsProblem>& out);  // HS111-119
+void add_small(std::vector<HsProblem>& out);          // HS15-34: two and three variables
+void add_medium(std::vector<HsProblem>& out);         // HS41-104
+void add_scaled(std::vector<HsProblem>& out);         // HS105-110: badly scaled
+void add_scaled_large(std::vector<HsProblem>& out);   // HS111-119
 
 }  // namespace ppfc::testing::hs::detail

@@ -165,8 +165,8 @@ struct Hs93Constraint {
 struct Hs104Cost {
   template <class T>
   T operator()(const Eigen::Matrix<T, 8, 1>& x) const {
-    return 0.4 * power(x[0], 0.67) * power(x[6], -0.67) + 0.4 * power(x[1], 0.67) * power(x[7], -0.67) +
-           10.0 - x[0] - x[1];
+    return 0.4 * power(x[0], 0.67) * power(x[6], -0.67) +
+           0.4 * power(x[1], 0.67) * power(x[7], -0.67) + 10.0 - x[0] - x[1];
   }
 };
 struct Hs104Constraint {
@@ -193,8 +193,8 @@ void add_medium(std::vector<HsProblem>& out) {
       "AutoDiffCost + LinearConstraints", 52.0 / 27.0,
       [](nlp::CompositeProblem& p) {
         p.add_cost(ad_cost<4, Hs41Cost>("f"));
-        p.add_constraints(std::make_shared<LinearConstraints>(
-            "h", mat(1, 4, {1.0, 2.0, 2.0, -1.0}), vec({0.0}), vec({0.0})));
+        p.add_constraints(std::make_shared<LinearConstraints>("h", mat(1, 4, {1.0, 2.0, 2.0, -1.0}),
+                                                              vec({0.0}), vec({0.0})));
       },
       Vector::Zero(4), vec({1.0, 1.0, 1.0, 2.0}), Vector::Constant(4, 2.0),
       vec({2.0 / 3.0, 1.0 / 3.0, 1.0 / 3.0, 2.0})));
@@ -206,9 +206,10 @@ void add_medium(std::vector<HsProblem>& out) {
       [](nlp::CompositeProblem& p) {
         p.add_cost(std::make_shared<AffineResidual>("f", Matrix::Identity(4, 4),
                                                     vec({1.0, 2.0, 3.0, 4.0})));
-        p.add_constraints(std::make_shared<LinearConstraints>(
-            "l", mat(1, 4, {1.0, 0.0, 0.0, 0.0}), vec({2.0}), vec({2.0})));
-        p.add_constraints(ad_constraint<1, 4, Hs42Constraint>("h", fixed<1>({2.0}), fixed<1>({2.0})));
+        p.add_constraints(std::make_shared<LinearConstraints>("l", mat(1, 4, {1.0, 0.0, 0.0, 0.0}),
+                                                              vec({2.0}), vec({2.0})));
+        p.add_constraints(
+            ad_constraint<1, 4, Hs42Constraint>("h", fixed<1>({2.0}), fixed<1>({2.0})));
       },
       Vector::Constant(4, -kInf), Vector::Constant(4, kInf), Vector::Ones(4),
       vec({2.0, 2.0, 0.6 * r2, 0.8 * r2})));
@@ -219,8 +220,7 @@ void add_medium(std::vector<HsProblem>& out) {
       "AffineResidual + LinearConstraints", 176.0 / 43.0,
       [](nlp::CompositeProblem& p) {
         p.add_cost(std::make_shared<AffineResidual>(
-            "f",
-            mat(4, 5, {1, -1, 0, 0, 0, 0, 1, 1, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 1}),
+            "f", mat(4, 5, {1, -1, 0, 0, 0, 0, 1, 1, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 1}),
             vec({0.0, 2.0, 1.0, 1.0})));
         p.add_constraints(std::make_shared<LinearConstraints>(
             "h", mat(3, 5, {1, 3, 0, 0, 0, 0, 0, 1, 1, -2, 0, 1, 0, 0, -1}), Vector::Zero(3),
@@ -248,8 +248,8 @@ void add_medium(std::vector<HsProblem>& out) {
         p.add_cost(std::make_shared<QuadraticCost>(
             "f", mat(3, 3, {8.0, 0.0, 0.0, 0.0, 4.0, 0.0, 0.0, 0.0, 4.0}),
             vec({-33.0, 16.0, -24.0}), 0.0));
-        p.add_constraints(ad_constraint<2, 3, Hs61Constraint>("h", fixed<2>({7.0, 11.0}),
-                                                              fixed<2>({7.0, 11.0})));
+        p.add_constraints(
+            ad_constraint<2, 3, Hs61Constraint>("h", fixed<2>({7.0, 11.0}), fixed<2>({7.0, 11.0})));
       },
       Vector::Constant(3, -kInf), Vector::Constant(3, kInf), Vector::Zero(3)));
 
@@ -261,7 +261,8 @@ void add_medium(std::vector<HsProblem>& out) {
         p.add_cost(ad_cost<3, Hs63Cost>("f"));
         p.add_constraints(std::make_shared<LinearConstraints>("l", mat(1, 3, {8.0, 14.0, 7.0}),
                                                               vec({56.0}), vec({56.0})));
-        p.add_constraints(ad_constraint<1, 3, SquaredNorm3>("h", fixed<1>({25.0}), fixed<1>({25.0})));
+        p.add_constraints(
+            ad_constraint<1, 3, SquaredNorm3>("h", fixed<1>({25.0}), fixed<1>({25.0})));
       },
       Vector::Zero(3), Vector::Constant(3, kInf), Vector::Constant(3, 2.0)));
 
@@ -280,8 +281,8 @@ void add_medium(std::vector<HsProblem>& out) {
       66, "LGR-T1: linear objective, two exponential inequalities, bounds",
       "QuadraticCost (linear) + AutoDiffConstraint", 0.5181632741,
       [](nlp::CompositeProblem& p) {
-        p.add_cost(std::make_shared<QuadraticCost>("f", Matrix::Zero(3, 3),
-                                                   vec({-0.8, 0.0, 0.2}), 0.0));
+        p.add_cost(
+            std::make_shared<QuadraticCost>("f", Matrix::Zero(3, 3), vec({-0.8, 0.0, 0.2}), 0.0));
         p.add_constraints(ad_constraint<2, 3, ExpChain>("g", zeros<2>(), infinities<2>()));
       },
       Vector::Zero(3), vec({100.0, 100.0, 10.0}), vec({0.0, 1.05, 2.9}),
@@ -292,8 +293,7 @@ void add_medium(std::vector<HsProblem>& out) {
       72, "LPR-T1: linear objective, two badly scaled signomial inequalities, bounds",
       "QuadraticCost (linear) + AutoDiffConstraint", 727.67937,
       [](nlp::CompositeProblem& p) {
-        p.add_cost(
-            std::make_shared<QuadraticCost>("f", Matrix::Zero(4, 4), Vector::Ones(4), 1.0));
+        p.add_cost(std::make_shared<QuadraticCost>("f", Matrix::Zero(4, 4), Vector::Ones(4), 1.0));
         p.add_constraints(ad_constraint<2, 4, Hs72Constraint>("g", zeros<2>(), infinities<2>()));
       },
       Vector::Constant(4, 0.001), vec({4e5, 3e5, 2e5, 1e5}), Vector::Ones(4)));

@@ -15,10 +15,10 @@ constexpr double kInf = kInfinity;
 // HS105's 235 observations (Hock & Schittkowski 1981, appendix), as runs of equal
 // values: (value, count).
 constexpr std::array<std::pair<double, int>, 30> kHs105Data = {{
-    {95, 1},   {105, 1},  {110, 4},  {115, 4},  {120, 15}, {125, 15}, {130, 15}, {135, 13},
-    {140, 21}, {145, 12}, {150, 17}, {155, 4},  {160, 20}, {165, 8},  {170, 17}, {175, 8},
-    {180, 6},  {185, 6},  {190, 7},  {195, 4},  {200, 3},  {205, 3},  {210, 8},  {215, 1},
-    {220, 6},  {230, 5},  {235, 1},  {240, 7},  {245, 1},  {250, 2},
+    {95, 1},   {105, 1},  {110, 4},  {115, 4}, {120, 15}, {125, 15}, {130, 15}, {135, 13},
+    {140, 21}, {145, 12}, {150, 17}, {155, 4}, {160, 20}, {165, 8},  {170, 17}, {175, 8},
+    {180, 6},  {185, 6},  {190, 7},  {195, 4}, {200, 3},  {205, 3},  {210, 8},  {215, 1},
+    {220, 6},  {230, 5},  {235, 1},  {240, 7}, {245, 1},  {250, 2},
 }};
 
 // HS105: the negative log-likelihood of a mixture of three normal distributions
@@ -81,8 +81,8 @@ struct Hs107Constraint {
 struct Hs108Cost {
   template <class T>
   T operator()(const Eigen::Matrix<T, 9, 1>& x) const {
-    return -0.5 * (x[0] * x[3] - x[1] * x[2] + x[2] * x[8] - x[4] * x[8] + x[4] * x[7] -
-                   x[5] * x[6]);
+    return -0.5 *
+           (x[0] * x[3] - x[1] * x[2] + x[2] * x[8] - x[4] * x[8] + x[4] * x[7] - x[5] * x[6]);
   }
 };
 struct Hs108Constraint {
@@ -148,11 +148,9 @@ void add_scaled(std::vector<HsProblem>& out) {
         p.add_cost(std::make_shared<QuadraticCost>("f", Matrix::Zero(8, 8),
                                                    vec({1, 1, 1, 0, 0, 0, 0, 0}), 0.0));
         p.add_constraints(std::make_shared<LinearConstraints>(
-            "l",
-            mat(3, 8,
-                {0, 0, 0, 0.0025, 0, 0.0025, 0, 0,  //
-                 0, 0, 0, -0.0025, 0.0025, 0, 0.0025, 0,  //
-                 0, 0, 0, 0, -0.01, 0, 0, 0.01}),
+            "l", mat(3, 8, {0, 0, 0, 0.0025,  0,      0.0025, 0,      0,  //
+                            0, 0, 0, -0.0025, 0.0025, 0,      0.0025, 0,  //
+                            0, 0, 0, 0,       -0.01,  0,      0,      0.01}),
             Vector::Constant(3, -kInf), Vector::Ones(3)));
         p.add_constraints(ad_constraint<3, 8, Hs106Constraint>("g", zeros<3>(), infinities<3>()));
       },
@@ -178,15 +176,16 @@ void add_scaled(std::vector<HsProblem>& out) {
       "AutoDiffCost + AutoDiffConstraint (13 rows)", -0.8660254038,
       [](nlp::CompositeProblem& p) {
         p.add_cost(ad_cost<9, Hs108Cost>("f"));
-        p.add_constraints(ad_constraint<13, 9, Hs108Constraint>("g", zeros<13>(), infinities<13>()));
+        p.add_constraints(
+            ad_constraint<13, 9, Hs108Constraint>("g", zeros<13>(), infinities<13>()));
       },
-      vec({-kInf, -kInf, -kInf, -kInf, -kInf, -kInf, -kInf, -kInf, 0.0}),
-      Vector::Constant(9, kInf), Vector::Ones(9)));
+      vec({-kInf, -kInf, -kInf, -kInf, -kInf, -kInf, -kInf, -kInf, 0.0}), Vector::Constant(9, kInf),
+      Vector::Ones(9)));
 
   // HS110 (GBR-P1-1): ten variables in (2.001, 9.999).
   out.push_back(make_entry(
-      110, "GBR-P1: logarithmic objective, bounds", "AutoDiffCost (log, powers as exp/log)", -45.77846971,
-      [](nlp::CompositeProblem& p) { p.add_cost(ad_cost<10, Hs110Cost>("f")); },
+      110, "GBR-P1: logarithmic objective, bounds", "AutoDiffCost (log, powers as exp/log)",
+      -45.77846971, [](nlp::CompositeProblem& p) { p.add_cost(ad_cost<10, Hs110Cost>("f")); },
       Vector::Constant(10, 2.001), Vector::Constant(10, 9.999), Vector::Constant(10, 9.0)));
 }
 

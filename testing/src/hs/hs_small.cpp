@@ -194,8 +194,8 @@ void add_small(std::vector<HsProblem>& out) {
       34, "LGR-T1: linear objective, two exponential inequalities, bounds",
       "QuadraticCost (linear) + AutoDiffConstraint", -std::log(std::log(10.0)),
       [](nlp::CompositeProblem& p) {
-        p.add_cost(std::make_shared<QuadraticCost>("f", Matrix::Zero(3, 3), vec({-1.0, 0.0, 0.0}),
-                                                   0.0));
+        p.add_cost(
+            std::make_shared<QuadraticCost>("f", Matrix::Zero(3, 3), vec({-1.0, 0.0, 0.0}), 0.0));
         p.add_constraints(ad_constraint<2, 3, ExpChain>("g", zeros<2>(), infinities<2>()));
       },
       Vector::Zero(3), vec({100.0, 100.0, 10.0}), vec({0.0, 1.05, 2.9}),

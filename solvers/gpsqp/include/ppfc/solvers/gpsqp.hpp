@@ -72,15 +72,18 @@ struct GpsqpOptions {
   // --- SQP --------------------------------------------------------------------------
   double acceptable_tolerance = 1e-6;  // kAcceptable after acceptable_iterations stalls
   int acceptable_iterations = 10;
-  double armijo = 1e-4;                  // sufficient-decrease constant of the line search
-  double backtrack = 0.5;                // step reduction factor
-  double min_step = 1e-12;               // line search gives up below this step length
-  double penalty_initial = 1.0;          // l1 merit penalty, raised to 1.1 |lambda|_inf + 1e-6
+  double armijo = 1e-4;          // sufficient-decrease constant of the line search
+  double backtrack = 0.5;        // step reduction factor
+  double min_step = 1e-12;       // line search gives up below this step length
+  double penalty_initial = 1.0;  // l1 merit penalty, raised to 1.1 |lambda|_inf + 1e-6
   // One l1 penalty weight per row, w_i = max(1.1 |lambda_i|, (w_i + 1.1 |lambda_i|) / 2)
   // (Powell 1978), instead of one uniform, never decreasing weight: rows whose multipliers
   // differ by orders of magnitude (badly scaled problems, HS106) no longer let the largest
   // multiplier amplify the curvature of the others in the merit function.
   bool row_penalties = true;
+  // Exact Hessians: the diagonal shift is relative to the start point's magnitudes,
+  // H + delta diag(1 / max(1, x0_j^2)), instead of H + delta I.
+  bool relative_shift = true;
   double elastic_penalty = 1e4;          // elastic QP: rho = max(elastic_penalty, 10 |lambda|)
   double elastic_regularization = 1e-6;  // eps/2 |s|^2 on the elastic slacks
   bool second_order_correction = true;   // one SOC trial when a full step is rejected
