@@ -12,6 +12,7 @@
 #include "ppfc/kinematics/evaluate.hpp"
 #include "ppfc/nlp/solver.hpp"
 #include "ppfc/problems/ocp.hpp"
+#include "ppfc/problems/residuals.hpp"
 #include "ppfc/sim/faults.hpp"
 #include "ppfc/sim/variants.hpp"
 
@@ -63,6 +64,15 @@ ClosedLoop::ClosedLoop(Scenario scenario, RunOptions options,
         !refused.empty()) {
       throw ScenarioError("solver.backend: solver \"" + solver +
                           "\" refuses its options: " + refused);
+    }
+    // The OCP is built at the first period; a formulation that would not fit is refused
+    // now, so that `simulate` leaves no empty output folder behind.
+    auto terms = make_cost_terms(scenario_, registry_);
+    if (terms.empty()) terms = problems::default_cost_terms(scenario_.ocp);
+    try {
+      problems::check_formulation_memory(scenario_.ocp, world_.chain.num_joints(), terms);
+    } catch (const std::invalid_argument& e) {
+      throw ScenarioError(std::string("ocp: ") + e.what());
     }
   }
 }

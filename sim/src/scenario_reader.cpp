@@ -305,6 +305,7 @@ void read_ocp(Reader r, problems::OcpOptions& o, std::vector<CostTermConfig>& co
       "must be in [0, 0.5)");
   r.boolean("braking_constraint", o.braking_constraint);
   r.number("position_slack_penalty", o.position_slack_penalty, kNonNegative, "must be >= 0");
+  r.number("memory_limit_mib", o.memory_limit_mib, kPositive, "must be > 0");
   r.finish();
   try {
     o.validate();

@@ -189,6 +189,7 @@ void write_ocp_sections(const Scenario& s, ojson& j) {
     r["limit_margin"] = o.limit_margin;
     r["braking_constraint"] = o.braking_constraint;
     r["position_slack_penalty"] = o.position_slack_penalty;
+    r["memory_limit_mib"] = o.memory_limit_mib;
     if (!s.costs.empty()) {
       ojson costs = ojson::array();
       for (const CostTermConfig& c : s.costs) {

@@ -18,16 +18,6 @@ using nlp::Index;
 using nlp::SparsityPattern;
 using nlp::VectorRef;
 
-const char* to_string(Formulation f) {
-  return f == Formulation::kCondensed ? "condensed" : "sparse";
-}
-
-Formulation formulation_from_string(const std::string& name) {
-  if (name == "condensed") return Formulation::kCondensed;
-  if (name == "sparse") return Formulation::kSparse;
-  throw std::invalid_argument("unknown formulation '" + name + "' (known: condensed, sparse)");
-}
-
 void OcpOptions::validate() const {
   auto fail = [](const std::string& what) { throw std::invalid_argument("OCP options: " + what); };
   if (hp < 1 || hp > 1000) fail("hp must be between 1 and 1000, got " + std::to_string(hp));
@@ -46,6 +36,7 @@ void OcpOptions::validate() const {
   if (!std::isfinite(position_slack_penalty) || position_slack_penalty < 0.0) {
     fail("position_slack_penalty must be finite and >= 0");
   }
+  if (!(memory_limit_mib > 0.0)) fail("memory_limit_mib must be > 0");
 }
 
 // --- the prediction (eq. 2) --------------------------------------------------------------
@@ -378,6 +369,7 @@ PpfcOcp::PpfcOcp(kinematics::Chain chain, Path path, OcpOptions options,
   options_.validate();
   if (n_ < 1) throw std::invalid_argument("PPFC OCP: the chain has no moving joint");
   if (terms.empty()) terms = default_cost_terms(options_);
+  check_formulation_memory(options_, n_, terms);  // before the structure is allocated
   const int hp = options_.hp;
 
   impl_->ocp = this;

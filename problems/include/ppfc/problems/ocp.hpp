@@ -53,6 +53,17 @@ struct OcpState {
   std::size_t k0 = 0;     // the controller's current segment
 };
 
+// Bytes the formulation's NLP structure needs (patterns, values, the least-squares terms'
+// Gauss-Newton pairs), from hp, n and the terms alone: the condensed form grows as
+// d n^2 hp^3 (every stage residual reads u_1..u_i), the sparse one linearly in hp.
+double estimate_formulation_bytes(const OcpOptions& options, int num_joints,
+                                  const std::vector<WeightedResidual>& terms);
+// Throws std::invalid_argument naming the formulation, hp and the estimate (and the
+// sparse form's, for the condensed one) when the estimate exceeds
+// options.memory_limit_mib.
+void check_formulation_memory(const OcpOptions& options, int num_joints,
+                              const std::vector<WeightedResidual>& terms);
+
 class PpfcOcp {
  public:
   // `terms` default to paper_cost_terms(options.weights).

@@ -78,6 +78,10 @@ struct OcpOptions {
   // [1/rad] (velocity and acceleration stay hard), so that a measured state outside the
   // feasible set still gives a plan that steers back; 0: hard position limits.
   double position_slack_penalty = 0.0;
+  // Refuse (std::invalid_argument, before allocating) a formulation whose NLP structure
+  // is estimated above this many MiB (estimate_formulation_bytes, ocp.hpp): the condensed
+  // form at hp = 1000 would need hundreds of GiB and end in std::bad_alloc.
+  double memory_limit_mib = 2048.0;
 
   // Throws std::invalid_argument naming the first bad value.
   void validate() const;
