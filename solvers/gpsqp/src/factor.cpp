@@ -100,8 +100,14 @@ double SpdFactor::max_abs_diagonal() const {
 }
 
 void SpdFactor::set_shift_metric(const Vector& x, bool relative) {
-  for (Index j = 0; j < n_; ++j) shift_w_[j] = relative ? 1.0 / std::max(1.0, x[j] * x[j]) : 1.0;
-  factor_ok_ = false;
+  bool changed = false;
+  for (Index j = 0; j < n_; ++j) {
+    const double w = relative ? 1.0 / std::max(1.0, x[j] * x[j]) : 1.0;
+    changed = changed || w != shift_w_[j];
+    shift_w_[j] = w;
+  }
+  // An unchanged metric keeps the factor for reuse (re-solves of one QP).
+  if (changed) factor_ok_ = false;
 }
 
 bool SpdFactor::factor(double shift) {

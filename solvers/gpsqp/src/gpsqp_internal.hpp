@@ -84,7 +84,8 @@ class SpdFactor {
   bool factor(double shift);
   // The shift's metric: H + shift W with W = I, or W = diag(1 / max(1, x_j^2)) (relative):
   // a shift that damps every variable alike relative to its magnitude, for problems whose
-  // variables span orders of magnitude (HS114: 1e-5 to 1.6e4). Invalidates the factor.
+  // variables span orders of magnitude (HS114: 1e-5 to 1.6e4). A changed W invalidates
+  // the factor.
   void set_shift_metric(const Vector& x, bool relative);
   double shift() const { return shift_; }
   void lsolve(double* v) const;                     // v <- L^{-1} P v
