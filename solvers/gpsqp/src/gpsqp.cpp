@@ -68,6 +68,7 @@ struct GpsqpSolver::Impl final : CorrectionQp {
   // Returns true when the model was convexified (exact Hessians).
   bool factor_model(bool allow_convexification);
   QpStatus solve_qp(bool allow_cauchy);
+  LineSearchResult line_search(const nlp::ProblemStructure& s, bool elastic);
   QpStatus solve_elastic(double rho);
   QpStatus solve_correction() override;
   void take_full_multipliers(const Vector& y, Index dim);
@@ -285,6 +286,12 @@ QpStatus GpsqpSolver::Impl::solve_qp(bool allow_cauchy) {
   return st;
 }
 
+LineSearchResult GpsqpSolver::Impl::line_search(const nlp::ProblemStructure& s, bool elastic) {
+  Timer t(timers, &nlp::SolveTimers::line_search);
+  return globalization.search(*eval, s, model, current, trial, step, qp_multipliers.lambda, elastic,
+                              *this, counters, so->print_level);
+}
+
 QpStatus GpsqpSolver::Impl::solve_elastic(double rho) {
   Timer t(timers, &nlp::SolveTimers::qp);
   const QpStatus st = elastic_qp.solve(model, current.jac, rho, qp_settings, *o, step, counters);
@@ -394,23 +401,14 @@ void GpsqpSolver::Impl::iterate(const nlp::ProblemStructure& s, SolveResult& res
       message = "the QP method broke down (dependent working set)";
       return;
     }
-    LineSearchResult ls;
-    {
-      Timer t(timers, &nlp::SolveTimers::line_search);
-      ls = globalization.search(*eval, s, model, current, trial, step, qp_multipliers.lambda,
-                                elastic, *this, counters, so->print_level);
-    }
+    LineSearchResult ls = line_search(s, elastic);
     // The convexified QP's step need not descend when a predicted-active row is inactive
     // (it is pulled towards it; HS66): once, the model again with the diagonal shift.
     if (!ls.accepted && convexified && !elastic) {
       build_model(s);
       factor_model(false);
       qst = solve_qp(true);
-      if (qst == QpStatus::kOptimal || qst == QpStatus::kIterationLimit) {
-        Timer t(timers, &nlp::SolveTimers::line_search);
-        ls = globalization.search(*eval, s, model, current, trial, step, qp_multipliers.lambda,
-                                  false, *this, counters, so->print_level);
-      }
+      if (qst == QpStatus::kOptimal || qst == QpStatus::kIterationLimit) ls = line_search(s, false);
     }
     if (!ls.accepted) {
       // At an acceptable point the merit's decrease is below its evaluation noise (seen on
