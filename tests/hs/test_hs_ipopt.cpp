@@ -37,6 +37,15 @@ constexpr hs::KnownException kKnownExceptions[] = {
      "ends at the vertex x = (3, 0, 4, 0), f = -13, a strict local minimizer (KKT point, "
      "converged); the global one is x* = (0, 3, 0, 4), f* = -15, which the limited-memory "
      "run reaches."},
+    {"HS105", HessianChoice::kQuasiNewton, 1136.307235,
+     "limited-memory BFGS reaches f* but hits the 3000-iteration cap without meeting the "
+     "tolerance (the likelihood is flat along the mixture weights)."},
+    {"HS108", HessianChoice::kExact, -0.6749814279,
+     "from x0 = 1 Ipopt ends at a local maximiser of the hexagon area, f = -0.67498 (a KKT "
+     "point, converged); the published x* (f* = -sqrt(3)/2) is the regular hexagon, which "
+     "gpsqp's exact-Hessian run reaches."},
+    {"HS108", HessianChoice::kQuasiNewton, -0.6749814279,
+     "as with the exact Hessian: the local solution f = -0.67498."},
 };
 
 hs::ResultTable& g_table = hs::add_result_table(
@@ -50,7 +59,11 @@ TEST_P(HsIpopt, ReachesThePublishedOptimum) {
   const auto& [name, hessian] = GetParam();
   const auto& info = hs::find_hs_problem(name);
   auto problem = info.build();
-  auto solver = nlp::make_solver("ipopt", hs::solver_options(hessian));
+  nlp::SolverOptions options = hs::solver_options(hessian);
+  // Unrelaxed bounds: Ipopt widens each by 1e-8 max(1, |bound|), which exceeds the
+  // harness's 1e-6 feasibility at HS114's x5 <= 2000 (active).
+  options.backend["bound_relax_factor"] = 0.0;
+  auto solver = nlp::make_solver("ipopt", options);
   const nlp::SolveResult r = solver->solve(*problem);
 
   const auto* exception = hs::find_exception(kKnownExceptions, name, hessian);
