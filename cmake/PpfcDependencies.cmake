@@ -97,6 +97,29 @@ macro(ppfc_find_json)
   endif()
 endmacro()
 
+# Embree 3 (libembree-dev): the BVH of MeshSurface (rays, closest points). Its CMake
+# package defines the target `embree`, wrapped as ppfc_dep::embree.
+macro(ppfc_find_embree)
+  if(NOT TARGET ppfc_dep::embree)
+    ppfc_find(embree 3.13)
+    add_library(ppfc_dep::embree INTERFACE IMPORTED GLOBAL)
+    target_link_libraries(ppfc_dep::embree INTERFACE embree)
+  endif()
+endmacro()
+
+# nanoflann (libnanoflann-dev, header only): the kd-tree of PointCloudSurface. Debian's
+# CMake package exports nanoflann::nanoflann; a plain header search keeps it simple.
+macro(ppfc_find_nanoflann)
+  if(NOT TARGET ppfc_dep::nanoflann)
+    find_path(PPFC_NANOFLANN_INCLUDE_DIR nanoflann.hpp)
+    if(NOT PPFC_NANOFLANN_INCLUDE_DIR)
+      ppfc_dependency_missing("nanoflann (nanoflann.hpp)")
+    endif()
+    add_library(ppfc_dep::nanoflann INTERFACE IMPORTED GLOBAL)
+    target_include_directories(ppfc_dep::nanoflann SYSTEM INTERFACE ${PPFC_NANOFLANN_INCLUDE_DIR})
+  endif()
+endmacro()
+
 # What each component needs of the outside world (the ppfc components it builds on are
 # listed in ppfcConfig.cmake.in).
 set(PPFC_COMPONENT_DEPENDENCIES_nlp eigen)
@@ -106,10 +129,10 @@ set(PPFC_COMPONENT_DEPENDENCIES_ipopt ipopt)
 set(PPFC_COMPONENT_DEPENDENCIES_gpsqp eigen cholmod)
 set(PPFC_COMPONENT_DEPENDENCIES_solvers)
 set(PPFC_COMPONENT_DEPENDENCIES_control eigen)
-set(PPFC_COMPONENT_DEPENDENCIES_sim json)
+set(PPFC_COMPONENT_DEPENDENCIES_sim json embree nanoflann)
 
 macro(ppfc_find_all_dependencies)
-  foreach(_dep eigen ipopt cholmod urdfdom tinyxml json)
+  foreach(_dep eigen ipopt cholmod urdfdom tinyxml json embree nanoflann)
     cmake_language(CALL ppfc_find_${_dep})
   endforeach()
 endmacro()

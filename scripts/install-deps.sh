@@ -16,6 +16,8 @@ run_packages=(
   nlohmann-json3-dev                   # JSON in/out (problem files, summaries)
   libcli11-dev                         # command-line parsing with subcommands
   gnuplot-nox                          # plots (SVG) for reports and the simulation
+  libembree-dev                        # BVH ray casts and closest points on meshes
+  libnanoflann-dev                     # kd-tree of point clouds (normals, implicit surface)
 )
 test_packages=(
   libbenchmark-dev libgtest-dev libgmock-dev  # Google Benchmark, GoogleTest

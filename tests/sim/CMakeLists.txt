@@ -29,3 +29,6 @@ if(TARGET ppfc_cli)
       --base base_link --tip tool0 --tool 0,0,0.1 --quiet)
   set_tests_properties(campaign.ur5e_campaign_is_safe PROPERTIES TIMEOUT 900)
 endif()
+
+# Surfaces from scans (issue 19, docs/mesh.md): meshes, point clouds, the planner.
+ppfc_add_test(ppfc_mesh_tests SOURCES test_mesh_surface.cpp LIBS ppfc::sim)
