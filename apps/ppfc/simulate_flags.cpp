@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cctype>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -66,8 +67,17 @@ json perpendicular(const json& n) {
 }
 
 // --surface plane:ox,oy,oz:nx,ny,nz | cylinder:px,py,pz:ax,ay,az:radius |
-// ellipsoid:cx,cy,cz:a,b,c | a shape name alone (its parameters from the scenario).
+// ellipsoid:cx,cy,cz:a,b,c | a shape name alone (its parameters from the scenario) |
+// a scan file (.stl, .ply, .obj, .xyz).
 json surface_patch(const std::string& spec, json& calibration) {
+  // A scan file (docs/mesh.md): the scenario's surface.scan frame and scale are kept.
+  std::string ext = std::filesystem::path(spec).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return std::tolower(c); });
+  if (ext == ".stl" || ext == ".ply" || ext == ".obj" || ext == ".xyz") {
+    return {{"shape", "scan"},
+            {"scan", {{"file", std::filesystem::absolute(spec).lexically_normal().string()}}}};
+  }
   const std::vector<std::string> parts = split(spec, ':');
   const std::string& shape = parts.front();
   const auto expect = [&](std::size_t n, const char* form) {
@@ -215,7 +225,8 @@ void add_robot_path_flags(CLI::App& sub, RobotPathFlags& f) {
       ->check(CLI::ExistingFile);
   sub.add_option("--surface", f.surface,
                  "plane:ox,oy,oz:nx,ny,nz | cylinder:px,py,pz:ax,ay,az:radius | "
-                 "ellipsoid:cx,cy,cz:a,b,c (default with --path: the plane of the path)");
+                 "ellipsoid:cx,cy,cz:a,b,c | a scan file .stl/.ply/.obj/.xyz (surface.shape scan, "
+                 "the scenario's surface.scan frame) (default with --path: the plane of the path)");
 }
 
 sim::Scenario load_scenario_with_flags(const std::string& scenario_file, const RobotPathFlags& f,

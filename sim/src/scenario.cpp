@@ -53,10 +53,11 @@ template <class E, std::size_t N>
 using NameTable = std::array<std::pair<E, const char*>, N>;
 
 // One table per type, in the order error messages list the names.
-constexpr NameTable<SurfaceShape, 4> kSurfaceShapes{{{SurfaceShape::kCylinder, "cylinder"},
+constexpr NameTable<SurfaceShape, 5> kSurfaceShapes{{{SurfaceShape::kCylinder, "cylinder"},
                                                      {SurfaceShape::kEllipsoid, "ellipsoid"},
                                                      {SurfaceShape::kPlane, "plane"},
-                                                     {SurfaceShape::kFillet, "fillet"}}};
+                                                     {SurfaceShape::kFillet, "fillet"},
+                                                     {SurfaceShape::kScan, "scan"}}};
 constexpr NameTable<PathSource, 3> kPathSources{
     {{PathSource::kRaster, "raster"}, {PathSource::kCsv, "csv"}, {PathSource::kFillet, "fillet"}}};
 constexpr NameTable<ExternalControllerKind, 3> kExternalKinds{

@@ -203,6 +203,9 @@ std::string json_error(const json::exception& e, std::string_view text);
 json parse_json_text(std::string_view text, const std::string& source);
 /// `name` against `base` (relative names), normalised; empty stays empty.
 std::string resolve_file(const std::string& name, const std::filesystem::path& base);
+/// surface.scan (scenario_scan.cpp): `required` when surface.shape is "scan".
+void read_scan(Reader r, ScanParams& c, bool required, const std::filesystem::path& base);
+[[nodiscard]] ojson scan_json(const ScanParams& c);
 /// {"translation": [...], "rotation": [[...], [...], [...]]} (scenario_writer.cpp).
 ojson transform_json(const Eigen::Isometry3d& transform);
 

@@ -79,8 +79,9 @@ void require_transverse(const Reader& s, const char* key, const Eigen::Vector3d&
   }
 }
 
-void read_surface(Reader r, SurfaceConfig& c) {
+void read_surface(Reader r, SurfaceConfig& c, const std::filesystem::path& base) {
   r.choice("shape", c.shape);
+  read_scan(r.object("scan"), c.scan, c.shape == SurfaceShape::kScan, base);
   {
     Reader s = r.object("fillet");
     s.vec3("origin", c.fillet.origin);
@@ -501,7 +502,7 @@ Scenario read_scenario(const json& root, const std::string& source,
   r.string("description", s.description);
   read_robot(r.object("robot"), s.robot, base_directory);
   forget_panda_defaults(r, s);
-  read_surface(r.object("surface"), s.surface);
+  read_surface(r.object("surface"), s.surface, base_directory);
   read_path(r.object("path"), s.path, base_directory);
   bool check_transform = false;
   json transform;
@@ -539,7 +540,7 @@ OcpProblemFile parse_ocp_problem(std::string_view text, std::string_view source_
   Reader r(source, root, "");
   read_robot(r.object("robot"), s.robot, base_directory);
   forget_panda_defaults(r, s);
-  read_surface(r.object("surface"), s.surface);
+  read_surface(r.object("surface"), s.surface, base_directory);
   read_path(r.object("path"), s.path, base_directory);
   read_ocp(r.object("ocp"), s.ocp, s.costs, registry);
   {

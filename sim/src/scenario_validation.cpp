@@ -161,7 +161,8 @@ void check_scenario(const Reader& r, const json& root, const std::string& source
     r.fail_at("path.source",
               "a raster on the fillet crosses the joint: use \"fillet\" (or \"csv\")");
   }
-  if (s.path.source == PathSource::kRaster) {
+  // A scan's raster is checked when it is planned (every point must find the surface).
+  if (s.path.source == PathSource::kRaster && s.surface.shape != SurfaceShape::kScan) {
     try {
       (void)raster_area(*make_nominal_surface(s), s.path.raster);
     } catch (const std::exception& e) {

@@ -117,6 +117,7 @@ void write_world_sections(const Scenario& s, ojson& j) {
     r["plane"] = ojson{{"origin", vec3_json(c.plane.origin)},
                        {"normal", vec3_json(c.plane.normal)},
                        {"u_direction", vec3_json(c.plane.u_direction)}};
+    if (c.shape == SurfaceShape::kScan) r["scan"] = detail::scan_json(c.scan);
     if (c.shape == SurfaceShape::kFillet) {
       r["fillet"] = ojson{{"origin", vec3_json(c.fillet.origin)},
                           {"joint_direction", vec3_json(c.fillet.joint_direction)},

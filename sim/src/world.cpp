@@ -13,6 +13,7 @@
 #include "ppfc/kinematics/evaluate.hpp"
 #include "ppfc/kinematics/panda.hpp"
 #include "ppfc/problems/residuals.hpp"
+#include "ppfc/sim/planner.hpp"
 #include "ppfc/sim/raster.hpp"
 
 namespace ppfc::sim {
@@ -20,6 +21,10 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 constexpr int kStartSeeds = 16;  // IK retries after simulation.start.seed
+
+std::shared_ptr<const Surface> load_scan(const ScanParams& c, const std::string& file) {
+  return load_scanned_surface(file, {c.frame_origin, c.frame_normal, c.frame_u_direction}, c.scale);
+}
 
 }  // namespace
 
@@ -82,12 +87,23 @@ std::shared_ptr<const Surface> make_nominal_surface(const Scenario& s) {
       return std::make_shared<Plane>(c.plane.origin, c.plane.normal, c.plane.u_direction);
     case SurfaceShape::kFillet:
       return std::make_shared<Fillet>(c.fillet.origin, c.fillet.joint_direction, c.fillet.bisector);
+    case SurfaceShape::kScan:
+      return load_scan(c.scan, c.scan.file);
   }
   throw ScenarioError("surface.shape: unknown shape");
 }
 
 std::shared_ptr<const Surface> make_true_surface(const Scenario& s) {
-  return std::make_shared<TransformedSurface>(make_nominal_surface(s), s.calibration.transform());
+  return make_true_surface(s, make_nominal_surface(s));
+}
+
+std::shared_ptr<const Surface> make_true_surface(const Scenario& s,
+                                                 std::shared_ptr<const Surface> nominal) {
+  // A second scan as the truth (surface.scan.true_file), else the nominal one, moved.
+  if (s.surface.shape == SurfaceShape::kScan && !s.surface.scan.true_file.empty()) {
+    nominal = load_scan(s.surface.scan, s.surface.scan.true_file);
+  }
+  return std::make_shared<TransformedSurface>(std::move(nominal), s.calibration.transform());
 }
 
 namespace {
@@ -104,6 +120,23 @@ problems::Path make_path_points(const Scenario& s) {
     }
     case PathSource::kRaster:
       break;
+  }
+  if (s.surface.shape == SurfaceShape::kScan) {
+    // The planner checks that every point finds the surface (a hole, off the scan).
+    const RasterOptions& r = s.path.raster;
+    PlanOptions o;
+    o.center_u = r.center_u;
+    o.center_v = r.center_v;
+    o.width = r.area_width;
+    o.length = r.area_length;
+    o.spacing = r.line_spacing;
+    o.point_spacing = r.point_spacing;
+    o.height = r.height;
+    try {
+      return plan_path(*make_nominal_surface(s), o);
+    } catch (const std::invalid_argument& e) {
+      throw ScenarioError(std::string("path.raster: ") + e.what());
+    }
   }
   return generate_raster_path(*make_nominal_surface(s), s.path.raster);
 }
@@ -218,7 +251,7 @@ IkResult solve_start(const Scenario& s, const kinematics::Chain& chain,
 World build_world(const Scenario& s) {
   kinematics::Chain chain = make_chain(s);
   auto nominal = make_nominal_surface(s);
-  auto truth = make_true_surface(s);
+  auto truth = make_true_surface(s, nominal);
   problems::Path path = make_path(s);
   IkResult ik = solve_start(s, chain, path);
   if (!ik.success) {

@@ -70,7 +70,7 @@ struct RobotConfig {
 };
 
 // ---- the enum-like fields ---------------------------------------------------------
-enum class SurfaceShape { kCylinder, kEllipsoid, kPlane, kFillet };
+enum class SurfaceShape { kCylinder, kEllipsoid, kPlane, kFillet, kScan };
 enum class PathSource { kRaster, kCsv, kFillet };  // "raster" | "csv" | "fillet"
 enum class ExternalControllerKind { kLayerHeight, kContactForce, kNone };
 enum class ControllerKind { kPpfc, kTracking };  // "tracking": the time-parameterised baseline
@@ -120,8 +120,19 @@ struct FilletParams {
   Eigen::Vector3d joint_direction{0.0, 1.0, 0.0};  // along the joint
   Eigen::Vector3d bisector{0.0, 0.0, 1.0};         // into the free space between the plates
 };
+/// A scanned surface (docs/mesh.md): a mesh or point-cloud file and its projection
+/// frame (the (u, v) of path.raster).
+struct ScanParams {
+  std::string file;       // .stl/.ply/.obj mesh or .ply/.xyz cloud (relative: to the scenario)
+  std::string true_file;  // optional second scan as the truth (before the calibration error)
+  double scale = 1.0;     // multiplies the file's coordinates (0.001: millimetres)
+  Eigen::Vector3d frame_origin{0.45, 0.0, 0.40};
+  Eigen::Vector3d frame_normal{0.0, 0.0, 1.0};
+  Eigen::Vector3d frame_u_direction{1.0, 0.0, 0.0};
+};
 struct SurfaceConfig {
   SurfaceShape shape = SurfaceShape::kCylinder;
+  ScanParams scan;  // written only when shape is "scan"
   CylinderParams cylinder;
   EllipsoidParams ellipsoid;
   PlaneParams plane;

@@ -25,6 +25,10 @@ namespace ppfc::sim {
 [[nodiscard]] std::shared_ptr<const Surface> make_nominal_surface(const Scenario& scenario);
 /// The nominal surface moved by the calibration error.
 [[nodiscard]] std::shared_ptr<const Surface> make_true_surface(const Scenario& scenario);
+/// The same from an already built nominal surface (a scan is loaded once); with
+/// surface.scan.true_file, that second scan moved by the calibration error.
+[[nodiscard]] std::shared_ptr<const Surface> make_true_surface(
+    const Scenario& scenario, std::shared_ptr<const Surface> nominal);
 /// The raster on the nominal surface, the fillet's weld path, or the CSV file.
 [[nodiscard]] problems::Path make_path(const Scenario& scenario);
 [[nodiscard]] RobotOptions make_robot_options(const Scenario& scenario);
