@@ -82,7 +82,8 @@ void append_stroke(const Surface& s, const std::vector<Eigen::Vector2d>& poly, c
     arc[i] = arc[i - 1] + (p - prev).norm();
     prev = p;
   }
-  const int m = std::max(1, static_cast<int>(std::ceil(arc.back() / o.point_spacing - 1e-9)));
+  const int m = std::max(
+      1, static_cast<int>(std::ceil(arc.back() / o.point_spacing - 1e-4)));  // as raster.cpp
   std::size_t j = 0;
   for (int k = skip_first ? 1 : 0; k <= m; ++k) {
     const double target = arc.back() * k / m;

@@ -61,6 +61,8 @@ void RasterOptions::validate() const {
 
 namespace {
 
+constexpr double kSpacingTolerance = 1e-4;  // of a point spacing: 0.1 um per mm
+
 // (u, v) from (along-line, across-line) coordinates.
 Eigen::Vector2d to_uv(const RasterOptions& o, double along, double across) {
   return o.lines_along == LineDirection::kU ? Eigen::Vector2d(along, across)
@@ -135,7 +137,10 @@ Raster generate_raster(const Surface& surface, const RasterOptions& o) {
       p_prev = p;
     }
     const double total = arc.back();
-    const int m = std::max(1, static_cast<int>(std::ceil(total / o.point_spacing - 1e-9)));
+    // A line whose length is a whole number of point spacings (the default 28 mm at
+    // 1 mm) keeps that count when a mesh measures it 1e-5 longer (kSpacingTolerance).
+    const int m =
+        std::max(1, static_cast<int>(std::ceil(total / o.point_spacing - kSpacingTolerance)));
     std::size_t j = 0;
     for (int s = 0; s <= m; ++s) {
       double a = 0.0;

@@ -31,4 +31,4 @@ if(TARGET ppfc_cli)
 endif()
 
 # Surfaces from scans (issue 19, docs/mesh.md): meshes, point clouds, the planner.
-ppfc_add_test(ppfc_mesh_tests SOURCES test_mesh_surface.cpp LIBS ppfc::sim)
+ppfc_add_test(ppfc_mesh_tests SOURCES test_mesh_surface.cpp test_planner.cpp LIBS ppfc::sim)

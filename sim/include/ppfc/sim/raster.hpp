@@ -6,7 +6,7 @@
 // surface.hpp), W = area_width along the raster lines, L = area_length across them.
 // Lines are line_spacing apart (the last one exactly at the far edge: the spacing is
 // L / ceil(L / line_spacing) <= line_spacing); along a line, points are equally spaced
-// in 3-D arc length on the surface, at most point_spacing apart, both line ends
+// in 3-D arc length on the surface, at most point_spacing (1 + 1e-4) apart, both line ends
 // included. Consecutive lines run in opposite directions (zig-zag), starting at
 // start_corner. Each point lies `height` above the surface along its outward normal;
 // its desired tool axis n_d is the INWARD normal (the tool points at the surface).
