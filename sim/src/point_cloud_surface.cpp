@@ -152,9 +152,10 @@ PointCloudSurface::PointCloudSurface(PointCloud cloud, const ProjectionFrame& fr
   }
   if (options.normal_neighbours < 3 || options.surface_neighbours < 1 ||
       options.normal_neighbours > kMaxCloudNeighbours ||
-      options.surface_neighbours > kMaxCloudNeighbours || !(options.support_spacings > 0)) {
+      options.surface_neighbours > kMaxCloudNeighbours || !(options.support_spacings > 0) ||
+      !(options.smoothing_spacings > 0)) {
     throw SurfaceError(
-        "point cloud options: neighbours in [3, 64] and support_spacings > 0 required");
+        "point cloud options: neighbours in [3, 64], support and smoothing spacings > 0 required");
   }
   auto index = std::make_shared<Index>();
   index->options = options;
@@ -185,7 +186,7 @@ PointCloudSurface::PointCloudSurface(PointCloud cloud, const ProjectionFrame& fr
   if (!(index->h > 0.0))
     throw SurfaceError("point cloud: most points are duplicates (zero spacing)");
   index->support = options.support_spacings * index->h;
-  index->sigma2 = 4.0 * index->h * index->h;
+  index->sigma2 = std::pow(options.smoothing_spacings * index->h, 2);
   set_frame(frame, index->lo, index->hi);
   index_ = std::move(index);
 }

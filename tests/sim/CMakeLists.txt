@@ -32,3 +32,9 @@ endif()
 
 # Surfaces from scans (issue 19, docs/mesh.md): meshes, point clouds, the planner.
 ppfc_add_test(ppfc_mesh_tests SOURCES test_mesh_surface.cpp test_planner.cpp LIBS ppfc::sim)
+if(TARGET ppfc_cli)
+  ppfc_add_test(ppfc_scan_closed_loop_tests SOURCES test_scan_closed_loop.cpp
+    LIBS nlohmann_json::nlohmann_json)
+  add_dependencies(ppfc_scan_closed_loop_tests ppfc_cli)
+  target_compile_definitions(ppfc_scan_closed_loop_tests PRIVATE PPFC_CLI="$<TARGET_FILE:ppfc_cli>")
+endif()

@@ -94,18 +94,19 @@ class MeshSurface final : public ProjectedSurface {
 
 inline constexpr int kMaxCloudNeighbours = 64;
 
-struct PointCloudOptions {      // neighbour counts <= kMaxCloudNeighbours
-  int normal_neighbours = 32;   // k of the PCA normal estimation
-  int surface_neighbours = 32;  // neighbours of the implicit surface
+struct PointCloudOptions {          // neighbour counts <= kMaxCloudNeighbours
+  int normal_neighbours = 32;       // k of the PCA normal estimation
+  int surface_neighbours = 64;      // neighbours of the implicit surface
+  double smoothing_spacings = 4.5;  // sigma of the weights, in median spacings h
   /// The implicit surface exists where the nearest point is closer than this many median
   /// nearest-neighbour spacings (elsewhere: a hole or off the cloud).
   double support_spacings = 3.0;
 };
 
 /// A point cloud as the zero set of f(x) = sum_i w_i n_i . (x - p_i) / sum_i w_i over the
-/// `surface_neighbours` nearest points, w_i = exp(-|x - p_i|^2 / sigma^2), sigma = 2 h
-/// (h = the median nearest-neighbour spacing): a smoothed, noise-averaging surface
-/// (Hoppe-like). Normals: the file's, or PCA over `normal_neighbours` points oriented
+/// `surface_neighbours` nearest points, w_i = exp(-|x - p_i|^2 / sigma^2), sigma =
+/// smoothing_spacings h (h = the median nearest-neighbour spacing): a smoothed, noise-averaging
+/// surface (Hoppe-like). Normals: the file's, or PCA over `normal_neighbours` points oriented
 /// consistently by propagation along a minimum spanning tree of the k-neighbour graph
 /// (weights 1 - |n_i . n_j|, Hoppe et al. 1992), seeded at the point furthest along the
 /// frame normal, oriented towards it. Each connected part of the graph is seeded the
