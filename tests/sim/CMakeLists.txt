@@ -31,7 +31,8 @@ if(TARGET ppfc_cli)
 endif()
 
 # Surfaces from scans (issue 19, docs/mesh.md): meshes, point clouds, the planner.
-ppfc_add_test(ppfc_mesh_tests SOURCES test_mesh_surface.cpp test_planner.cpp LIBS ppfc::sim)
+ppfc_add_test(ppfc_mesh_tests SOURCES test_mesh_surface.cpp test_planner.cpp test_scan_scenario.cpp
+  LIBS ppfc::sim)
 if(TARGET ppfc_cli)
   ppfc_add_test(ppfc_scan_closed_loop_tests SOURCES test_scan_closed_loop.cpp
     LIBS nlohmann_json::nlohmann_json)
