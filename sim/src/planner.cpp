@@ -159,8 +159,10 @@ Raster plan_pattern(const Surface& surface, const PlanOptions& o) {
       break;
   }
   RasterOptions r;
-  r.area_width = o.width;
-  r.area_length = o.length;
+  r.area_width = o.lines_along == LineDirection::kU ? o.width : o.length;
+  r.area_length = o.lines_along == LineDirection::kU ? o.length : o.width;
+  r.lines_along = o.lines_along;
+  r.start_corner = o.start_corner;
   r.line_spacing = o.spacing;
   r.point_spacing = o.point_spacing;
   r.height = o.height;

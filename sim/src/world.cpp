@@ -127,8 +127,10 @@ problems::Path make_path_points(const Scenario& s) {
     PlanOptions o;
     o.center_u = r.center_u;
     o.center_v = r.center_v;
-    o.width = r.area_width;
-    o.length = r.area_length;
+    o.width = r.lines_along == LineDirection::kU ? r.area_width : r.area_length;
+    o.length = r.lines_along == LineDirection::kU ? r.area_length : r.area_width;
+    o.lines_along = r.lines_along;
+    o.start_corner = r.start_corner;
     o.spacing = r.line_spacing;
     o.point_spacing = r.point_spacing;
     o.height = r.height;

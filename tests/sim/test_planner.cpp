@@ -72,6 +72,20 @@ TEST(Planner, SphereMeshReproducesTheAnalyticRaster) {
   const Deviation d = compare(planned, reference);
   EXPECT_EQ(planned.points.size(), reference.points.size());
   std::cout << "sphere mesh: " << d.position * 1e3 << " mm, " << d.axis_deg << " deg\n";
+  // Lines along v from another corner, on a 20 x 28 mm region: the same correspondence.
+  RasterOptions rv;
+  rv.lines_along = LineDirection::kV;
+  rv.start_corner = StartCorner::kMaxUMinV;
+  rv.area_width = 0.028;   // along the lines (v)
+  rv.area_length = 0.020;  // across (u)
+  PlanOptions pv;
+  pv.lines_along = LineDirection::kV;
+  pv.start_corner = StartCorner::kMaxUMinV;
+  pv.width = 0.020;   // along u
+  pv.length = 0.028;  // along v
+  const Deviation dv = compare(plan_pattern(mesh, pv), generate_raster(exact, rv));
+  EXPECT_LT(dv.position, 1e-5);
+  EXPECT_LT(dv.axis_deg, 0.1);
   EXPECT_LT(d.position, 1e-5);
   EXPECT_LT(d.axis_deg, 0.1);
 }

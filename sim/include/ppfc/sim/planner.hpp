@@ -6,7 +6,7 @@
 // inward normal.
 //
 // Patterns over the region [c_u - W/2, c_u + W/2] x [c_v - L/2, c_v + L/2]:
-//   raster  the zig-zag of raster.hpp (lines along u, `spacing` apart across them);
+//   raster  the zig-zag of raster.hpp (lines along `lines_along`, `spacing` apart);
 //   spiral  the Archimedean spiral r = spacing theta / (2 pi) from the centre out to
 //           min(W, L)/2 (one continuous stroke, rings `spacing` apart);
 //   contour concentric rectangles from the boundary inward, `spacing` apart, each
@@ -37,7 +37,10 @@ struct PlanOptions {
   double spacing = 0.002;                 // [m] between lines / rings / contours
   double point_spacing = 0.001;           // [m] largest distance between points
   double height = 0.0008;                 // [m] above the surface along its normal
-  void validate() const;                  // throws std::invalid_argument
+  // raster only (raster.hpp): which parameter the lines follow and where they start.
+  LineDirection lines_along = LineDirection::kU;
+  StartCorner start_corner = StartCorner::kMinUMinV;
+  void validate() const;  // throws std::invalid_argument
 };
 
 /// The planned points (Raster's fields: points, inward axes, (u, v), stroke index).
