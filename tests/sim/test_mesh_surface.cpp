@@ -194,6 +194,48 @@ TEST(MeshIo, BadFilesAreRefusedNamingFileAndProblem) {
   expect_refused("x.dae", "<xml/>", "unknown mesh format");
 }
 
+TEST(MeshIo, ObjPolygonsNegativeIndicesNonManifoldEdges) {
+  // A quad (fan-split), a triangle by negative indices, and three triangles on one edge.
+  std::ofstream(temp("poly.obj")) << "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1/1 2/2 3/3 4/4\n"
+                                     "v 0 0 1\nf -5 -4 -1\nv 1 0 -1\nf 1 2 6\n";
+  const TriangleMesh m = read_mesh(temp("poly.obj"));
+  EXPECT_EQ(m.report.triangles_read, 4u);
+  EXPECT_EQ(m.report.non_manifold_edges, 1u);  // edge 1-2 has three triangles
+}
+
+TEST(MeshIo, PointCloudFiles) {
+  PointCloud c;
+  for (int i = 0; i < 20; ++i) {
+    c.points.emplace_back(0.001 * i, 0.002 * (i % 3), 0.0);
+    c.normals.push_back(Vector3d::UnitZ());
+  }
+  write_ply(temp("cloud.ply"), c);
+  const PointCloud r = read_point_cloud(temp("cloud.ply"));
+  ASSERT_EQ(r.points.size(), 20u);
+  EXPECT_EQ(r.normals.size(), 20u);
+  EXPECT_EQ(r.points[7], c.points[7]);
+  {
+    std::ofstream xyz(temp("cloud.xyz"));
+    for (int i = 0; i < 20; ++i) xyz << i << " " << i % 3 << " 0   # mm\n";
+  }
+  const PointCloud mm = read_point_cloud(temp("cloud.xyz"), 1e-3);
+  EXPECT_DOUBLE_EQ(mm.points[5].x(), 0.005);
+  EXPECT_TRUE(mm.normals.empty());
+  auto refused = [](const std::string& name, const std::string& text, const std::string& what) {
+    std::ofstream(temp(name)) << text;
+    try {
+      (void)read_point_cloud(temp(name));
+      ADD_FAILURE() << name;
+    } catch (const MeshError& e) {
+      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+    }
+  };
+  refused("few.xyz", "0 0 0\n1 0 0\n", "at least 16 points");
+  refused("bad.xyz", "0 0 0\n1 0\n", "line 2: expected 3 or 6 numbers");
+  refused("zero.xyz", "0 0 0 0 0 0\n", "zero or non-finite normal");
+  refused("mixed.xyz", "0 0 0 0 0 1\n1 0 0\n", "normals on some lines only");
+}
+
 TEST(PointCloudSurface, EstimatedNormalsAreOrientedAndTheSurfaceAveragesNoise) {
   const TriangleMesh m = make_cylinder_mesh(kR, kAxisPoint, Vector3d::UnitY(), 0.1, 720, 100);
   const Cylinder exact(kR, kAxisPoint, Vector3d::UnitY());
