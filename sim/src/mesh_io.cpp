@@ -2,6 +2,7 @@
 // STL, PLY, OBJ and XYZ. Every error names the file; sizes are checked against the file
 // before anything is allocated.
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <cctype>
 #include <charconv>
@@ -367,15 +368,22 @@ PlyData read_ply(const std::filesystem::path& file, const std::string& data, dou
                        std::to_string(data.size() - cur.pos) + " left");
       }
     }
-    int ix = -1, in = -1, iface = -1;
+    // Columns of x, y, z and nx, ny, nz by name (any order), -1 if absent.
+    std::array<int, 6> col{-1, -1, -1, -1, -1, -1};
+    int iface = -1;
+    static const std::array<const char*, 6> kNames = {"x", "y", "z", "nx", "ny", "nz"};
     for (int k = 0; k < static_cast<int>(e.properties.size()); ++k) {
       const std::string& n = e.properties[static_cast<std::size_t>(k)].name;
-      if (n == "x") ix = k;
-      if (n == "nx") in = k;
+      for (std::size_t c = 0; c < 6; ++c) {
+        if (n == kNames[c]) col[c] = k;
+      }
       if (n == "vertex_indices" || n == "vertex_index") iface = k;
     }
     const bool vertex = e.name == "vertex";
-    if (vertex && ix < 0) fail(file, "PLY vertex element without x, y, z");
+    if (vertex && (col[0] < 0 || col[1] < 0 || col[2] < 0)) {
+      fail(file, "PLY vertex element without x, y, z");
+    }
+    const bool has_normals = col[3] >= 0 && col[4] >= 0 && col[5] >= 0;
     std::vector<double> row(e.properties.size(), 0.0);
     std::vector<std::uint32_t> poly;
     for (std::size_t i = 0; i < e.count; ++i) {
@@ -398,11 +406,11 @@ PlyData read_ply(const std::filesystem::path& file, const std::string& data, dou
         }
       }
       if (vertex) {
-        out.points.push_back(vertex_or_fail(file, &row[static_cast<std::size_t>(ix)], scale, i));
-        if (in >= 0) {
-          const Eigen::Vector3d nrm(row[static_cast<std::size_t>(in)],
-                                    row[static_cast<std::size_t>(in) + 1],
-                                    row[static_cast<std::size_t>(in) + 2]);
+        auto at = [&](std::size_t c) { return row[static_cast<std::size_t>(col[c])]; };
+        const double xyz[3] = {at(0), at(1), at(2)};
+        out.points.push_back(vertex_or_fail(file, xyz, scale, i));
+        if (has_normals) {
+          const Eigen::Vector3d nrm(at(3), at(4), at(5));
           if (!nrm.allFinite() || nrm.norm() < 1e-12)
             fail(file, "vertex " + std::to_string(i) + ": zero or non-finite normal");
           out.normals.push_back(nrm.normalized());

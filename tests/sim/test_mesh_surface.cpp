@@ -230,6 +230,17 @@ TEST(MeshIo, PointCloudFiles) {
       EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
     }
   };
+  {  // ascii PLY, columns in another order, an extra property
+    std::ofstream ply(temp("ascii.ply"));
+    ply << "ply\nformat ascii 1.0\ncomment x\nelement vertex 16\nproperty float nz\nproperty float "
+           "z\n"
+           "property uchar red\nproperty float y\nproperty float x\nproperty float nx\n"
+           "property float ny\nend_header\n";
+    for (int i = 0; i < 16; ++i) ply << "2 " << i << " 255 0.5 0.25 0 0\n";
+  }
+  const PointCloud a = read_point_cloud(temp("ascii.ply"));
+  EXPECT_EQ(a.points[3], Vector3d(0.25, 0.5, 3.0));
+  EXPECT_EQ(a.normals[3], Vector3d::UnitZ());
   refused("few.xyz", "0 0 0\n1 0 0\n", "at least 16 points");
   refused("bad.xyz", "0 0 0\n1 0\n", "line 2: expected 3 or 6 numbers");
   refused("zero.xyz", "0 0 0 0 0 0\n", "zero or non-finite normal");

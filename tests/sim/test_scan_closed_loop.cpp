@@ -37,19 +37,19 @@ CliRun run(const std::string& args) {
   return r;
 }
 
-// The inputs, once per test program.
-const fs::path& inputs() {
-  static const fs::path dir = [] {
-    const fs::path d = fs::temp_directory_path() / "ppfc_scan_closed_loop";
-    fs::remove_all(d);
-    const CliRun r = run("make-forearm --out " + d.string());
-    EXPECT_EQ(r.status, 0) << r.output;
-    for (const char* s : {"forearm_scan.json", "forearm_point_cloud.json"}) {
-      fs::copy_file(fs::path(PPFC_SOURCE_DIR) / "scenarios" / s, d / s);
-    }
-    return d;
-  }();
-  return dir;
+// The inputs, in a folder of each test's own (ctest runs the cases in parallel, each in
+// its own process).
+fs::path inputs() {
+  const fs::path d =
+      fs::temp_directory_path() / (std::string("ppfc_scan_closed_loop_") +
+                                   ::testing::UnitTest::GetInstance()->current_test_info()->name());
+  fs::remove_all(d);
+  const CliRun r = run("make-forearm --out " + d.string());
+  EXPECT_EQ(r.status, 0) << r.output;
+  for (const char* s : {"forearm_scan.json", "forearm_point_cloud.json"}) {
+    fs::copy_file(fs::path(PPFC_SOURCE_DIR) / "scenarios" / s, d / s);
+  }
+  return d;
 }
 
 nlohmann::json simulate(const std::string& args, const fs::path& out) {
