@@ -61,8 +61,9 @@ execute_process(COMMAND ${ppfc_program} simulate --quiet --duration 2
   --plugin ${WORK_DIR}/tutorial/build/liblead_angle.so
   --scenario ${WORK_DIR}/tutorial/lead_angle.json --out ${WORK_DIR}/tutorial/run
   RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-# 2 s of the 91 s path: not completed (3), every period solved.
-if(NOT rc EQUAL 3 OR NOT out MATCHES "solver failures: 0")
+# 2 s of the 91 s path: not completed (3, "timeout", not a safe stop), no limit crossed.
+if(NOT rc EQUAL 3 OR NOT out MATCHES "NOT completed: timeout"
+   OR NOT out MATCHES "position 0, velocity 0, acceleration 0")
   message(FATAL_ERROR "with --plugin: exit ${rc}\n${out}\n${err}")
 endif()
 file(READ ${WORK_DIR}/tutorial/run/scenario.json resolved)
