@@ -83,6 +83,7 @@ PpfcController::PpfcController(std::shared_ptr<problems::PpfcOcp> ocp,
   const auto window = static_cast<std::size_t>(std::clamp(periods, 1.0, 1e6)) + 1;
   window_arcs_.assign(window, 0.0);
   window_held_.assign(window, 0);
+  window_expected_.assign(window, 0.0);
 }
 
 // Braking to rest with every joint's velocity scaled by one common factor: the tool
@@ -113,6 +114,7 @@ void PpfcController::watch_for_safe_stop(const CorrectionResult& limited) {
   const bool moving = status_.mode == ControlMode::kNormal || status_.mode == ControlMode::kReuse;
   if (!moving) {
     window_filled_ = held_in_window_ = 0;
+    expected_in_window_ = 0.0;
     return;
   }
   // The window: the arc lengths and holds of the last stall_time of moving periods. A
@@ -120,7 +122,15 @@ void PpfcController::watch_for_safe_stop(const CorrectionResult& limited) {
   // held joint may change, and a period may pass without one, while the arm is stuck).
   const auto window = static_cast<long>(window_arcs_.size());
   const auto slot = static_cast<std::size_t>(window_filled_ % window);
-  if (window_filled_ >= window) held_in_window_ -= window_held_[slot];
+  if (window_filled_ >= window) {
+    held_in_window_ -= window_held_[slot];
+    expected_in_window_ -= window_expected_[slot];
+  }
+  // The progress asked for: the desired speed of this period, ramped down before the
+  // path end (update()), so that the slow last millimetre is not taken for a stall.
+  const double remaining = std::max(0.0, ocp_->path().length() - status_.tracked.arc_length);
+  window_expected_[slot] = std::min(ocp_->options().v_d, remaining / options_.stop_time) * dt_;
+  expected_in_window_ += window_expected_[slot];
   window_arcs_[slot] = status_.tracked.arc_length;
   window_held_[slot] = limited.binding >= 0 ? 1 : 0;
   held_in_window_ += window_held_[slot];
@@ -130,8 +140,7 @@ void PpfcController::watch_for_safe_stop(const CorrectionResult& limited) {
   // The oldest entry: stall_time ago.
   const double advanced =
       status_.tracked.arc_length - window_arcs_[static_cast<std::size_t>(window_filled_ % window)];
-  if (2 * held_in_window_ >= window &&
-      advanced < 0.25 * ocp_->options().v_d * options_.stall_time) {
+  if (2 * held_in_window_ >= window && advanced < 0.25 * expected_in_window_) {
     std::snprintf(why, sizeof why,
                   "stalled_at_limit: joint %d held at its limit in %ld of the last %ld periods, "
                   "the tool advanced %.3g mm in %.3g s: stopping",

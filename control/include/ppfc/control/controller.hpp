@@ -184,7 +184,8 @@ class PpfcController final : public Controller {
   std::string stop_code_, stop_message_;
   long window_filled_ = 0, held_in_window_ = 0;
   int last_held_ = -1;
-  std::vector<double> window_arcs_;
+  double expected_in_window_ = 0.0;  // the progress the desired speeds asked for [m]
+  std::vector<double> window_arcs_, window_expected_;
   std::vector<int> window_held_;
   bool at_rest_stop_ = false;
 };
