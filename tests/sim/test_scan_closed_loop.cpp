@@ -6,6 +6,8 @@
 // loop follows (`simulate --surface FILE --path FILE`).
 #include <gtest/gtest.h>
 
+#include "cli_run.hpp"
+
 #include <nlohmann/json.hpp>
 
 #include <sys/wait.h>
@@ -20,21 +22,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct CliRun {
-  int status = -1;
-  std::string output;
-};
-
+using CliRun = ppfc_test::CliRun;
 CliRun run(const std::string& args) {
-  CliRun r;
-  const std::string cmd = std::string(PPFC_CLI) + " " + args + " 2>&1";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  if (pipe == nullptr) return r;
-  std::array<char, 4096> buf{};
-  while (fgets(buf.data(), static_cast<int>(buf.size()), pipe) != nullptr) r.output += buf.data();
-  const int status = pclose(pipe);
-  r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
+  return ppfc_test::run_cli(args);
 }
 
 // The inputs, in a folder of each test's own (ctest runs the cases in parallel, each in

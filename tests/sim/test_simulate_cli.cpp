@@ -1,6 +1,8 @@
 // The ppfc simulate command: outputs on a short run, and a clear error for a bad file.
 #include <gtest/gtest.h>
 
+#include "cli_run.hpp"
+
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
@@ -16,21 +18,9 @@
 
 namespace {
 
-struct Run {
-  int status = -1;
-  std::string output;
-};
-
+using Run = ppfc_test::CliRun;
 Run run(const std::string& args) {
-  Run r;
-  const std::string cmd = std::string(PPFC_CLI) + " " + args + " 2>&1";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  if (pipe == nullptr) return r;
-  std::array<char, 4096> buf{};
-  while (fgets(buf.data(), static_cast<int>(buf.size()), pipe) != nullptr) r.output += buf.data();
-  const int status = pclose(pipe);
-  r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
+  return ppfc_test::run_cli(args);
 }
 
 TEST(SimulateCli, WritesLogSummaryScenarioPathAndPlots) {
