@@ -1,8 +1,8 @@
 // `ppfc campaign`: N randomised closed-loop scenarios (sim/campaign.hpp), with a
 // progress line per run, a summary table, and (with --out) campaign.csv (one row per
-// run), campaign.json (the totals) and run-<i>.json, the scenario of each failed run
-// for `ppfc simulate --scenario`. Exit status 0 when no run violated a joint
-// limit, produced a non-finite command or threw during the run; 4 otherwise.
+// run), campaign.json (the totals) and run-<i>.json, the scenario of each failed run (or
+// of every run: --save-scenarios all) for `ppfc simulate --scenario`. Exit status 0 when no run
+// violated a joint limit, produced a non-finite command or threw during the run; 4 otherwise.
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -43,6 +43,7 @@ struct CampaignCliOptions {
   ppfc::sim::CampaignOptions campaign;
   std::string segment_switching;  // empty: the scenario's
   std::string out;
+  std::string save_scenarios = "failed";  // which runs' scenarios go to --out: failed, all, none
   bool no_faults = false;
   bool quiet = false;
   ppfc::app::RobotPathFlags robot;
@@ -78,10 +79,13 @@ int run_campaign_command(CampaignCliOptions o) {
     ppfc::sim::write_text_file(out / "campaign.csv", ppfc::sim::campaign_csv(runs));
     ppfc::sim::write_text_file(out / "campaign.json",
                                ppfc::sim::campaign_json(summary, o.campaign));
-    // Every failed run can be replayed alone: ppfc simulate --scenario <out>/run-<i>.json
+    // A run can be replayed alone: ppfc simulate --scenario <out>/run-<i>.json (run i
+    // depends only on the seed and i, so the file is the scenario the campaign ran).
     int replays = 0;
     for (const auto& r : runs) {
-      if (r.failure.empty()) continue;
+      if (o.save_scenarios == "none" || (o.save_scenarios == "failed" && r.failure.empty())) {
+        continue;
+      }
       ppfc::sim::CampaignRun drawn;
       const auto sc = ppfc::sim::random_scenario(o.campaign, r.index, drawn);
       ppfc::sim::write_text_file(out / ("run-" + std::to_string(r.index) + ".json"),
@@ -89,7 +93,10 @@ int run_campaign_command(CampaignCliOptions o) {
       ++replays;
     }
     std::cout << "wrote " << (out / "campaign.csv").string() << ", campaign.json";
-    if (replays > 0) std::cout << " and the scenarios of the " << replays << " failed runs";
+    if (replays > 0) {
+      std::cout << " and the scenarios of the " << replays
+                << (o.save_scenarios == "all" ? " runs" : " failed runs") << " (run-<i>.json)";
+    }
     std::cout << "\n";
   }
   const bool unsafe = summary.joint_limit_violations > 0 || summary.velocity_limit_violations > 0 ||
@@ -123,6 +130,10 @@ const ppfc::app::CommandRegistration kCampaign{ppfc::app::Command{
           ->check(CLI::IsMember({"end_plane", "bisector"}));
       ppfc::app::add_robot_flags(sub, o->robot);
       sub.add_option("--out", o->out, "Folder for campaign.csv and campaign.json");
+      sub.add_option("--save-scenarios", o->save_scenarios,
+                     "Which runs' scenarios to write to --out as run-<i>.json for `ppfc "
+                     "simulate --scenario`: failed (default), all or none")
+          ->check(CLI::IsMember({"failed", "all", "none"}));
       sub.add_flag("--quiet", o->quiet, "No progress lines");
       return [o] { return run_campaign_command(*o); };
     }}};

@@ -160,3 +160,51 @@ TEST(OcpEvalCli, WrongStateSizeNamesTheKey) {
 }
 
 }  // namespace
+
+// `campaign --save-scenarios all` writes every run's scenario, and a run replayed from its
+// file with `simulate` gives the campaign's own row (periods, lateral maximum): run i
+// depends only on the seed and i. Faults on, so the replay includes their windows.
+TEST(CampaignCli, EverySavedScenarioReplaysToItsCampaignRow) {
+  const auto dir = std::filesystem::temp_directory_path() / "ppfc_campaign_cli_saved";
+  std::filesystem::remove_all(dir);
+  const auto c =
+      run("campaign --runs 2 --seed 7 --quiet --save-scenarios all --out " + dir.string());
+  ASSERT_EQ(c.status, 0) << c.output;
+  std::ifstream csv(dir / "campaign.csv");
+  std::string header, line;
+  std::getline(csv, header);
+  const auto column = [&](const std::string& name) {
+    std::stringstream h(header);
+    int k = 0;
+    for (std::string cell; std::getline(h, cell, ','); ++k) {
+      if (cell == name) return k;
+    }
+    return -1;
+  };
+  const int periods_col = column("periods"), lateral_col = column("lateral_max_mm");
+  ASSERT_GE(periods_col, 0);
+  ASSERT_GE(lateral_col, 0);
+  for (int i = 0; i < 2; ++i) {
+    ASSERT_TRUE(std::getline(csv, line));
+    std::vector<std::string> cells;
+    std::stringstream row(line);
+    for (std::string cell; std::getline(row, cell, ',');) cells.push_back(cell);
+    const auto file = dir / ("run-" + std::to_string(i) + ".json");
+    ASSERT_TRUE(std::filesystem::exists(file)) << file;
+    const auto replay = dir / ("replay-" + std::to_string(i));
+    const auto r = run("simulate --quiet --no-timing --scenario " + file.string() + " --out " +
+                       replay.string());
+    std::ifstream s(replay / "summary.json");
+    ASSERT_TRUE(s.good()) << r.output;
+    const auto summary = nlohmann::json::parse(s);
+    EXPECT_EQ(summary["periods"].get<long>(), std::stol(cells.at(periods_col))) << "run " << i;
+    EXPECT_NEAR(summary["lateral_error_mm"]["max"].get<double>(), std::stod(cells.at(lateral_col)),
+                1e-6)
+        << "run " << i;
+  }
+  // The default writes only the failed runs' scenarios: none failed here.
+  std::filesystem::remove_all(dir);
+  ASSERT_EQ(run("campaign --runs 2 --seed 7 --quiet --out " + dir.string()).status, 0);
+  EXPECT_FALSE(std::filesystem::exists(dir / "run-0.json"));
+  std::filesystem::remove_all(dir);
+}
