@@ -20,6 +20,7 @@ struct PlanCliOptions {
   double point_spacing = 1.0;  // [mm]
   double height = 0.8;         // [mm]
   double scale = 1.0;
+  std::string region_patch;  // a mesh file: the region instead of --region
   std::string out;
 };
 
@@ -47,6 +48,13 @@ int run_plan(const PlanCliOptions& o) {
   p.point_spacing = 1e-3 * o.point_spacing;
   p.height = 1e-3 * o.height;
   const auto surface = ppfc::sim::load_scanned_surface(o.surface, frame, o.scale);
+  if (!o.region_patch.empty()) {
+    p.region_patch = ppfc::sim::load_scanned_surface(o.region_patch, frame, o.scale);
+    if (dynamic_cast<const ppfc::sim::MeshSurface*>(p.region_patch.get()) == nullptr) {
+      throw ppfc::app::UsageError("--region-patch " + o.region_patch +
+                                  ": a mesh (.stl, .obj or a .ply with faces), not a point cloud");
+    }
+  }
   if (const auto* mesh = dynamic_cast<const ppfc::sim::MeshSurface*>(surface.get())) {
     std::cerr << "ppfc plan: " << o.surface << ": " << mesh->mesh().report.summary() << "\n";
   }
@@ -69,6 +77,10 @@ const ppfc::app::CommandRegistration kPlanCommand{ppfc::app::Command{
                      "along v; default 0,0,28,28)")
           ->delimiter(',')
           ->expected(4);
+      sub.add_option("--region-patch", o->region_patch,
+                     "Region as a mesh patch (a piece of the scan, same frame and --scale): "
+                     "the raster covers the part under it instead of --region")
+          ->check(CLI::ExistingFile);
       sub.add_option("--frame", o->frame,
                      "Projection frame: ox,oy,oz,nx,ny,nz[,ux,uy,uz] [m] (origin, normal towards "
                      "the viewer, u direction; default 0.45,0,0.40,0,0,1,1,0,0)")

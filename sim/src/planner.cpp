@@ -138,6 +138,111 @@ Raster contour(const Surface& s, const PlanOptions& o) {
   return out;
 }
 
+// The zig-zag raster over the part of the (u, v) plane under `o.region_patch`.
+Raster patch_raster(const Surface& s, const PlanOptions& o) {
+  const Surface& patch = *o.region_patch;
+  const ParameterDomain d = patch.domain();
+  const bool along_u = o.lines_along == LineDirection::kU;
+  const double a_lo = along_u ? d.u_min : d.v_min, a_hi = along_u ? d.u_max : d.v_max;
+  const double c_lo = along_u ? d.v_min : d.u_min, c_hi = along_u ? d.v_max : d.u_max;
+  if (!(std::isfinite(a_lo) && std::isfinite(a_hi) && std::isfinite(c_lo) && std::isfinite(c_hi))) {
+    throw std::invalid_argument("the region patch has no bounded (u, v) extent");
+  }
+  const auto uv = [&](double along, double across) {
+    return along_u ? Eigen::Vector2d(along, across) : Eigen::Vector2d(across, along);
+  };
+  const auto covered = [&](double along, double across) {
+    const Eigen::Vector2d q = uv(along, across);
+    return patch.point(q.x(), q.y()).allFinite();
+  };
+  // The outline between an uncovered `out` and a covered `in` sample.
+  const auto edge = [&](double out, double in, double across) {
+    while (std::abs(in - out) > 1e-7) {
+      const double mid = 0.5 * (in + out);
+      (covered(mid, across) ? in : out) = mid;
+    }
+    return in;
+  };
+  const double extent = c_hi - c_lo;
+  const int gaps = static_cast<int>(std::floor(extent / o.spacing));
+  const double first = c_lo + 0.5 * (extent - gaps * o.spacing);
+  const double step = 0.25 * o.point_spacing;
+  const int samples = static_cast<int>(std::ceil((a_hi - a_lo) / step)) + 1;
+  // The start corner: the side of the first line (across) and where it starts (along).
+  const bool min_u =
+      o.start_corner == StartCorner::kMinUMinV || o.start_corner == StartCorner::kMinUMaxV;
+  const bool min_v =
+      o.start_corner == StartCorner::kMinUMinV || o.start_corner == StartCorner::kMaxUMinV;
+  const bool reverse_lines = along_u ? !min_v : !min_u;
+  bool forward = along_u ? min_u : min_v;
+  struct Line {
+    double across, lo, hi;
+  };
+  std::vector<Line> lines;
+  for (int l = 0; l <= gaps; ++l) {
+    const double across = reverse_lines ? first + (gaps - l) * o.spacing : first + l * o.spacing;
+    double lo = NAN, hi = NAN;
+    bool inside = false;
+    for (int i = 0; i < samples; ++i) {
+      const double a = std::min(a_hi, a_lo + i * step);
+      const bool c = covered(a, across);
+      if (c && !inside) {
+        if (std::isfinite(lo)) {
+          throw std::invalid_argument(
+              "the region patch is not convex along the raster lines: the line at " +
+              std::string(along_u ? "v" : "u") + " = " + std::to_string(across * 1e3) +
+              " mm crosses it in two or more pieces (plan the pieces separately)");
+        }
+        lo = i == 0 ? a : edge(a - step, a, across);
+      }
+      if (!c && inside) hi = edge(a, a - step, across);
+      inside = c;
+    }
+    if (!std::isfinite(lo)) continue;  // the extent's rim: no patch under this line
+    if (inside) hi = a_hi;
+    // A line that only grazes the outline (shorter than 1 % of a point spacing, e.g. a
+    // tangent at the extent's rim) is dropped, not printed as two coincident points.
+    if (hi - lo > 0.01 * o.point_spacing) lines.push_back({across, lo, hi});
+  }
+  if (lines.empty()) throw std::invalid_argument("no raster line crosses the region patch");
+  // Turns at right angles, as on the rectangle: the step to the next line runs across at
+  // the shorter line's end (a diagonal step to the longer one would leave a corner sharper
+  // than 90 degrees that the path following cannot pass; method.md Algorithm 1). The
+  // longer line gives up the difference at that end.
+  std::vector<Line> cut = lines;
+  bool forward_l = forward;
+  for (std::size_t l = 0; l + 1 < lines.size(); ++l, forward_l = !forward_l) {
+    double& end_l = forward_l ? cut[l].hi : cut[l].lo;
+    double& start_next = forward_l ? cut[l + 1].hi : cut[l + 1].lo;
+    const double turn =
+        forward_l ? std::min(lines[l].hi, lines[l + 1].hi) : std::max(lines[l].lo, lines[l + 1].lo);
+    if (turn < std::max(lines[l].lo, lines[l + 1].lo) ||
+        turn > std::min(lines[l].hi, lines[l + 1].hi)) {
+      throw std::invalid_argument("the region patch: consecutive raster lines at " +
+                                  std::to_string(lines[l].across * 1e3) + " and " +
+                                  std::to_string(lines[l + 1].across * 1e3) +
+                                  " mm do not overlap (spacing too coarse for the patch)");
+    }
+    end_l = turn;
+    start_next = turn;
+  }
+  Raster out;
+  for (const Line& line : cut) {
+    if (!(line.hi - line.lo > 0.01 * o.point_spacing)) {
+      throw std::invalid_argument("the region patch: the raster line at " +
+                                  std::to_string(line.across * 1e3) +
+                                  " mm is shorter than its neighbours' overlap allows");
+    }
+    const Eigen::Vector2d from = uv(forward ? line.lo : line.hi, line.across),
+                          to = uv(forward ? line.hi : line.lo, line.across);
+    append_stroke(s, {from, to}, o, out.num_lines, false, out);
+    ++out.num_lines;
+    forward = !forward;
+  }
+  out.line_spacing = o.spacing;
+  return out;
+}
+
 }  // namespace
 
 Raster plan_pattern(const Surface& surface, const PlanOptions& o) {
@@ -149,6 +254,14 @@ Raster plan_pattern(const Surface& surface, const PlanOptions& o) {
           std::to_string(cloud->spacing() * 1e3) + " mm > " +
           std::to_string(o.point_spacing * 1e3) + " mm");
     }
+  }
+  if (o.region_patch) {
+    if (o.pattern != PlanPattern::kRaster) {
+      throw std::invalid_argument(std::string("a region given as a mesh patch takes the raster "
+                                              "pattern only, not ") +
+                                  to_string(o.pattern));
+    }
+    return patch_raster(surface, o);
   }
   switch (o.pattern) {
     case PlanPattern::kSpiral:

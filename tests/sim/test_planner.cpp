@@ -151,4 +151,92 @@ TEST(Planner, RegionsOffTheSurfaceAndSparseCloudsAreRefused) {
   EXPECT_NO_THROW((void)plan_pattern(sparse, o));
 }
 
+// A flat fan of `n` triangles (an annulus when r_in > 0) around (cu, cv) at height z:
+// a region patch whose outline is known exactly (a 256-gon: within 0.8 um of the circle).
+TriangleMesh disc_patch(double cu, double cv, double z, double r_out, double r_in = 0.0,
+                        int n = 256) {
+  TriangleMesh m;
+  const auto ring = [&](double r) {
+    for (int k = 0; k < n; ++k) {
+      const double t = 2 * M_PI * k / n;
+      m.vertices.emplace_back(cu + r * std::cos(t), cv + r * std::sin(t), z);
+    }
+  };
+  const auto idx = [&](int ring_index, int k) {
+    return static_cast<std::uint32_t>(ring_index * n + (k % n) + (r_in > 0.0 ? 0 : 1));
+  };
+  if (r_in > 0.0) {
+    ring(r_in);
+    ring(r_out);
+    for (int k = 0; k < n; ++k) {
+      m.triangles.push_back({idx(0, k), idx(1, k), idx(1, k + 1)});
+      m.triangles.push_back({idx(0, k), idx(1, k + 1), idx(0, k + 1)});
+    }
+  } else {
+    m.vertices.emplace_back(cu, cv, z);
+    ring(r_out);
+    for (int k = 0; k < n; ++k) m.triangles.push_back({0, idx(0, k), idx(0, k + 1)});
+  }
+  return m;
+}
+
+// A region given as a mesh patch (issue 19): the raster's lines end on the patch's
+// outline (here a 256-gon of radius 10.5 mm off the frame's origin, so the line ends are
+// known: u = cu +- sqrt(r^2 - (v - cv)^2)), `spacing` apart and centred across it, in
+// alternate directions from the start corner with right-angle turns, on the main surface (a sphere)
+// at the print height. A ring-shaped patch (two pieces under a line) and a spiral are refused.
+TEST(Planner, RegionFromAMeshPatchEndsTheLinesOnItsOutline) {
+  const Vector3d c(0.45, 0.0, 0.35);
+  const ProjectionFrame frame{c, Vector3d::UnitZ(), Vector3d::UnitX()};
+  const MeshSurface sphere(make_sphere_mesh(c, 0.05, 40), frame);
+  const double cu = 0.003, cv = 0.002, r = 0.0105;
+  PlanOptions o;
+  o.region_patch =
+      std::make_shared<MeshSurface>(disc_patch(c.x() + cu, c.y() + cv, c.z() + 0.06, r), frame);
+  const Raster plan = plan_pattern(sphere, o);
+  ASSERT_EQ(plan.num_lines, 11);  // floor(21 mm / 2 mm) gaps: v = cv - 10 mm ... cv + 10 mm
+  for (int l = 0; l < plan.num_lines; ++l) {
+    std::vector<std::size_t> at;
+    for (std::size_t i = 0; i < plan.line.size(); ++i) {
+      if (plan.line[i] == l) at.push_back(i);
+    }
+    ASSERT_GE(at.size(), 2u) << "line " << l;
+    // Line l's half length, and at each turn the shorter of the two lines' (right-angle
+    // turns: the longer line gives up the difference).
+    const auto half_of = [&](int k) {
+      const double dv = -0.010 + 0.002 * k;
+      return std::sqrt(r * r - dv * dv);
+    };
+    const double v = cv - 0.010 + 0.002 * l;
+    const double half_start = l == 0 ? half_of(0) : std::min(half_of(l), half_of(l - 1));
+    const double half_end = l == 10 ? half_of(10) : std::min(half_of(l), half_of(l + 1));
+    const Eigen::Vector2d first = plan.uv[at.front()], last = plan.uv[at.back()];
+    EXPECT_NEAR(first.y(), v, 1e-9) << "line " << l;
+    EXPECT_NEAR(last.y(), v, 1e-9) << "line " << l;
+    const double start = l % 2 == 0 ? cu - half_start : cu + half_start;
+    const double end = l % 2 == 0 ? cu + half_end : cu - half_end;
+    // The 256-gon lies up to r (1 - cos(pi / 256)) inside the circle: along the line that
+    // is r / (half length) times more; plus the outline's bisection (1e-7 m).
+    const double poly = r * (1 - std::cos(M_PI / 256)) * r;
+    EXPECT_NEAR(first.x(), start, poly / half_start + 2e-7) << "line " << l;
+    EXPECT_NEAR(last.x(), end, poly / half_end + 2e-7) << "line " << l;
+    if (l > 0) {  // the step from the previous line's end runs straight across
+      EXPECT_NEAR(plan.uv[at.front() - 1].x(), first.x(), 1e-12) << "line " << l;
+    }
+    for (std::size_t i : at) {
+      EXPECT_NEAR(sphere.signed_distance(plan.points[i]), o.height, 2e-5) << "line " << l;
+    }
+  }
+  o.region_patch = std::make_shared<MeshSurface>(
+      disc_patch(c.x() + cu, c.y() + cv, c.z() + 0.06, r, 0.004), frame);
+  try {
+    (void)plan_pattern(sphere, o);
+    ADD_FAILURE() << "a ring-shaped patch was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("two or more pieces"), std::string::npos) << e.what();
+  }
+  o.pattern = PlanPattern::kSpiral;
+  EXPECT_THROW((void)plan_pattern(sphere, o), std::invalid_argument);
+}
+
 }  // namespace

@@ -40,6 +40,18 @@ struct PlanOptions {
   // raster only (raster.hpp): which parameter the lines follow and where they start.
   LineDirection lines_along = LineDirection::kU;
   StartCorner start_corner = StartCorner::kMinUMinV;
+  // A region given as a mesh patch (a piece cut from the scan, loaded in the same
+  // projection frame): when set, the raster covers the part of the (u, v) plane under the
+  // patch instead of the rectangle (centre and W, L are ignored). Lines `spacing` apart
+  // across the patch's extent, centred in it; each line runs over the one interval of
+  // the patch under it, to the patch's outline (found by bisection to 1e-7 m), in
+  // alternate directions from the start corner's side (a line under less than 1 % of a
+  // point spacing of patch, a graze of the outline, is dropped). Turns are right angles
+  // as on the rectangle: the step to the next line runs at the shorter line's end, and
+  // the longer one gives up the difference there. Raster only; a line that crosses
+  // the patch in two or more pieces (a patch not convex along the lines) is refused,
+  // naming the line.
+  std::shared_ptr<const Surface> region_patch;
   void validate() const;  // throws std::invalid_argument
 };
 
