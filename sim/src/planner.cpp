@@ -206,9 +206,9 @@ Raster patch_raster(const Surface& s, const PlanOptions& o) {
   }
   if (lines.empty()) throw std::invalid_argument("no raster line crosses the region patch");
   // Turns at right angles, as on the rectangle: the step to the next line runs across at
-  // the shorter line's end (a diagonal step to the longer one would leave a corner sharper
-  // than 90 degrees that the path following cannot pass; method.md Algorithm 1). The
-  // longer line gives up the difference at that end.
+  // the shorter line's end, and the longer line gives up the difference there (with a
+  // diagonal step, 135-degree corners, the loop on the forearm stalled at the first one:
+  // docs/mesh.md).
   std::vector<Line> cut = lines;
   bool forward_l = forward;
   for (std::size_t l = 0; l + 1 < lines.size(); ++l, forward_l = !forward_l) {
