@@ -1,6 +1,7 @@
 find_package(CLI11 REQUIRED)
 
 add_subdirectory(plot)
+add_subdirectory(view)
 
 # The ppfc program: one executable, one file per subcommand (cmd_*.cpp), each of which
 # registers itself with the CommandRegistry (command.hpp), so adding a command never
@@ -16,7 +17,7 @@ set_target_properties(ppfc_cli PROPERTIES ENABLE_EXPORTS ON)
 target_link_libraries(ppfc_cli PRIVATE ${CMAKE_DL_LIBS})
 set_target_properties(ppfc_cli PROPERTIES OUTPUT_NAME ppfc)
 target_compile_definitions(ppfc_cli PRIVATE PPFC_VERSION="${PROJECT_VERSION}")
-target_link_libraries(ppfc_cli PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json ppfc_plot ppfc_warnings)
+target_link_libraries(ppfc_cli PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json ppfc_plot ppfc_view ppfc_warnings)
 foreach(lib nlp kinematics solvers problems control sim)
   if(TARGET ppfc_${lib})
     target_link_libraries(ppfc_cli PRIVATE ppfc::${lib})

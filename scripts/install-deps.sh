@@ -3,6 +3,8 @@
 # present are skipped, so a second run is a no-op (no apt-get update).
 #   scripts/install-deps.sh run   what the program needs (build it and run it)
 #   scripts/install-deps.sh       (or `all`) also the test suite's and developers' tools
+# Then `npm ci` in apps/view/web: three.js (built into the program's 3D view) and ws (the
+# browser test's DevTools client) at the versions its package-lock.json pins.
 set -euo pipefail
 
 set_name=${1:-all}
@@ -22,6 +24,7 @@ run_packages=(
 test_packages=(
   libbenchmark-dev libgtest-dev libgmock-dev  # Google Benchmark, GoogleTest
   clang clang-format libclang-rt-dev   # sanitizer and fuzzer runtimes, formatting
+  chromium                             # the 3D view's browser test (headless)
 )
 case "$set_name" in
   run) packages=("${run_packages[@]}") ;;
@@ -36,8 +39,28 @@ for p in "${packages[@]}"; do
   fi
 done
 
+# three.js and ws from the npm registry, as the lock file pins them (skipped when the
+# installed tree already matches it).
+npm_ci() {
+  local web=apps/view/web
+  cd "$(dirname "$0")/.."
+  if [ -f "$web/node_modules/.package-lock.json" ] &&
+     cmp -s <(grep -v '"name"' "$web/package-lock.json" | grep '"version"\|"resolved"') \
+            <(grep -v '"name"' "$web/node_modules/.package-lock.json" | grep '"version"\|"resolved"'); then
+    echo "[install-deps] $web/node_modules matches its lock file"
+  else
+    echo "[install-deps] npm ci in $web"
+    npm ci --prefix "$web" --no-audit --no-fund
+  fi
+}
+
+# npm ci needs npm: Debian's nodejs and npm unless a Node.js with npm is installed
+# (another vendor's nodejs package ships npm itself and conflicts with Debian's npm).
+if ! command -v npm >/dev/null 2>&1; then missing+=(nodejs npm); fi
+
 if [ ${#missing[@]} -eq 0 ]; then
   echo "[install-deps] all ${#packages[@]} packages present"
+  npm_ci
   exit 0
 fi
 
@@ -51,3 +74,4 @@ echo "[install-deps] installing: ${missing[*]}"
 export DEBIAN_FRONTEND=noninteractive
 apt-get -o DPkg::Lock::Timeout=300 update -qq
 apt-get -o DPkg::Lock::Timeout=300 install -y -qq --no-install-recommends "${missing[@]}"
+npm_ci

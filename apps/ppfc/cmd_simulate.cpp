@@ -18,6 +18,7 @@
 #include "ppfc/problems/variants.hpp"
 #include "ppfc/sim/closed_loop.hpp"
 #include "ppfc/sim/scenario.hpp"
+#include "ppfc/view/view.hpp"
 #include "simulate_flags.hpp"
 
 namespace {
@@ -132,7 +133,7 @@ int run_simulate(const SimulateOptions& o) {
     std::cout << "wrote " << (out / "log.csv").string() << ", summary.json, scenario.json, "
               << "path.csv";
     for (const auto& p : plots) std::cout << ", " << p.filename().string();
-    std::cout << "\n";
+    std::cout << ", " << ppfc::view::write_view(out, registry).filename().string() << "\n";
   }
   return summary.completed ? 0 : 3;
 }
@@ -152,7 +153,7 @@ const ppfc::app::CommandRegistration kSimulate{ppfc::app::Command{
           ->check(CLI::IsMember({"ppfc", "tracking"}));
       sub.add_option("--out", o->out,
                      "Folder for log.csv, summary.json, scenario.json, "
-                     "path.csv and SVG plots");
+                     "path.csv, SVG plots and view.html (the 3D page)");
       sub.add_flag("--no-external", o->no_external,
                    "Switch the external (layer-height) controller off");
       sub.add_option("--duration", o->duration, "Limit the simulated time [s]")
