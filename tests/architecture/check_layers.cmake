@@ -13,7 +13,7 @@ set(allowed_solvers/gpsqp nlp solvers/gpsqp)
 set(allowed_testing nlp kinematics problems solvers/ipopt solvers/gpsqp control sim testing)
 set(allowed_control nlp kinematics problems control)
 set(allowed_sim nlp kinematics problems solvers/ipopt solvers/gpsqp control sim)
-set(allowed_apps nlp kinematics problems solvers/ipopt solvers/gpsqp control sim plot)
+set(allowed_apps nlp kinematics problems solvers/ipopt solvers/gpsqp control sim plot view)
 set(folders nlp kinematics problems solvers/ipopt solvers/gpsqp testing control sim apps)
 
 # Which area a ppfc header belongs to (the backends' headers share ppfc/solvers/).
