@@ -128,7 +128,7 @@ int run_simulate(const SimulateOptions& o) {
                                ppfc::problems::format_path_csv(loop.world().path));
     std::string message;
     const auto plots =
-        ppfc::plot::write_run_plots(loop.records(), loop.world(), summary, out, message);
+        ppfc::plot::write_run_plots(loop.records(), loop.world(), scenario, summary, out, message);
     if (!message.empty()) std::cerr << "ppfc simulate: warning: " << message << "\n";
     std::cout << "wrote " << (out / "log.csv").string() << ", summary.json, scenario.json, "
               << "path.csv";

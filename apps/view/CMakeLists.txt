@@ -38,4 +38,5 @@ add_library(ppfc_view STATIC src/run_files.cpp src/view_data.cpp src/write_view.
   ${view_assets_cpp})
 target_include_directories(ppfc_view PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_definitions(ppfc_view PRIVATE PPFC_THREE_VERSION="${PPFC_THREE_VERSION}")
-target_link_libraries(ppfc_view PUBLIC ppfc::sim PRIVATE nlohmann_json::nlohmann_json ppfc_warnings)
+target_link_libraries(ppfc_view PUBLIC ppfc::sim PRIVATE ppfc_plot nlohmann_json::nlohmann_json
+  ppfc_warnings)

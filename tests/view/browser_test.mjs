@@ -5,6 +5,10 @@
 // real mouse click on it), and the console stayed free of errors. Screenshots and the
 // measured figures are left in --work.
 //   node browser_test.mjs --ppfc PPFC --chromium CHROMIUM --web apps/view/web --work DIR
+//     [--run RUN_DIR]   the page of an existing run instead (e.g. the default run's, to
+//                       measure its load time); PPFC is then not run
+const wallStart = Date.now();
+const phase = (what) => console.log(`     ${((Date.now() - wallStart) / 1000).toFixed(1)} s: ${what}`);
 import { spawn, spawnSync } from 'node:child_process';
 import fs from 'node:fs';
 import { createRequire } from 'node:module';
@@ -13,7 +17,7 @@ import zlib from 'node:zlib';
 
 const args = Object.fromEntries(process.argv.slice(2).reduce((pairs, a, i, all) =>
   (a.startsWith('--') ? [...pairs, [a.slice(2), all[i + 1]]] : pairs), []));
-for (const key of ['ppfc', 'chromium', 'web', 'work']) {
+for (const key of ['chromium', 'web', 'work', ...(args.run ? [] : ['ppfc'])]) {
   if (!args[key]) throw new Error(`missing --${key}`);
 }
 if (!fs.existsSync(args.chromium)) {
@@ -31,11 +35,16 @@ const check = (ok, what) => {
 
 // ---- a short run of the default scenario
 fs.rmSync(args.work, { recursive: true, force: true });
-const run = path.join(args.work, 'run');
-const sim = spawnSync(args.ppfc, ['simulate', '--duration', '6', '--no-timing', '--quiet',
-  '--out', run], { encoding: 'utf8' });
-// Exit status 3: the path was not completed, as expected of 6 s.
-if (sim.status !== 0 && sim.status !== 3) throw new Error(`ppfc simulate failed:\n${sim.stderr}`);
+fs.mkdirSync(args.work, { recursive: true });
+let run = args.run;
+if (!run) {
+  run = path.join(args.work, 'run');
+  const sim = spawnSync(args.ppfc, ['simulate', '--duration', '4', '--no-timing', '--quiet',
+    '--out', run], { encoding: 'utf8' });
+  // Exit status 3: the path was not completed, as expected of 4 s.
+  if (sim.status !== 0 && sim.status !== 3) throw new Error(`ppfc simulate failed:\n${sim.stderr}`);
+  phase('ppfc simulate --duration 4 done');
+}
 const page = path.join(run, 'view.html');
 const pageBytes = fs.statSync(page).size;
 
@@ -115,7 +124,7 @@ function browserCpuSeconds() {
 const profile = path.join(args.work, 'profile');
 const browser = spawn(args.chromium, ['--headless=new', '--no-sandbox', '--no-first-run',
   '--enable-unsafe-swiftshader', '--use-angle=swiftshader', '--remote-debugging-port=0',
-  `--user-data-dir=${profile}`, '--window-size=1200,800', 'about:blank'],
+  `--user-data-dir=${profile}`, '--window-size=900,620', 'about:blank'],
   { stdio: ['ignore', 'ignore', 'pipe'] });
 const killer = setTimeout(() => { console.log('FAIL timed out'); browser.kill(); process.exit(1); },
   60000);
@@ -128,6 +137,7 @@ const endpoint = await new Promise((resolve, reject) => {
   });
   browser.on('exit', (code) => reject(new Error(`chromium exited (${code}):\n${text}`)));
 });
+phase('chromium started');
 const port = new URL(endpoint).port;
 const targets = await (await fetch(`http://127.0.0.1:${port}/json/list`)).json();
 const socket = new WebSocket(targets.find((t) => t.type === 'page').webSocketDebuggerUrl);
@@ -182,7 +192,7 @@ await send('Runtime.enable');
 await send('Log.enable');
 await send('Performance.enable');
 await send('Emulation.setDeviceMetricsOverride',
-  { width: 1200, height: 800, deviceScaleFactor: 1, mobile: false });
+  { width: 900, height: 620, deviceScaleFactor: 1, mobile: false });
 const startTime = 1.0;
 const opened = Date.now();
 await send('Page.navigate', { url: `file://${path.resolve(page)}#t=${startTime}&error=axis` });
@@ -190,6 +200,7 @@ await waitFor('Page.loadEventFired');
 await evaluate('window.ppfcView.drawn()');
 const loadMs = Date.now() - opened;
 const loadCpu = browserCpuSeconds();
+phase('page loaded and drawn');
 // The page's own marks (view.js): data parsed, scene built, first drawing done.
 // The main thread's busy time (CPU, not wall: the machine may be loaded) until then.
 const metrics = Object.fromEntries((await send('Performance.getMetrics')).metrics
@@ -296,6 +307,7 @@ for (const t of [toolA, toolB]) {
 check(changed > 0.1 * compared,
   `pixels around the tool changed between the screenshots: ${changed} of ${compared} (> 10 %)`);
 
+phase('checks done');
 // ---- the console
 check(consoleErrors.length === 0, `console errors: ${consoleErrors.length}` +
   (consoleErrors.length ? `\n  ${consoleErrors.join('\n  ')}` : ''));

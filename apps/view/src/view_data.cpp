@@ -5,6 +5,7 @@
 #include <string>
 
 #include "ppfc/kinematics/evaluate.hpp"
+#include "ppfc/plot/run_plots.hpp"
 #include "ppfc/sim/world.hpp"
 
 namespace ppfc::view {
@@ -73,12 +74,6 @@ std::string joint_column(int j) {
   return name;
 }
 
-std::string robot_name(const sim::Scenario& scenario) {
-  const std::string& urdf = scenario.robot.urdf;
-  if (urdf == "embedded:panda") return "Franka Panda (embedded)";
-  return std::filesystem::path(urdf).stem().string();
-}
-
 }  // namespace
 
 std::vector<std::string> view_columns(int num_joints) {
@@ -127,7 +122,7 @@ json view_data(const sim::Scenario& scenario, const RunLog& log, const json& sum
     append_point(robot, data.position, origin);
   }
   json meta{{"scenario", scenario.name},
-            {"robot", robot_name(scenario)},
+            {"robot", plot::robot_label(scenario.robot)},
             {"controller", summary.value("controller", "")},
             {"solver", summary.value("solver", "")},
             {"three", PPFC_THREE_VERSION},

@@ -61,6 +61,7 @@ const host = document.getElementById('scene');
 const renderer = new THREE.WebGLRenderer({ antialias: true });
 renderer.setPixelRatio(window.devicePixelRatio);
 host.appendChild(renderer.domElement);
+performance.mark('ppfc-webgl-context');
 const scene = new THREE.Scene();
 scene.background = new THREE.Color(0xffffff);
 scene.add(new THREE.HemisphereLight(0xffffff, 0x888888, 2.0));
@@ -179,13 +180,13 @@ for (let k = 0; k + 1 < perFrame; ++k) {
   robot.add(link);
 }
 for (let k = 0; k < perFrame; ++k) {
-  const joint = new THREE.Mesh(new THREE.SphereGeometry(k + 1 === perFrame ? 4 : 30, 16, 12),
+  const joint = new THREE.Mesh(new THREE.SphereGeometry(k + 1 === perFrame ? 4 : 18, 16, 12),
     jointMaterial);
   joints.push(joint);
   robot.add(joint);
 }
 scene.add(robot);
-const LINK_RADIUS = 22;  // mm
+const LINK_RADIUS = 14;  // mm
 const NOZZLE_RADIUS = 4;
 const Y = new THREE.Vector3(0, 1, 0);
 
@@ -362,15 +363,17 @@ function frameCamera() {
   const box = new THREE.Box3().setFromBufferAttribute(pathGeometry.attributes.position);
   const centre = box.getCenter(new THREE.Vector3());
   const size = box.getSize(new THREE.Vector3()).length();
-  // From above the surface and from beyond the path as seen from the robot's base, so
-  // that the arm reaches in from behind rather than covering the path.
+  // From above the surface and from the side of the arm's reach (base to path), so
+  // that the arm comes in from one side rather than covering the path.
   const normal = trueSurface.geometry.attributes.normal;
   const up = new THREE.Vector3(0, 0, 0);
   for (let i = 0; i < normal.count; i += 7) up.add(vec(normal.array, i));
   if (up.z < 0) up.negate();
   up.normalize();
   const away = centre.clone().sub(vec(data.robot.points, 0)).setZ(0).normalize();
-  const eye = centre.clone().addScaledVector(up, 1.1 * size).addScaledVector(away, 1.3 * size);
+  const side = new THREE.Vector3().crossVectors(up, away).normalize();
+  const eye = centre.clone().addScaledVector(up, 1.0 * size).addScaledVector(side, -1.2 * size)
+    .addScaledVector(away, 0.5 * size);
   camera.position.copy(eye);
   controls.target.copy(centre);
   controls.update();
@@ -411,6 +414,8 @@ function start() {
   performance.mark('ppfc-scene-built');
   renderer.setAnimationLoop(tick);
 }
+
+performance.mark('ppfc-geometry-built');
 
 // For tests and the console: where (CSS pixels of the page) and in which sRGB colour
 // (0..255) frame i of the tool path is drawn, and where the tool is now.
