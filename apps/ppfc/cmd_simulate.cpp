@@ -133,7 +133,13 @@ int run_simulate(const SimulateOptions& o) {
     std::cout << "wrote " << (out / "log.csv").string() << ", summary.json, scenario.json, "
               << "path.csv";
     for (const auto& p : plots) std::cout << ", " << p.filename().string();
-    std::cout << ", " << ppfc::view::write_view(out, registry).filename().string() << "\n";
+    // The run's files are written: a page that cannot be made is a warning, not a failure.
+    try {
+      std::cout << ", " << ppfc::view::write_view(out, scenario, loop.world()).filename().string();
+    } catch (const ppfc::view::ViewError& e) {
+      std::cerr << "ppfc simulate: warning: no view.html: " << e.what() << "\n";
+    }
+    std::cout << "\n";
   }
   return summary.completed ? 0 : 3;
 }

@@ -81,13 +81,17 @@ RunLog read_log(const std::filesystem::path& file, const std::vector<std::string
   return log;
 }
 
-nlohmann::json read_json(const std::filesystem::path& file) {
+std::string read_text(const std::filesystem::path& file) {
   std::ifstream in = open(file);
   std::ostringstream text;
   text << in.rdbuf();
+  return text.str();
+}
+
+nlohmann::json read_json(const std::filesystem::path& file) {
+  // The summary writes a statistic of no samples as nan, which JSON lacks.
+  std::string json = read_text(file);
   try {
-    // The summary writes a statistic of no samples as nan, which JSON lacks.
-    std::string json = text.str();
     for (const std::string bad : {"-nan", "nan", "-inf", "inf"}) {
       for (const char* after : {",", "\n"}) {
         const std::string from = ": " + bad + after;

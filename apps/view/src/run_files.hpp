@@ -23,6 +23,9 @@ struct RunLog {
 /// file and the missing column or bad line.
 RunLog read_log(const std::filesystem::path& file, const std::vector<std::string>& names);
 
+/// Reads a text file; throws ViewError naming it when it is missing or unreadable.
+std::string read_text(const std::filesystem::path& file);
+
 /// Reads a JSON file; throws ViewError naming it when it is missing or not JSON.
 nlohmann::json read_json(const std::filesystem::path& file);
 

@@ -84,12 +84,12 @@ std::vector<std::string> view_columns(int num_joints) {
   return names;
 }
 
-json view_data(const sim::Scenario& scenario, const RunLog& log, const json& summary,
-               const ViewOptions& options) {
-  const kinematics::Chain chain = sim::make_chain(scenario);
-  const problems::Path path = sim::make_path(scenario);
-  const auto nominal = sim::make_nominal_surface(scenario);
-  const auto true_surface = sim::make_true_surface(scenario, nominal);
+json view_data(const sim::Scenario& scenario, const sim::World& world, const RunLog& log,
+               const json& summary, const ViewOptions& options) {
+  const kinematics::Chain& chain = world.chain;
+  const problems::Path& path = world.path;
+  const sim::Surface& nominal = *world.nominal_surface;
+  const sim::Surface& true_surface = *world.true_surface;
 
   Eigen::Vector3d origin = Eigen::Vector3d::Zero();
   for (const auto& p : path.points()) origin += p;
@@ -144,8 +144,8 @@ json view_data(const sim::Scenario& scenario, const RunLog& log, const json& sum
         {"height", std::move(height)}}},
       {"robot", {{"points_per_frame", nj + 2}, {"points", std::move(robot)}}},
       {"surfaces",
-       {{"nominal", sample_surface(*nominal, path.points(), origin, options.surface_samples)},
-        {"true", sample_surface(*true_surface, path.points(), origin, options.surface_samples)}}}};
+       {{"nominal", sample_surface(nominal, path.points(), origin, options.surface_samples)},
+        {"true", sample_surface(true_surface, path.points(), origin, options.surface_samples)}}}};
 }
 
 }  // namespace ppfc::view

@@ -51,39 +51,27 @@ std::string import_map() {
          base64(assets::orbit_controls) + "\"}}";
 }
 
-}  // namespace
+constexpr const char* kRelativeNames =
+    " (its relative file names are read from the current folder: run ppfc view where "
+    "ppfc simulate ran)";
 
-std::filesystem::path write_view(const std::filesystem::path& dir,
-                                 const problems::CostTermRegistry& registry,
-                                 const ViewOptions& options) {
+// The folder and its scenario.json, checked.
+std::filesystem::path run_scenario_file(const std::filesystem::path& dir) {
   if (!std::filesystem::is_directory(dir)) {
     throw ViewError(dir.string() + ": not a folder (give the --out folder of `ppfc simulate`)");
   }
-  const std::filesystem::path scenario_file = dir / "scenario.json";
-  if (!std::filesystem::exists(scenario_file)) {
-    throw ViewError(scenario_file.string() + ": missing (`ppfc simulate --out DIR` writes it)");
+  const std::filesystem::path file = dir / "scenario.json";
+  if (!std::filesystem::exists(file)) {
+    throw ViewError(file.string() + ": missing (`ppfc simulate --out DIR` writes it)");
   }
-  sim::Scenario scenario;
-  try {
-    scenario = sim::load_scenario(scenario_file, registry);
-  } catch (const std::exception& e) {
-    throw ViewError(std::string(e.what()));
-  }
+  return file;
+}
+
+std::filesystem::path write_page(const std::filesystem::path& dir, const sim::Scenario& scenario,
+                                 const sim::World& world, const ViewOptions& options) {
   const nlohmann::json summary = read_json(dir / "summary.json");
-  const int joints = [&] {
-    try {
-      return sim::make_chain(scenario).num_joints();
-    } catch (const std::exception& e) {
-      throw ViewError(scenario_file.string() + ": robot: " + e.what());
-    }
-  }();
-  const RunLog log = read_log(dir / "log.csv", view_columns(joints));
-  std::string data;
-  try {
-    data = view_data(scenario, log, summary, options).dump();
-  } catch (const sim::ScenarioError& e) {
-    throw ViewError(scenario_file.string() + ": " + e.what());
-  }
+  const RunLog log = read_log(dir / "log.csv", view_columns(world.chain.num_joints()));
+  std::string data = view_data(scenario, world, log, summary, options).dump();
   // Inside <script>, "</" could end the element early (a scenario name may hold it).
   for (std::size_t at = 0; (at = data.find("</", at)) != std::string::npos; at += 3) {
     data.replace(at, 2, "<\\/");
@@ -103,6 +91,44 @@ std::filesystem::path write_view(const std::filesystem::path& dir,
   out << page;
   if (!out) throw ViewError(file.string() + ": cannot be written");
   return file;
+}
+
+}  // namespace
+
+std::filesystem::path write_view(const std::filesystem::path& dir,
+                                 const problems::CostTermRegistry& registry,
+                                 const ViewOptions& options) {
+  const std::filesystem::path scenario_file = run_scenario_file(dir);
+  // The file names in it (URDF, path, scans) are as `ppfc simulate` resolved them:
+  // absolute or relative to the folder it ran in, not to the run folder.
+  try {
+    const sim::Scenario scenario =
+        sim::parse_scenario(read_text(scenario_file), scenario_file.string(),
+                            std::filesystem::current_path(), registry);
+    auto nominal = sim::make_nominal_surface(scenario);
+    auto truth = sim::make_true_surface(scenario, nominal);
+    // The start configuration is not needed: the log has every q.
+    const sim::World world{sim::make_chain(scenario),
+                           std::move(nominal),
+                           std::move(truth),
+                           sim::make_path(scenario),
+                           {},
+                           {}};
+    return write_page(dir, scenario, world, options);
+  } catch (const ViewError&) {
+    throw;
+  } catch (const std::exception& e) {
+    // A parse error names the file already; others (URDF, scan files) do not.
+    const std::string what = e.what();
+    const std::string name = scenario_file.string();
+    throw ViewError((what.rfind(name, 0) == 0 ? what : name + ": " + what) + kRelativeNames);
+  }
+}
+
+std::filesystem::path write_view(const std::filesystem::path& dir, const sim::Scenario& scenario,
+                                 const sim::World& world, const ViewOptions& options) {
+  run_scenario_file(dir);
+  return write_page(dir, scenario, world, options);
 }
 
 }  // namespace ppfc::view

@@ -10,6 +10,7 @@
 
 #include "ppfc/problems/cost_registry.hpp"
 #include "ppfc/problems/variants.hpp"
+#include "ppfc/sim/world.hpp"
 
 namespace ppfc::view {
 
@@ -35,5 +36,11 @@ std::filesystem::path write_view(
     const std::filesystem::path& dir,
     const problems::CostTermRegistry& registry = problems::builtin_term_registry(),
     const ViewOptions& options = {});
+
+/// The same for the run just made (`ppfc simulate`): its scenario and the world it was
+/// built from (chain, path, surfaces: nothing is loaded or rebuilt, which matters for a
+/// scanned surface); reads summary.json and log.csv from dir.
+std::filesystem::path write_view(const std::filesystem::path& dir, const sim::Scenario& scenario,
+                                 const sim::World& world, const ViewOptions& options = {});
 
 }  // namespace ppfc::view
