@@ -18,6 +18,7 @@
 #include "ppfc/problems/variants.hpp"
 #include "ppfc/sim/closed_loop.hpp"
 #include "ppfc/sim/scenario.hpp"
+#include "ppfc/view/view.hpp"
 #include "simulate_flags.hpp"
 
 namespace {
@@ -127,11 +128,17 @@ int run_simulate(const SimulateOptions& o) {
                                ppfc::problems::format_path_csv(loop.world().path));
     std::string message;
     const auto plots =
-        ppfc::plot::write_run_plots(loop.records(), loop.world(), summary, out, message);
+        ppfc::plot::write_run_plots(loop.records(), loop.world(), scenario, summary, out, message);
     if (!message.empty()) std::cerr << "ppfc simulate: warning: " << message << "\n";
     std::cout << "wrote " << (out / "log.csv").string() << ", summary.json, scenario.json, "
               << "path.csv";
     for (const auto& p : plots) std::cout << ", " << p.filename().string();
+    // The run's files are written: a page that cannot be made is a warning, not a failure.
+    try {
+      std::cout << ", " << ppfc::view::write_view(out, scenario, loop.world()).filename().string();
+    } catch (const ppfc::view::ViewError& e) {
+      std::cerr << "ppfc simulate: warning: no view.html: " << e.what() << "\n";
+    }
     std::cout << "\n";
   }
   return summary.completed ? 0 : 3;
@@ -152,7 +159,7 @@ const ppfc::app::CommandRegistration kSimulate{ppfc::app::Command{
           ->check(CLI::IsMember({"ppfc", "tracking"}));
       sub.add_option("--out", o->out,
                      "Folder for log.csv, summary.json, scenario.json, "
-                     "path.csv and SVG plots");
+                     "path.csv, SVG plots and view.html (the 3D page)");
       sub.add_flag("--no-external", o->no_external,
                    "Switch the external (layer-height) controller off");
       sub.add_option("--duration", o->duration, "Limit the simulated time [s]")
