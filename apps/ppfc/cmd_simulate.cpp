@@ -122,7 +122,7 @@ int run_simulate(const SimulateOptions& o) {
     ppfc::sim::write_text_file(out / "summary.json", ppfc::sim::summary_json(summary));
     ppfc::sim::write_text_file(
         out / "scenario.json",
-        ppfc::sim::to_json(ppfc::app::resolved_scenario(scenario, loop.world().chain)));
+        ppfc::sim::to_json(ppfc::sim::resolved_scenario(scenario, loop.world().chain)));
     ppfc::sim::write_text_file(out / "path.csv",
                                ppfc::problems::format_path_csv(loop.world().path));
     std::string message;

@@ -270,15 +270,4 @@ void warn_missing_limits(const sim::Scenario& scenario, const kinematics::Chain&
                "docs/scenario.md)\n";
 }
 
-sim::Scenario resolved_scenario(sim::Scenario scenario, const kinematics::Chain& chain) {
-  auto fill = [](std::vector<double>& values, const Eigen::VectorXd& from_urdf) {
-    if (values.empty() && from_urdf.allFinite()) {
-      values.assign(from_urdf.data(), from_urdf.data() + from_urdf.size());
-    }
-  };
-  fill(scenario.robot.acceleration_limits, chain.acceleration_limits());
-  fill(scenario.robot.jerk_limits, chain.jerk_limits());
-  return scenario;
-}
-
 }  // namespace ppfc::app

@@ -39,9 +39,4 @@ sim::Scenario load_scenario_with_flags(const std::string& scenario_file,
 void warn_missing_limits(const sim::Scenario& scenario, const kinematics::Chain& chain,
                          const std::string& command);
 
-// The scenario as run: robot.acceleration_limits / jerk_limits filled from the URDF's
-// extension limits (chain) when the scenario gives none and the URDF gives them all,
-// so that the scenario.json written beside a run repeats it.
-sim::Scenario resolved_scenario(sim::Scenario scenario, const kinematics::Chain& chain);
-
 }  // namespace ppfc::app

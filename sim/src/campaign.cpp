@@ -147,6 +147,11 @@ Scenario random_scenario(const CampaignOptions& o, int index, CampaignRun& drawn
   }
   s.simulation.settling_time = 3.0;
   s.simulation.duration = 120.0;
+  if (o.max_duration > 0.0 && o.max_duration < s.simulation.duration) {
+    // A short smoke campaign (the Python tests): the runs end early, draws unchanged.
+    s.simulation.duration = o.max_duration;
+    s.simulation.settling_time = std::min(s.simulation.settling_time, 0.5 * o.max_duration);
+  }
   // Drawn last, so that the other draws of run i do not depend on the share.
   if (o.limit_binding_share > 0.0 && uniform(0.0, 1.0) < o.limit_binding_share) {
     const int j = pick(static_cast<int>(s.simulation.start.seed.size()));
@@ -156,39 +161,43 @@ Scenario random_scenario(const CampaignOptions& o, int index, CampaignRun& drawn
   return s;
 }
 
+CampaignRun run_campaign_run(const CampaignOptions& o, int index) {
+  CampaignRun drawn;
+  const Scenario sc = random_scenario(o, index, drawn);
+  try {
+    RunOptions ro;
+    ro.keep_records = false;
+    ClosedLoop loop(sc, ro);
+    drawn.started = true;
+    drawn.path_length_mm = 1e3 * loop.world().path.length();
+    // A run that cannot finish in time is incomplete, not endless.
+    drawn.summary = loop.run();
+    const RunSummary& s = drawn.summary;
+    if (s.joint_limit_violations > 0) {
+      drawn.failure = "joint_limit_violation";
+    } else if (s.velocity_limit_violations > 0 || s.acceleration_limit_violations > 0) {
+      drawn.failure = "velocity_acceleration_violation";
+    } else if (s.nonfinite_commands > 0) {
+      drawn.failure = "nonfinite_command";
+    } else if (!s.completed) {
+      drawn.failure = "incomplete";
+      drawn.message = s.outcome + ": reached " + std::to_string(1e3 * s.progress) + " of " +
+                      std::to_string(1e3 * s.path_length) + " mm";
+    }
+  } catch (const std::exception& e) {
+    drawn.failure = drawn.started ? "exception" : "setup";
+    drawn.message = e.what();
+  }
+  return drawn;
+}
+
 std::vector<CampaignRun> run_campaign(
     const CampaignOptions& o,
     const std::function<void(const CampaignRun&, int done, int total)>& progress) {
   std::vector<CampaignRun> runs;
   runs.reserve(static_cast<std::size_t>(std::max(0, o.runs)));
   for (int i = 0; i < o.runs; ++i) {
-    CampaignRun drawn;
-    const Scenario sc = random_scenario(o, i, drawn);
-    try {
-      RunOptions ro;
-      ro.keep_records = false;
-      ClosedLoop loop(sc, ro);
-      drawn.started = true;
-      drawn.path_length_mm = 1e3 * loop.world().path.length();
-      // A run that cannot finish in time is incomplete, not endless.
-      drawn.summary = loop.run();
-      const RunSummary& s = drawn.summary;
-      if (s.joint_limit_violations > 0) {
-        drawn.failure = "joint_limit_violation";
-      } else if (s.velocity_limit_violations > 0 || s.acceleration_limit_violations > 0) {
-        drawn.failure = "velocity_acceleration_violation";
-      } else if (s.nonfinite_commands > 0) {
-        drawn.failure = "nonfinite_command";
-      } else if (!s.completed) {
-        drawn.failure = "incomplete";
-        drawn.message = s.outcome + ": reached " + std::to_string(1e3 * s.progress) + " of " +
-                        std::to_string(1e3 * s.path_length) + " mm";
-      }
-    } catch (const std::exception& e) {
-      drawn.failure = drawn.started ? "exception" : "setup";
-      drawn.message = e.what();
-    }
-    runs.push_back(drawn);
+    runs.push_back(run_campaign_run(o, i));
     if (progress) progress(runs.back(), i + 1, o.runs);
   }
   return runs;

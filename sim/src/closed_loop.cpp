@@ -48,11 +48,6 @@ const char* speed_window_description() {
          "lowers the desired speed over the last v_d stop_time)";
 }
 
-namespace {
-std::unique_ptr<control::ExternalController> make_external_controller(const Scenario& sc,
-                                                                      const RunOptions& options);
-}  // namespace
-
 ClosedLoop::ClosedLoop(Scenario scenario, RunOptions options,
                        const problems::CostTermRegistry& registry)
     : scenario_(std::move(scenario)),
@@ -89,8 +84,6 @@ ClosedLoop::ClosedLoop(Scenario scenario, RunOptions options)
 
 ClosedLoop::~ClosedLoop() = default;
 
-namespace {
-
 std::unique_ptr<control::ExternalController> make_external_controller(const Scenario& sc,
                                                                       const RunOptions& options) {
   const ExternalControllerConfig& ec = sc.external_controller;
@@ -118,6 +111,21 @@ std::unique_ptr<control::ExternalController> make_external_controller(const Scen
   return std::make_unique<control::LayerHeightController>(
       ec.k_h, ec.h_d, std::numeric_limits<double>::infinity(), guard);
 }
+
+control::ControllerOptions make_controller_options(const Scenario& sc) {
+  control::ControllerOptions co;
+  co.external_damping = sc.controller.external_damping;
+  co.brake_fraction = sc.controller.brake_fraction;
+  co.stop_time = sc.controller.stop_time;
+  co.stall_time = sc.controller.stall_time;
+  co.max_tool_speed_factor = sc.controller.max_tool_speed_factor;
+  co.max_lateral_error = sc.controller.max_lateral_error;
+  co.solve_deadline = sc.controller.solve_deadline;
+  co.projection = sc.controller.projection;
+  return co;
+}
+
+namespace {
 
 // The magnitude of an active fault window of this kind, `fallback` when none sets one.
 double fault_magnitude(const std::vector<FaultWindow>& faults, unsigned active, FaultKind fault,
@@ -261,18 +269,9 @@ std::unique_ptr<control::Controller> ClosedLoop::make_controller(RunState& state
   }
   auto ocp =
       std::make_shared<problems::PpfcOcp>(world_.chain, world_.path, sc.ocp, std::move(terms));
-  control::ControllerOptions co;
-  co.external_damping = sc.controller.external_damping;
-  co.brake_fraction = sc.controller.brake_fraction;
-  co.stop_time = sc.controller.stop_time;
-  co.stall_time = sc.controller.stall_time;
-  co.max_tool_speed_factor = sc.controller.max_tool_speed_factor;
-  co.max_lateral_error = sc.controller.max_lateral_error;
-  co.solve_deadline = sc.controller.solve_deadline;
-  co.projection = sc.controller.projection;
   auto ppfc = std::make_unique<control::PpfcController>(
       ocp, nlp::make_solver(state.solver_name, make_solver_options(sc.solver)),
-      make_external_controller(sc, options_), co);
+      make_external_controller(sc, options_), make_controller_options(sc));
   // The hook points into `state`, which owns the controller and so outlives it.
   ppfc->set_solution_hook([faults = &sc.faults, active = &state.active, dt,
                            user = options_.solution_hook](control::OcpSolution& sol) {

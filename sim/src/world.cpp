@@ -264,4 +264,15 @@ World build_world(const Scenario& s) {
                std::move(path),  std::move(q0),      std::move(ik)};
 }
 
+Scenario resolved_scenario(Scenario scenario, const kinematics::Chain& chain) {
+  auto fill = [](std::vector<double>& values, const Eigen::VectorXd& from_urdf) {
+    if (values.empty() && from_urdf.allFinite()) {
+      values.assign(from_urdf.data(), from_urdf.data() + from_urdf.size());
+    }
+  };
+  fill(scenario.robot.acceleration_limits, chain.acceleration_limits());
+  fill(scenario.robot.jerk_limits, chain.jerk_limits());
+  return scenario;
+}
+
 }  // namespace ppfc::sim

@@ -39,6 +39,9 @@ struct CampaignOptions {
   // OCP, the corrections (c)-(d) and the safety clamp have to keep a limit that is
   // active. 0: none (the campaigns before issue 14).
   double limit_binding_share = 0.3;
+  // [s] > 0: each run's simulation.duration is at most this (its settling time at most
+  // half of it): a short smoke campaign. The draws do not change. 0: the full 120 s.
+  double max_duration = 0.0;
 };
 
 // What was drawn for one run, and how it went.
@@ -85,7 +88,13 @@ struct CampaignSummary {
 // which build_world reports).
 Scenario random_scenario(const CampaignOptions& options, int index, CampaignRun& drawn);
 
-// Runs the campaign; `progress` (optional) is called after each run.
+// Draws and runs run `index` (never throws: a failure is recorded in the result). It
+// depends on (options.seed, index) only, so runs may be computed anywhere, in any order
+// (the Python bindings' ppfc.campaign(client=...) spreads them over Dask workers).
+CampaignRun run_campaign_run(const CampaignOptions& options, int index);
+
+// Runs the campaign (run_campaign_run for 0..runs-1); `progress` (optional) is called after each
+// run.
 std::vector<CampaignRun> run_campaign(
     const CampaignOptions& options,
     const std::function<void(const CampaignRun&, int done, int total)>& progress = {});

@@ -165,6 +165,15 @@ class ClosedLoop {
   std::vector<PeriodRecord> records_;
 };
 
+/// The scenario's external controller (external_controller section; RunOptions::
+/// external_off and RunOptions::external_controllers apply); throws ScenarioError for an
+/// unknown registered kind or bad params. What a ClosedLoop's controller gets, for a
+/// user's own loop (the Python bindings' Controller).
+std::unique_ptr<control::ExternalController> make_external_controller(
+    const Scenario& scenario, const RunOptions& options = {});
+/// The controller section as control::ControllerOptions.
+control::ControllerOptions make_controller_options(const Scenario& scenario);
+
 // Which periods the speed statistics cover, in words (summary.json "speed_window").
 const char* speed_window_description();
 

@@ -59,6 +59,10 @@ struct World {
 /// Builds the world; throws ScenarioError (naming simulation.start) if the start IK
 /// fails or an explicit q is outside the limits.
 [[nodiscard]] World build_world(const Scenario& scenario);
+/// The scenario as run: robot.acceleration_limits / jerk_limits filled from the URDF's
+/// extension limits (chain) when the scenario gives none and the URDF gives them all,
+/// so that the scenario.json written beside a run repeats it (`ppfc simulate --out`).
+[[nodiscard]] Scenario resolved_scenario(Scenario scenario, const kinematics::Chain& chain);
 /// The start configuration alone.
 [[nodiscard]] IkResult solve_start(const Scenario& scenario, const kinematics::Chain& chain,
                                    const problems::Path& path);
