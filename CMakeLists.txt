@@ -63,6 +63,9 @@ endif()
 if(PPFC_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+# The Python module (PPFC_BUILD_PYTHON: on when Python and pybind11 are found, off under
+# sanitizers; python/CMakeLists.txt).
+add_subdirectory(python)
 if(PPFC_FUZZ)
   enable_testing()
   add_subdirectory(fuzz)

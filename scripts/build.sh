@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Configures and builds ppfc. Usage: scripts/build.sh [release|asan] [extra cmake args]
 #   release (default): build/       Release, -O3, warnings as errors
-#   asan:              build-asan/  ASan+UBSan, -O1 -g, warnings as errors, no benchmarks;
+#   asan:              build-asan/  ASan+UBSan, -O1 -g, warnings as errors, no benchmarks,
+#                      no Python module (an instrumented module cannot load into the
+#                      uninstrumented interpreter: PPFC_BUILD_PYTHON is off there);
 #                      with clang++ when installed (then the libFuzzer targets in fuzz/
 #                      are built and run by ctest too, docs/fuzzing.md)
 # PPFC_TARGETS="t1 t2" builds only those targets (scripts/run.sh: just the program).

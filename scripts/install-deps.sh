@@ -18,10 +18,12 @@ run_packages=(
   gnuplot-nox                          # plots (SVG) for reports and the simulation
   libembree-dev                        # BVH ray casts and closest points on meshes
   libnanoflann-dev                     # kd-tree of point clouds (normals, implicit surface)
+  pybind11-dev python3-dev python3-numpy  # the Python module ppfc (docs/python.md)
 )
 test_packages=(
   libbenchmark-dev libgtest-dev libgmock-dev  # Google Benchmark, GoogleTest
   clang clang-format libclang-rt-dev   # sanitizer and fuzzer runtimes, formatting
+  python3-pytest python3-distributed   # the Python tests, Dask campaigns
 )
 case "$set_name" in
   run) packages=("${run_packages[@]}") ;;

@@ -14,7 +14,8 @@ set(allowed_testing nlp kinematics problems solvers/ipopt solvers/gpsqp control 
 set(allowed_control nlp kinematics problems control)
 set(allowed_sim nlp kinematics problems solvers/ipopt solvers/gpsqp control sim)
 set(allowed_apps nlp kinematics problems solvers/ipopt solvers/gpsqp control sim plot)
-set(folders nlp kinematics problems solvers/ipopt solvers/gpsqp testing control sim apps)
+set(allowed_python nlp kinematics problems solvers/ipopt solvers/gpsqp control sim plot)
+set(folders nlp kinematics problems solvers/ipopt solvers/gpsqp testing control sim apps python)
 
 # Which area a ppfc header belongs to (the backends' headers share ppfc/solvers/).
 function(area_of header out)
