@@ -36,6 +36,13 @@ from ._ppfc import (  # noqa: F401
 )
 from ._campaign import Campaign, campaign  # noqa: F401
 
+# The types report themselves as ppfc.X (in reprs, tracebacks, pickles), not ppfc._ppfc.X.
+for _name in ("Chain", "Controller", "CampaignRun", "Error", "EvaluationError",
+              "KinematicsError", "NlpProblem", "OcpProblem", "Problem", "ProblemError",
+              "Scenario", "ScenarioError", "Simulation", "SolveResult", "Solver"):
+    globals()[_name].__module__ = "ppfc"
+del _name
+
 __all__ = [
     "Campaign", "CampaignRun", "Chain", "Controller", "Error", "EvaluationError",
     "KinematicsError", "NlpProblem", "OcpProblem", "Problem", "ProblemError", "Scenario",

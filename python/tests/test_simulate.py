@@ -92,3 +92,8 @@ def test_ocp_evaluation_equals_ocp_eval(source_dir, run_cli_json):
     assert ocp.evaluate(ocp.mu + 0.1)["total"] != e["total"]
     with pytest.raises(ValueError, match="mu: expected"):
         ocp.evaluate(np.zeros(3))
+    # Its NLP solved by both backends: the same optimum, below the file's point.
+    f = [ppfc.make_solver(name).solve(ocp.problem) for name in ("gpsqp", "ipopt")]
+    assert all(r.status == "converged" for r in f), [r.message for r in f]
+    assert f[0].objective == pytest.approx(f[1].objective, rel=1e-8)
+    assert f[0].objective < e["total"]

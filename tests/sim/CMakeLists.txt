@@ -15,7 +15,8 @@ if(TARGET ppfc_cli)
 endif()
 
 # Faults in the loop and reproducibility (docs/simulation.md "Faults").
-ppfc_add_test(ppfc_fault_tests SOURCES test_faults.cpp test_campaign.cpp LIBS ppfc::sim ppfc::solvers)
+ppfc_add_test(ppfc_fault_tests SOURCES test_faults.cpp test_campaign.cpp
+  LIBS ppfc::sim ppfc::solvers nlohmann_json::nlohmann_json)
 
 # A small randomised campaign (docs/simulation.md "Campaigns"): exit status 0 means no
 # joint-limit violation, no non-finite command and no exception in any run.

@@ -3,6 +3,8 @@
 // ramp reached the path end only in the limit.
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 #include <iostream>
 
 #include "ppfc/sim/campaign.hpp"
@@ -27,6 +29,33 @@ TEST(Campaign, RunIDependsOnlyOnTheSeedAndIndex) {
   EXPECT_EQ(sim::to_json(sim::parse_scenario(s1, "run-3.json")), s1);
   EXPECT_LE(a.translation_mm, o.max_translation_mm);
   EXPECT_LE(a.rotation_deg, o.max_rotation_deg);
+}
+
+// max_duration (the Python smoke campaigns): the runs end early, everything else drawn
+// is the same, and run_campaign_run(i) is run i of run_campaign.
+TEST(Campaign, MaxDurationShortensTheRunsWithoutChangingTheDraws) {
+  sim::CampaignOptions o;
+  o.seed = 9;
+  o.runs = 2;
+  o.faults = false;
+  sim::CampaignRun full, short_run;
+  nlohmann::json a = nlohmann::json::parse(sim::to_json(sim::random_scenario(o, 1, full)));
+  o.max_duration = 0.3;
+  nlohmann::json b = nlohmann::json::parse(sim::to_json(sim::random_scenario(o, 1, short_run)));
+  EXPECT_DOUBLE_EQ(b["simulation"]["duration"].get<double>(), 0.3);
+  EXPECT_DOUBLE_EQ(b["simulation"]["settling_time"].get<double>(), 0.15);
+  EXPECT_DOUBLE_EQ(a["simulation"]["duration"].get<double>(), 120.0);
+  a.erase("simulation");
+  b.erase("simulation");
+  EXPECT_EQ(a, b);
+  EXPECT_EQ(full.translation_mm, short_run.translation_mm);
+  const auto runs = sim::run_campaign(o);
+  ASSERT_EQ(runs.size(), 2u);
+  const sim::CampaignRun one = sim::run_campaign_run(o, 1);
+  EXPECT_EQ(sim::campaign_csv({runs[0], one}), sim::campaign_csv(runs));
+  EXPECT_TRUE(one.started) << one.message;
+  EXPECT_LE(one.summary.duration, 0.3 + 1e-9);
+  EXPECT_EQ(one.summary.periods, 31);
 }
 
 // Limit-binding draws (issue 14): the pinned joint's band holds the start, the drawn
