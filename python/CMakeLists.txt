@@ -40,6 +40,10 @@ if(NOT Python_FOUND OR NOT pybind11_FOUND)
   message(FATAL_ERROR "PPFC_BUILD_PYTHON needs Python 3 (Development.Module) and pybind11 "
     "(Debian: python3-dev pybind11-dev)")
 endif()
+if(NOT TARGET ppfc_plot)
+  message(FATAL_ERROR "PPFC_BUILD_PYTHON needs PPFC_BUILD_APPS (simulate(out=...) writes "
+    "the plots of apps/plot; the tests compare with the ppfc program)")
+endif()
 if(PPFC_SANITIZE)
   message(FATAL_ERROR "PPFC_BUILD_PYTHON: the module cannot load into an uninstrumented "
     "interpreter; build it without PPFC_SANITIZE")
