@@ -25,6 +25,8 @@ test_packages=(
   libbenchmark-dev libgtest-dev libgmock-dev  # Google Benchmark, GoogleTest
   clang clang-format libclang-rt-dev   # sanitizer and fuzzer runtimes, formatting
   chromium                             # the 3D view's browser test (headless)
+  pybind11-dev python3-dev python3-numpy  # the Python module ppfc (docs/python.md; not the program's)
+  python3-pytest python3-distributed   # the Python tests, Dask campaigns
 )
 case "$set_name" in
   run) packages=("${run_packages[@]}") ;;
