@@ -39,6 +39,16 @@ const char* to_string(NormalProjection p) {
   return "?";
 }
 
+const char* to_string(SolveMode mode) {
+  switch (mode) {
+    case SolveMode::kConverged:
+      return "converged";
+    case SolveMode::kRealTime:
+      return "rti";
+  }
+  return "?";
+}
+
 // --- PpfcController ------------------------------------------------------------------------
 
 PpfcController::PpfcController(std::shared_ptr<problems::PpfcOcp> ocp,
@@ -59,6 +69,12 @@ PpfcController::PpfcController(std::shared_ptr<problems::PpfcOcp> ocp,
       dt_(ocp_->options().dt),
       driver_(*ocp_) {
   if (!solver_) throw std::invalid_argument("PPFC controller: no solver");
+  if (options_.solve_mode == SolveMode::kRealTime && !solver_->offers_real_time_iterations()) {
+    throw std::invalid_argument(
+        "PPFC controller: controller.mode \"rti\" needs a solver with real-time iterations "
+        "(gpsqp); \"" +
+        std::string(solver_->name()) + "\" has none");
+  }
   if (!external_) external_ = std::make_unique<NoExternalController>();
   mu_prev_.setZero(n_ * hp_);
   mu_guess_.setZero(n_ * hp_);
@@ -200,16 +216,12 @@ const VectorXd& PpfcController::update(const Measurement& m) {
     // Slow down over the last stop_time seconds of path so that it ends at rest.
     ocp_->set_desired_speed(
         std::min(ocp_->options().v_d, std::max(0.0, remaining) / options_.stop_time));
-    problems::OcpState state{m.q, m.qd, u_prev_, tracker_.index()};
-    ocp_->set_state(state);
-    // (a) warm start: the previous solution, shifted by one period.
-    if (have_solution_) {
-      mu_guess_.head((hp_ - 1) * n_) = mu_prev_.tail((hp_ - 1) * n_);
-      mu_guess_.tail(n_) = mu_prev_.tail(n_);
-    } else {
-      mu_guess_.setZero();
-    }
-    driver_.solve(*solver_, mu_guess_, solution_);
+    state_.q = m.q;
+    state_.qd = m.qd;
+    state_.u0 = u_prev_;
+    state_.k0 = tracker_.index();
+    ocp_->set_state(state_);
+    solve_ocp();
     if (hook_) hook_(solution_);
     status_.solve_status = solution_.status;
     status_.solve_time = solution_.solve_time;
@@ -226,7 +238,7 @@ const VectorXd& PpfcController::update(const Measurement& m) {
       reuse_ = 0;
       u1_ = mu_prev_.head(n_);
       status_.mode = ControlMode::kNormal;
-      if (!nlp::succeeded(solution_.status)) {
+      if (!nlp::succeeded(solution_.status) && options_.solve_mode == SolveMode::kConverged) {
         status_.message = std::string("solve stopped early (") + nlp::to_string(solution_.status) +
                           "): using its best iterate";
       }
@@ -309,7 +321,52 @@ const VectorXd& PpfcController::update(const Measurement& m) {
   // The input actually applied this period, for the input-rate term of the next solve.
   u_prev_ = (cmd_ - m.qd) / dt_;
   if (!u_prev_.allFinite()) u_prev_.setZero();
+  if (options_.solve_mode == SolveMode::kRealTime) prepare_next(m);
   return cmd_;
+}
+
+// (a) warm start: the previous solution, shifted by one period.
+void PpfcController::shifted_guess() {
+  if (have_solution_) {
+    mu_guess_.head((hp_ - 1) * n_) = mu_prev_.tail((hp_ - 1) * n_);
+    mu_guess_.tail(n_) = mu_prev_.tail(n_);
+  } else {
+    mu_guess_.setZero();
+  }
+}
+
+void PpfcController::solve_ocp() {
+  shifted_guess();
+  if (options_.solve_mode == SolveMode::kConverged) {
+    driver_.solve(*solver_, mu_guess_, solution_);
+    return;
+  }
+  // The first period, or one after a failure or a stop, has no preparation yet: it is
+  // made at the measured state (and counted as preparation, not as latency).
+  if (!driver_.prepared()) {
+    nlp::Stopwatch clock;
+    driver_.prepare(*solver_, mu_guess_);
+    status_.preparation_time += clock.seconds();
+  }
+  driver_.feedback(*solver_, solution_);
+}
+
+// The state the next measurement is expected at: the command held over the period (the
+// plant tracks velocity commands), the input just applied, the current segment.
+void PpfcController::prepare_next(const Measurement& m) {
+  const bool solving =
+      stop_code_.empty() && !end_reached_ &&
+      (status_.mode == ControlMode::kNormal || status_.mode == ControlMode::kReuse);
+  if (!solving) return;
+  nlp::Stopwatch clock;
+  state_.q = m.q + dt_ * cmd_;
+  state_.qd = cmd_;
+  state_.u0 = u_prev_;
+  state_.k0 = tracker_.index();
+  ocp_->set_state(state_);
+  shifted_guess();
+  driver_.prepare(*solver_, mu_guess_);
+  status_.preparation_time += clock.seconds();
 }
 
 // --- TrackingController -------------------------------------------------------------------

@@ -113,6 +113,22 @@ std::unique_ptr<Solver> make_solver(std::string_view name, const SolverOptions& 
   throw std::invalid_argument("unknown solver '" + std::string(name) + "' (known: " + known + ")");
 }
 
+namespace {
+void refuse_real_time(const Solver& solver, SolveResult& result) {
+  result.status = SolveStatus::kInvalidOption;
+  result.message = std::string(solver.name()) +
+                   ": real-time iterations (prepare/feedback) are not offered by this backend";
+}
+}  // namespace
+
+void Solver::prepare(Problem&, SolveResult& result, StartPoint) {
+  refuse_real_time(*this, result);
+}
+
+void Solver::feedback(Problem&, SolveResult& result) {
+  refuse_real_time(*this, result);
+}
+
 void evaluate_result(Problem& problem, SolveResult& result) {
   const auto& s = problem.structure();
   const Index n = s.num_variables, m = s.num_constraints;

@@ -39,6 +39,9 @@ Statistic statistic(const std::vector<double>& values) {
   const auto idx = static_cast<std::size_t>(std::ceil(0.99 * n)) - 1;
   std::nth_element(a.begin(), a.begin() + static_cast<std::ptrdiff_t>(idx), a.end());
   s.p99 = a[idx];
+  const auto mid = static_cast<std::size_t>(std::ceil(0.5 * n)) - 1;
+  std::nth_element(a.begin(), a.begin() + static_cast<std::ptrdiff_t>(mid), a.end());
+  s.median = a[mid];
   return s;
 }
 
@@ -69,6 +72,13 @@ ClosedLoop::ClosedLoop(Scenario scenario, RunOptions options,
         !refused.empty()) {
       throw ScenarioError("solver.backend: solver \"" + solver +
                           "\" refuses its options: " + refused);
+    }
+    if (scenario_.controller.mode == control::SolveMode::kRealTime &&
+        !nlp::make_solver(solver)->offers_real_time_iterations()) {
+      throw ScenarioError(
+          "controller.mode: \"rti\" needs a solver with real-time iterations "
+          "(gpsqp); the run's solver is \"" +
+          solver + "\"");
     }
     // The OCP is built at the first period; a formulation that would not fit is refused
     // now, so that `simulate` leaves no empty output folder behind.
@@ -166,7 +176,8 @@ struct ClosedLoop::RunState {
   ContactReading contact;
   RunSummary sum;
   std::vector<double> lateral, axis, height, tool_speed, arc_rate, solve_ms, iters, outers;
-  nlp::SolveTimers timer_sum;  // over the solved periods
+  std::vector<double> preparation_ms;  // RTI
+  nlp::SolveTimers timer_sum;          // over the solved periods
   nlp::SolveCounters counter_sum;
   const int substeps;  // robot steps per control period
   const long max_periods;
@@ -195,6 +206,7 @@ ClosedLoop::RunState::RunState(const ClosedLoop& loop)
   sum.controller = to_string(kind);
   sum.solver = kind == ControllerKind::kPpfc ? solver_name : "none";
   sum.formulation = problems::to_string(sc.ocp.formulation);
+  sum.controller_mode = control::to_string(sc.controller.mode);
   sum.settling_time = sc.simulation.settling_time;
   sum.path_length = loop.world_.path.length();
   sum.v_d_mm_s = 1e3 * sc.ocp.v_d;
@@ -270,6 +282,7 @@ std::unique_ptr<control::Controller> ClosedLoop::make_controller(RunState& state
   co.max_lateral_error = sc.controller.max_lateral_error;
   co.solve_deadline = sc.controller.solve_deadline;
   co.projection = sc.controller.projection;
+  co.solve_mode = sc.controller.mode;
   auto ppfc = std::make_unique<control::PpfcController>(
       ocp, nlp::make_solver(state.solver_name, make_solver_options(sc.solver)),
       make_external_controller(sc, options_), co);
@@ -415,6 +428,7 @@ void ClosedLoop::accumulate(RunState& state, double t) const {
   if (state.kind == ControllerKind::kPpfc && st.mode != ControlMode::kFinishing &&
       st.mode != ControlMode::kStopped) {
     state.solve_ms.push_back(options_.record_timing ? 1e3 * st.solve_time : 0.0);
+    state.preparation_ms.push_back(options_.record_timing ? 1e3 * st.preparation_time : 0.0);
     state.iters.push_back(st.iterations);
     state.outers.push_back(st.outer_iterations);
     if (options_.record_timing) state.timer_sum.add(st.timers);
@@ -457,6 +471,7 @@ RunSummary ClosedLoop::finish_summary(RunState& state) const {
   sum.tool_speed_error_mm_s = statistic(state.tool_speed);
   sum.arc_length_rate_mm_s = statistic(state.arc_rate);
   sum.solve_time_ms = statistic(state.solve_ms);
+  sum.preparation_time_ms = statistic(state.preparation_ms);
   sum.control_period_ms = 1e3 * state.dt;
   sum.solves_over_period = std::count_if(state.solve_ms.begin(), state.solve_ms.end(),
                                          [&](double ms) { return ms > sum.control_period_ms; });

@@ -21,8 +21,8 @@ std::filesystem::path temporary_name(const std::filesystem::path& file) {
 }
 
 nlohmann::ordered_json stat_json(const Statistic& s) {
-  return {{"rms", s.rms},     {"mean", s.mean}, {"std", s.std},
-          {"max", s.max_abs}, {"p99", s.p99},   {"count", s.count}};
+  return {{"rms", s.rms}, {"mean", s.mean},     {"std", s.std},    {"max", s.max_abs},
+          {"p99", s.p99}, {"median", s.median}, {"count", s.count}};
 }
 
 }  // namespace
@@ -113,7 +113,9 @@ std::string summary_json(const RunSummary& s) {
   j["arc_length_rate_mm_s"] = stat_json(s.arc_length_rate_mm_s);
   j["speed_window"] = speed_window_description();
   j["desired_layer_height_mm"] = s.desired_height_mm;
+  j["controller_mode"] = s.controller_mode;
   j["solve_time_ms"] = stat_json(s.solve_time_ms);
+  if (s.controller_mode == "rti") j["preparation_time_ms"] = stat_json(s.preparation_time_ms);
   j["control_period_ms"] = s.control_period_ms;
   j["solves_over_period"] = s.solves_over_period;
   j["iterations"] = stat_json(s.iterations);
@@ -178,9 +180,16 @@ std::string summary_table(const RunSummary& s) {
   os << std::left << std::setw(30) << "  desired speed v_d [mm/s]" << std::right
      << std::setprecision(3) << std::setw(11) << s.v_d_mm_s << "\n";
   if (s.controller == "ppfc") {
-    os << "\nsolve time [ms]: mean " << std::setprecision(3) << s.solve_time_ms.mean << ", std "
-       << s.solve_time_ms.std << ", p99 " << s.solve_time_ms.p99 << ", max "
+    const bool rti = s.controller_mode == "rti";
+    os << (rti ? "\nRTI feedback latency [ms]: median " : "\nsolve time [ms]: median ")
+       << std::setprecision(3) << s.solve_time_ms.median << ", mean " << s.solve_time_ms.mean
+       << ", std " << s.solve_time_ms.std << ", p99 " << s.solve_time_ms.p99 << ", max "
        << s.solve_time_ms.max_abs << "  (" << s.machine << ")\n";
+    if (rti) {
+      os << "RTI preparation [ms]: median " << std::setprecision(3) << s.preparation_time_ms.median
+         << ", mean " << s.preparation_time_ms.mean << ", p99 " << s.preparation_time_ms.p99
+         << ", max " << s.preparation_time_ms.max_abs << "\n";
+    }
     if (s.solves_over_period > 0) {
       os << "solves over the " << std::setprecision(3) << s.control_period_ms
          << " ms control period: " << s.solves_over_period << " of " << s.solve_time_ms.count

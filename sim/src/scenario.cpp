@@ -86,6 +86,12 @@ constexpr NameTable<control::NormalProjection, 3> kProjections{
      {control::NormalProjection::kTaskSpace, "task_space"},
      {control::NormalProjection::kNone, "none"}}};
 
+constexpr NameTable<control::SolveMode, 2> kSolveModes{
+    {{control::SolveMode::kConverged, "converged"}, {control::SolveMode::kRealTime, "rti"}}};
+
+constexpr const auto& names_of(control::SolveMode) {
+  return kSolveModes;
+}
 constexpr const auto& names_of(SurfaceShape) {
   return kSurfaceShapes;
 }
@@ -163,6 +169,7 @@ PPFC_SIM_SCENARIO_ENUM(problems::SegmentSwitching)
 PPFC_SIM_SCENARIO_ENUM(problems::AxisInterpolation)
 PPFC_SIM_SCENARIO_ENUM(nlp::HessianChoice)
 PPFC_SIM_SCENARIO_ENUM(control::NormalProjection)
+PPFC_SIM_SCENARIO_ENUM(control::SolveMode)
 #undef PPFC_SIM_SCENARIO_ENUM
 
 const char* to_string(SurfaceShape shape) {

@@ -53,6 +53,7 @@ void read_external(Reader r, ExternalControllerConfig& c) {
 
 void read_controller(Reader r, ControllerConfig& c) {
   r.choice("kind", c.kind);
+  r.choice("mode", c.mode);
   r.choice("projection", c.projection);
   r.number("external_damping", c.external_damping, kNonNegative, "must be >= 0");
   r.number(

@@ -5,6 +5,7 @@
 #include <exception>
 #include <vector>
 
+#include "ppfc/nlp/solver.hpp"
 #include "ppfc/problems/path.hpp"
 #include "ppfc/sim/raster.hpp"
 #include "ppfc/sim/world.hpp"
@@ -154,6 +155,20 @@ void check_scenario(const Reader& r, const json& root, const std::string& source
     r.fail_at("external_controller.h_d",
               "outside the sensor range (sensor.min_range, "
               "sensor.max_range)");
+  }
+  if (s.controller.kind == ControllerKind::kPpfc &&
+      s.controller.mode == control::SolveMode::kRealTime) {
+    if (!nlp::make_solver(s.solver.name)->offers_real_time_iterations()) {
+      r.fail_at("controller.mode",
+                "\"rti\" needs a solver with real-time iterations (gpsqp); "
+                "solver.name is \"" +
+                    s.solver.name + "\"");
+    }
+    if (s.solver.hessian == nlp::HessianChoice::kQuasiNewton) {
+      r.fail_at("controller.mode",
+                "\"rti\" needs an exact or Gauss-Newton Hessian, not solver.hessian "
+                "\"quasi_newton\"");
+    }
   }
   if (s.path.source == PathSource::kFillet && s.surface.shape != SurfaceShape::kFillet) {
     r.fail_at("path.source", "\"fillet\" needs surface.shape \"fillet\"");

@@ -247,6 +247,7 @@ void write_loop_sections(const Scenario& s, ojson& j) {
   {
     const ControllerConfig& c = s.controller;
     j["controller"] = ojson{{"kind", to_string(c.kind)},
+                            {"mode", enum_name(c.mode)},
                             {"projection", enum_name(c.projection)},
                             {"external_damping", c.external_damping},
                             {"brake_fraction", c.brake_fraction},

@@ -56,9 +56,10 @@ const char* to_string(ControlMode mode);
 struct ControlStatus {
   ControlMode mode = ControlMode::kNormal;
   nlp::SolveStatus solve_status = nlp::SolveStatus::kConverged;
-  std::string message;      // why the mode is not kNormal
-  double solve_time = 0.0;  // seconds (OCP solve only)
-  int iterations = 0;       // inner solver iterations, summed over Algorithm 2
+  std::string message;            // why the mode is not kNormal
+  double solve_time = 0.0;        // seconds (OCP solve only; RTI: the feedback, i.e. the latency)
+  double preparation_time = 0.0;  // seconds, RTI: the preparations run this period
+  int iterations = 0;             // inner solver iterations, summed over Algorithm 2
   int outer_iterations = 0;
   nlp::SolveCounters counters;      // what the inner solves did, summed over Algorithm 2
   nlp::SolveTimers timers;          // where their time went [s]
@@ -87,7 +88,15 @@ enum class NormalProjection {
 };
 const char* to_string(NormalProjection p);
 
+// How block (a) solves the OCP each period.
+enum class SolveMode {
+  kConverged,  // Algorithm 2 to convergence (the letter's)
+  kRealTime,   // one SQP iteration, prepared before the measurement (OcpDriver::prepare)
+};
+const char* to_string(SolveMode mode);
+
 struct ControllerOptions {
+  SolveMode solve_mode = SolveMode::kConverged;
   NormalProjection projection = NormalProjection::kTaskSpace;
   // Damping of the pseudo-inverse used for the external controller's joint velocities.
   double external_damping = 1e-3;
@@ -154,6 +163,11 @@ class PpfcController final : public Controller {
   // Scales qd so that the tool's speed is at most the cap of the mode; true if it did.
   bool cap_tool_speed(Eigen::VectorXd& qd) const;
   void limit_command(const Measurement& m);
+  // Block (a): fills solution_ from the OCP at the measured state (set before).
+  void solve_ocp();
+  // RTI: after the command, the preparation of the next period at its predicted state.
+  void prepare_next(const Measurement& m);
+  void shifted_guess();
 
   std::shared_ptr<problems::PpfcOcp> ocp_;
   std::unique_ptr<nlp::Solver> solver_;
@@ -167,6 +181,7 @@ class PpfcController final : public Controller {
   DampedLeastSquares projection_;  // nearly undamped: the normal velocity must vanish
   int n_, hp_;
   double dt_;
+  problems::OcpState state_;  // the OCP's state, assigned in place
 
   OcpDriver driver_;
   OcpSolution solution_;

@@ -24,9 +24,10 @@ struct OcpSolution {
   std::vector<std::size_t> segments;  // k_1..k_hp the final solve was made with
   double objective = 0.0;
   int outer_iterations = 0;
-  int inner_iterations = 0;  // summed over the outer iterations
-  int retries = 0;           // inner solves repeated without multipliers
-  double solve_time = 0.0;   // seconds, all outer iterations
+  int inner_iterations = 0;       // summed over the outer iterations
+  int retries = 0;                // inner solves repeated without multipliers
+  double solve_time = 0.0;        // seconds, all outer iterations (RTI: the feedback only)
+  double preparation_time = 0.0;  // seconds, RTI: the preparation this feedback used
   double constraint_violation = 0.0;
   nlp::SolveCounters counters;  // summed over the inner solves
   nlp::SolveTimers timers;      // summed over the inner solves
@@ -46,6 +47,17 @@ class OcpDriver {
   // The same, writing into `sol` (no allocation once `sol` is sized).
   void solve(nlp::Solver& solver, const Eigen::VectorXd& mu_guess, OcpSolution& sol);
 
+  // Real-time iteration (controller.mode rti; docs/simulation.md): one SQP iteration per
+  // period, split at the measurement. prepare() runs before it, at the state the OCP has
+  // (the predicted one): Algorithm 1 along the prediction of mu_guess freezes K, and the
+  // solver linearises and factors at mu_guess. feedback(), after ocp().set_state() with the
+  // measurement, solves one QP with the new state and writes the step into `sol` (K is
+  // not re-tracked: the next preparation does). Both need a solver that offers real-time
+  // iterations; feedback allocates nothing once `sol` is sized.
+  void prepare(nlp::Solver& solver, const Eigen::VectorXd& mu_guess);
+  bool prepared() const { return prepared_; }
+  void feedback(nlp::Solver& solver, OcpSolution& sol);
+
   // The warm start kept between solves (the final inner solve's primal-dual result).
   // Clearing its multipliers makes the next solve start from the primal guess only.
   nlp::SolveResult& warm_start() { return inner_; }
@@ -55,6 +67,9 @@ class OcpDriver {
   nlp::SolveResult inner_;
   Eigen::VectorXd mu_work_, mu_prev_;
   std::vector<std::size_t> k_work_;
+  bool prepared_ = false;
+  double preparation_time_ = 0.0;
+  nlp::SolveStatus preparation_status_ = nlp::SolveStatus::kInvalidProblem;
 };
 
 }  // namespace ppfc::control

@@ -182,6 +182,19 @@ class Solver {
   // up front instead (the scenario reader does: solver.backend).
   virtual std::string option_problems() const { return {}; }
 
+  // Real-time iterations (Diehl, Bock and Schloeder 2005; docs/gpsqp.md section 14): one
+  // SQP iteration per control period, split at the measurement. prepare() builds and
+  // factors the QP model at result.x (the shifted guess; `start` as for solve) with the
+  // problem's parameters as they are (the predicted state), before the measurement
+  // arrives. feedback() then evaluates the gradient and the constraint values at the same
+  // x with the problem's new parameters (the measured state), solves one QP on the
+  // prepared model and writes the full step's iterate into `result` (status
+  // kMaxIterations: one iteration, usable). The problem's structure must not change in
+  // between. A backend without them returns kInvalidOption from both.
+  virtual bool offers_real_time_iterations() const { return false; }
+  virtual void prepare(Problem& problem, SolveResult& result, StartPoint start);
+  virtual void feedback(Problem& problem, SolveResult& result);
+
   SolveResult solve(Problem& problem) {
     SolveResult r;
     solve(problem, r, StartPoint::kProblemInitial);

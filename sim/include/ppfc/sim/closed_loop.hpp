@@ -57,6 +57,7 @@ struct PeriodRecord {
 
 struct Statistic {
   double rms = 0.0, mean = 0.0, std = 0.0, max_abs = 0.0, p99 = 0.0;
+  double median = 0.0;  // of |v|, like p99
   long count = 0;
 };
 Statistic statistic(const std::vector<double>& values);
@@ -73,6 +74,10 @@ struct RunSummary {
   double settling_time = 0.0;                // statistics ignore t < settling_time
   double path_length = 0.0, progress = 0.0;  // [m] arc length reached
   Statistic lateral_error_mm, axis_error_deg, height_error_mm, solve_time_ms;
+  // controller.mode: "converged" | "rti". Under rti solve_time_ms is the feedback latency
+  // (measurement to u_1) and preparation_time_ms the preparations, apart.
+  std::string controller_mode = "converged";
+  Statistic preparation_time_ms;
   // The control period (ocp.dt) [ms] and the solved periods whose solve took longer
   // (a real controller would have missed its deadline; 0 with record_timing off).
   double control_period_ms = 0.0;

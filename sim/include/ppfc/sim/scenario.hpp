@@ -85,7 +85,8 @@ const char* to_string(StartMode mode);
 
 // The JSON names of every enum-like field: the types above and the lower layers' enums
 // the scenario uses (problems::SegmentSwitching, problems::AxisInterpolation,
-// nlp::HessianChoice, control::NormalProjection), in the order errors list them.
+// nlp::HessianChoice, control::NormalProjection, control::SolveMode), in the order errors list
+// them.
 /// The name of `value` as written in a scenario.
 template <class E>
 [[nodiscard]] const char* enum_name(E value);
@@ -210,6 +211,8 @@ struct CostTermConfig {
 // Which controller runs the loop, and its own parameters.
 struct ControllerConfig {
   ControllerKind kind = ControllerKind::kPpfc;
+  // Block (a): converged (Algorithm 2 to convergence) | rti (one prepared SQP iteration).
+  control::SolveMode mode = control::SolveMode::kConverged;
   // Block (c): task_space | joint_space (the letter's) | none.
   control::NormalProjection projection = control::NormalProjection::kTaskSpace;
   double external_damping = 1e-3;      // damped pseudo-inverse of the external controller

@@ -122,6 +122,10 @@ struct ConstraintBlocks {
 };
 ConstraintBlocks find_constraint_blocks(const nlp::SparsityPattern& jacobian);
 
+namespace gpsqp {
+class RealTimeIteration;
+}  // namespace gpsqp
+
 class GpsqpSolver final : public Solver {
  public:
   explicit GpsqpSolver(const SolverOptions& options = {}, const GpsqpOptions& extra = {});
@@ -147,6 +151,12 @@ class GpsqpSolver final : public Solver {
   void solve(nlp::Problem& problem, SolveResult& result, StartPoint start) override;
   using Solver::solve;
   std::string option_problems() const override { return option_error_; }
+  // Real-time iterations (nlp/solver.hpp; docs/gpsqp.md section 14): the Gauss-Newton or
+  // exact Hessian (not BFGS), on the full space (linear equalities are not eliminated);
+  // a feedback after the first preparation of a structure allocates nothing.
+  bool offers_real_time_iterations() const override { return true; }
+  void prepare(nlp::Problem& problem, SolveResult& result, StartPoint start) override;
+  void feedback(nlp::Problem& problem, SolveResult& result) override;
 
  private:
   friend std::unique_ptr<Solver> make_gpsqp_solver(const SolverOptions& options);
@@ -155,6 +165,10 @@ class GpsqpSolver final : public Solver {
   GpsqpOptions extra_;
   std::string option_error_;  // non-empty: every solve returns kInvalidOption
   std::unique_ptr<Impl> impl_;
+  struct RealTimeDeleter {
+    void operator()(gpsqp::RealTimeIteration* p) const;
+  };
+  std::unique_ptr<gpsqp::RealTimeIteration, RealTimeDeleter> real_time_;  // on first use
 };
 
 // Never throws for bad backend options: the solve reports kInvalidOption instead.
