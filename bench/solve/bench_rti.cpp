@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <string>
 #include <vector>
 
@@ -29,6 +30,14 @@ double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
+// This thread's CPU time [s]: on a shared, overloaded machine the wall time also counts
+// the periods the thread waited for a core; the CPU time is what a dedicated core takes.
+double thread_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
 double quantile(std::vector<double> v, double p) {
   if (v.empty()) return std::nan("");
   std::sort(v.begin(), v.end());
@@ -43,7 +52,12 @@ std::unique_ptr<nlp::Solver> gpsqp() {
 }
 
 void report(benchmark::State& state, const std::vector<double>& times,
-            const std::vector<double>& preparations, long failures) {
+            const std::vector<double>& preparations, const nlp::SolveTimers& phases,
+            long failures) {
+  phases.for_each([&](const char* name, double seconds) {
+    state.counters[std::string("phase_") + name + "_us"] =
+        1e6 * seconds / static_cast<double>(std::max<std::size_t>(1, times.size()));
+  });
   state.counters["t_median_us"] = 1e6 * quantile(times, 0.5);
   state.counters["t_p99_us"] = 1e6 * quantile(times, 0.99);
   state.counters["t_max_us"] = 1e6 * quantile(times, 1.0);
@@ -68,8 +82,10 @@ void BM_Rti(benchmark::State& state, bool rti, int hp) {
   ocp.set_state(t.states[0]);
   driver.solve(*solver, guess, sol);  // untimed: the warm chain starts from a solution
   VectorXd prev = sol.mu;
-  std::vector<double> times, preparations;
+  std::vector<double> times, cpu_times, preparations, evaluation_times, qp_times;
+  nlp::SolveTimers phases;  // of the timed part
   long failures = 0;
+  double qp_iterations = 0.0;
   std::size_t k = 1;
   for (auto _ : state) {
     if (k == t.states.size()) k = 1;
@@ -81,6 +97,7 @@ void BM_Rti(benchmark::State& state, bool rti, int hp) {
       preparations.push_back(seconds_since(p0));
     }
     const auto t0 = Clock::now();
+    const double c0 = thread_seconds();
     ocp.set_state(t.states[k]);
     if (rti) {
       driver.feedback(*solver, sol);
@@ -88,8 +105,13 @@ void BM_Rti(benchmark::State& state, bool rti, int hp) {
       driver.solve(*solver, guess, sol);
     }
     const double s = seconds_since(t0);
+    cpu_times.push_back(thread_seconds() - c0);
     state.SetIterationTime(s);
     times.push_back(s);
+    phases.add(sol.timers);
+    qp_iterations += sol.counters.qp_iterations;
+    evaluation_times.push_back(sol.timers.evaluation);
+    qp_times.push_back(sol.timers.qp);
     if (nlp::usable(sol.status) && sol.mu.allFinite()) {
       prev = sol.mu;
     } else {
@@ -98,19 +120,27 @@ void BM_Rti(benchmark::State& state, bool rti, int hp) {
     }
     ++k;
   }
-  report(state, times, preparations, failures);
+  report(state, times, preparations, phases, failures);
+  state.counters["evaluation_median_us"] = 1e6 * quantile(evaluation_times, 0.5);
+  state.counters["qp_median_us"] = 1e6 * quantile(qp_times, 0.5);
+  state.counters["cpu_median_us"] = 1e6 * quantile(cpu_times, 0.5);
+  state.counters["cpu_p99_us"] = 1e6 * quantile(cpu_times, 0.99);
+  state.counters["qp_iterations"] = qp_iterations / static_cast<double>(times.size());
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Passes over the recorded states: medians robust to the load of a shared machine.
+  constexpr benchmark::IterationCount kPasses = 5;
   for (const int hp : {8, 16}) {
     for (const bool rti : {true, false}) {
       const std::string name = std::string("Rti/") + (rti ? "feedback" : "converged") +
                                "/condensed/hp:" + std::to_string(hp);
       benchmark::RegisterBenchmark(name.c_str(), BM_Rti, rti, hp)
           ->UseManualTime()
-          ->Iterations(static_cast<benchmark::IterationCount>(trajectory().states.size() - 1))
+          ->Iterations(kPasses *
+                       static_cast<benchmark::IterationCount>(trajectory().states.size() - 1))
           ->Unit(benchmark::kMicrosecond);
     }
   }

@@ -8,7 +8,7 @@ ppfc_add_test(ppfc_sim_tests
 if(TARGET ppfc_cli)
   ppfc_add_test(ppfc_closed_loop_tests SOURCES test_closed_loop.cpp test_simulate_cli.cpp
     test_other_robots.cpp test_speed_metrics.cpp test_process_fidelity.cpp
-    test_limit_binding.cpp test_registered_external.cpp
+    test_limit_binding.cpp test_registered_external.cpp test_rti_closed_loop.cpp
     LIBS ppfc::sim ppfc::solvers)
   add_dependencies(ppfc_closed_loop_tests ppfc_cli)
   target_compile_definitions(ppfc_closed_loop_tests PRIVATE PPFC_CLI="$<TARGET_FILE:ppfc_cli>")

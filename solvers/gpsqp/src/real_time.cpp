@@ -146,6 +146,7 @@ void RealTimeIteration::prepare(nlp::Problem& problem, const SolverOptions& so,
   counters.sparse_linear_algebra = model.factor.is_sparse() ? 1 : 0;
   counters.constraint_blocks = static_cast<int>(strategy.num_blocks());
   prepared = true;
+  warm = start == StartPoint::kPrimalDual;
   result.iterations = 0;
   finish(result, SolveStatus::kMaxIterations, "real-time iteration: prepared");
 }
@@ -173,7 +174,9 @@ void RealTimeIteration::feedback(nlp::Problem& problem, SolveResult& result) {
   QpStatus st;
   {
     Timer t(timers, &nlp::SolveTimers::qp);
-    st = strategy.solve(model.qp, QpStart{guess, guess.size > 0, true}, step, counters);
+    // A primal-dual start predicts its active set, an empty one too: no Cauchy step
+    // (it would only re-find that set, at the price of a projection in the latency).
+    st = strategy.solve(model.qp, QpStart{guess, warm || guess.size > 0, true}, step, counters);
   }
   if (st == QpStatus::kInfeasible) {
     return finish(result, SolveStatus::kInfeasible,

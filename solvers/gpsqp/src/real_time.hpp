@@ -37,6 +37,7 @@ class RealTimeIteration {
   Stopwatch clock;
   double last_shift = 0.0;
   bool prepared = false;
+  bool warm = false;  // the preparation had multipliers (a predicted active set)
 };
 
 }  // namespace ppfc::solvers::gpsqp
