@@ -4,6 +4,10 @@ ppfc_add_library(nlp
     src/components.cpp
     src/composite_problem.cpp
     src/derivative_checker.cpp
+    src/expr.cpp
+    src/expr_components.cpp
+    src/expr_tape.cpp
+    src/opti.cpp
     src/problem.cpp
     src/solver.cpp
     src/sparsity.cpp

@@ -103,4 +103,26 @@ double constraint_violation(const ProblemStructure& s, const ConstVectorRef& x,
   return v;
 }
 
+double scaled_constraint_violation(const ProblemStructure& s, const ConstVectorRef& x,
+                                   const ConstVectorRef& g, const ConstVectorRef& jacobian) {
+  double v = 0.0;
+  for (Index j = 0; j < s.num_variables; ++j) {
+    v = std::max({v, s.x_lower[j] - x[j], x[j] - s.x_upper[j]});
+  }
+  // Without a workspace (solvers call this after every solve, allocation-free): a row's
+  // scale is found by a pass over the pattern, only for rows whose absolute violation
+  // exceeds the largest scaled one so far (scales are >= 1, so no other row can raise it).
+  for (Index i = 0; i < s.num_constraints; ++i) {
+    const double violation = std::max({0.0, s.g_lower[i] - g[i], g[i] - s.g_upper[i]});
+    if (violation <= v) continue;
+    double scale = 1.0;
+    for (Index k = 0; k < s.jacobian.nnz(); ++k) {
+      if (s.jacobian.row[static_cast<std::size_t>(k)] == i)
+        scale = std::max(scale, std::abs(jacobian[k]));
+    }
+    v = std::max(v, violation / scale);
+  }
+  return v;
+}
+
 }  // namespace ppfc::nlp

@@ -1,5 +1,8 @@
 #include "ppfc/nlp/solver.hpp"
 
+#include <cstdarg>
+#include <cstdio>
+
 #include <algorithm>
 #include <stdexcept>
 #include <utility>
@@ -113,6 +116,19 @@ std::unique_ptr<Solver> make_solver(std::string_view name, const SolverOptions& 
   throw std::invalid_argument("unknown solver '" + std::string(name) + "' (known: " + known + ")");
 }
 
+void log_printf(const SolverOptions& options, const char* format, ...) {
+  char buffer[1024];
+  va_list ap;
+  va_start(ap, format);
+  std::vsnprintf(buffer, sizeof buffer, format, ap);
+  va_end(ap);
+  if (options.log) {
+    options.log(buffer);
+  } else {
+    std::fputs(buffer, stdout);
+  }
+}
+
 void evaluate_result(Problem& problem, SolveResult& result) {
   const auto& s = problem.structure();
   const Index n = s.num_variables, m = s.num_constraints;
@@ -123,9 +139,11 @@ void evaluate_result(Problem& problem, SolveResult& result) {
   // Stationarity: grad f + J^T lambda - z_l + z_u.
   Vector r(n);
   problem.gradient(result.x, r);
+  result.constraint_violation_scaled = result.constraint_violation;
   if (m > 0) {
     Vector jac(s.jacobian.nnz());
     problem.jacobian_values(result.x, jac);
+    result.constraint_violation_scaled = scaled_constraint_violation(s, result.x, result.g, jac);
     for (Index k = 0; k < s.jacobian.nnz(); ++k) {
       const auto uk = static_cast<std::size_t>(k);
       r[s.jacobian.col[uk]] += result.lambda[s.jacobian.row[uk]] * jac[k];

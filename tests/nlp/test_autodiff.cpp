@@ -161,3 +161,56 @@ TEST(AutoDiff, LinearConstraintHasNoHessianAndIsFlagged) {
   EXPECT_EQ(j(0, 0), 2.0);
   EXPECT_EQ(j(0, 1), -1.0);
 }
+
+namespace {
+
+// Every elementary function autodiff.hpp documents, in the cost, the residual and the
+// constraint (so in the nested Hessian type too), at a point where each is smooth.
+struct EveryFunction {
+  template <class T>
+  T operator()(const Eigen::Matrix<T, 2, 1>& x) const {
+    using std::abs, std::acos, std::asin, std::atan, std::atan2, std::cos, std::cosh, std::exp,
+        std::log, std::pow, std::sin, std::sinh, std::sqrt, std::tan, std::tanh;
+    const T a = x[0], b = x[1];
+    return pow(a, 2.5) + pow(a, 2) + sqrt(a) * exp(b) + log(a) * sin(b) + cos(a) * tan(b) +
+           asin(0.5 * b) + acos(0.25 * a) + atan(a * b) + atan2(a, b) + sinh(b) * cosh(a) +
+           tanh(a - b) + abs(a - 2.0 * b) + a / b;
+  }
+  template <class T>
+  void operator()(const Eigen::Matrix<T, 2, 1>& x, Eigen::Matrix<T, 1, 1>& r) const {
+    r[0] = (*this)(x);
+  }
+};
+
+}  // namespace
+
+TEST(AutoDiff, EveryDocumentedFunctionCompilesAndIsExact) {
+  for (int variant = 0; variant < 3; ++variant) {
+    CompositeProblem p;
+    p.add_variables(VariableSet("x", Vector::Constant(2, -kInfinity),
+                                Vector::Constant(2, kInfinity), Eigen::Vector2d(1.3, 0.7)));
+    if (variant == 0)
+      p.add_cost(
+          std::make_shared<AutoDiffCost<2, EveryFunction>>("f", std::vector<std::string>{"x"}));
+    if (variant == 1) {
+      p.add_cost(std::make_shared<AutoDiffResidual<1, 2, EveryFunction>>(
+          "r", std::vector<std::string>{"x"}));
+    }
+    if (variant == 2) {
+      p.add_constraints(std::make_shared<AutoDiffConstraint<1, 2, EveryFunction>>(
+          "g", std::vector<std::string>{"x"}, Eigen::Matrix<double, 1, 1>(0.0),
+          Eigen::Matrix<double, 1, 1>(kInfinity)));
+    }
+    p.finalize();
+    const DerivativeReport report = check_derivatives(p, Eigen::Vector2d(1.3, 0.7));
+    EXPECT_TRUE(report.passed()) << "variant " << variant << ", worst " << report.max_rel_error();
+  }
+  // The value, against plain doubles.
+  const Eigen::Vector2d x(1.3, 0.7);
+  const double a = x[0], b = x[1];
+  const double f = std::pow(a, 2.5) + a * a + std::sqrt(a) * std::exp(b) +
+                   std::log(a) * std::sin(b) + std::cos(a) * std::tan(b) + std::asin(0.5 * b) +
+                   std::acos(0.25 * a) + std::atan(a * b) + std::atan2(a, b) +
+                   std::sinh(b) * std::cosh(a) + std::tanh(a - b) + std::abs(a - 2.0 * b) + a / b;
+  EXPECT_NEAR(EveryFunction{}(x), f, 1e-13);
+}

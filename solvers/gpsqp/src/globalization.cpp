@@ -155,7 +155,7 @@ LineSearchResult Globalization::search(Evaluator& eval, const nlp::ProblemStruct
                                        QpModel& model, const Iterate& at, Iterate& trial, Vector& d,
                                        const Vector& qp_lambda, bool elastic,
                                        CorrectionQp& correction, nlp::SolveCounters& counters,
-                                       int print_level) {
+                                       const nlp::SolverOptions& log) {
   const GpsqpOptions& o = *o_;
   const QpData& qp = model.qp;
   if (!feasible_path_) update_penalties(qp_lambda);
@@ -178,9 +178,9 @@ LineSearchResult Globalization::search(Evaluator& eval, const nlp::ProblemStruct
     const double phi = trial.f + weighted_violation(s, trial.g);
     // Armijo, relaxed by 10 eps |phi| for rounding errors (as Ipopt's line search).
     const double noise = 10.0 * std::numeric_limits<double>::epsilon() * std::abs(phi0);
-    if (print_level > 1) {
-      std::printf("  ls alpha=%.3e phi-phi0=%.6e dphi=%.6e |d|=%.3e\n", res.alpha, phi - phi0, dphi,
-                  step_norm_);
+    if (log.print_level > 1) {
+      nlp::log_printf(log, "  ls alpha=%.3e phi-phi0=%.6e dphi=%.6e |d|=%.3e\n", res.alpha,
+                      phi - phi0, dphi, step_norm_);
     }
     if (phi <= phi0 + o.armijo * res.alpha * dphi + noise || step_norm_ == 0.0) break;
     // Feasible path, full step: when both the predicted and the actual change of f are

@@ -289,7 +289,7 @@ QpStatus GpsqpSolver::Impl::solve_qp(bool allow_cauchy) {
 LineSearchResult GpsqpSolver::Impl::line_search(const nlp::ProblemStructure& s, bool elastic) {
   Timer t(timers, &nlp::SolveTimers::line_search);
   return globalization.search(*eval, s, model, current, trial, step, qp_multipliers.lambda, elastic,
-                              *this, counters, so->print_level);
+                              *this, counters, *so);
 }
 
 QpStatus GpsqpSolver::Impl::solve_elastic(double rho) {
@@ -426,9 +426,9 @@ void GpsqpSolver::Impl::iterate(const nlp::ProblemStructure& s, SolveResult& res
     const KktMeasures k = convergence.measure(s, model, current, multipliers);
     kkt = k.dual;
     if (so->print_level > 0) {
-      std::printf("gpsqp %3d f=% .10e viol=%.2e dual=%.2e compl=%.2e alpha=%.2e%s\n", iter,
-                  current.f, k.violation, k.dual, k.complementarity, ls.alpha,
-                  elastic ? " elastic" : "");
+      nlp::log_printf(*so, "gpsqp %3d f=% .10e viol=%.2e dual=%.2e compl=%.2e alpha=%.2e%s\n", iter,
+                      current.f, k.violation, k.dual, k.complementarity, ls.alpha,
+                      elastic ? " elastic" : "");
     }
     if (qst == QpStatus::kTimeBudget) {
       status = SolveStatus::kTimeBudget;
@@ -545,6 +545,8 @@ void GpsqpSolver::solve(nlp::Problem& problem, SolveResult& result, StartPoint s
       result.g = im.current.g;
       result.objective = im.current.f;
       result.constraint_violation = ConvergenceTest::violation_inf(s, im.current.x, im.current.g);
+      result.constraint_violation_scaled =
+          nlp::scaled_constraint_violation(s, im.current.x, im.current.g, im.current.jac);
       result.kkt_residual = 0.0;
       return finish(SolveStatus::kInfeasible, "the linear constraints are inconsistent");
     }
@@ -562,6 +564,8 @@ void GpsqpSolver::solve(nlp::Problem& problem, SolveResult& result, StartPoint s
     result.z_lower = im.multipliers.z_lower;
     result.z_upper = im.multipliers.z_upper;
     result.constraint_violation = ConvergenceTest::violation_inf(s, im.current.x, im.current.g);
+    result.constraint_violation_scaled =
+        nlp::scaled_constraint_violation(s, im.current.x, im.current.g, im.current.jac);
     if (kkt < 0.0) kkt = im.convergence.dual_infeasibility(im.model, im.current, im.multipliers);
     result.kkt_residual = kkt;
     finish(status, message);

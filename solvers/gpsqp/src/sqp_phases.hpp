@@ -353,7 +353,7 @@ class Globalization {
   LineSearchResult search(Evaluator& eval, const nlp::ProblemStructure& s, QpModel& model,
                           const Iterate& at, Iterate& trial, Vector& d, const Vector& qp_lambda,
                           bool elastic, CorrectionQp& correction, nlp::SolveCounters& counters,
-                          int print_level);
+                          const nlp::SolverOptions& log);
   double last_step_norm() const { return step_norm_; }
 
  private:

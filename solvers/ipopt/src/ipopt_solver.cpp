@@ -272,6 +272,28 @@ class CapturingJournal : public Ipopt::Journal {
   void FlushBufferImpl() override {}
 };
 
+// The log of a solve, to SolverOptions::log (instead of Ipopt's console journal).
+class LogJournal : public Ipopt::Journal {
+ public:
+  LogJournal(const nlp::SolverOptions& options, Ipopt::EJournalLevel level)
+      : Ipopt::Journal("ppfc_log", level), options_(options) {}
+
+ protected:
+  void PrintImpl(Ipopt::EJournalCategory, Ipopt::EJournalLevel, const char* str) override {
+    options_.log(str);
+  }
+  void PrintfImpl(Ipopt::EJournalCategory, Ipopt::EJournalLevel, const char* format,
+                  va_list ap) override {
+    char buffer[1024];
+    std::vsnprintf(buffer, sizeof buffer, format, ap);
+    options_.log(buffer);
+  }
+  void FlushBufferImpl() override {}
+
+ private:
+  const nlp::SolverOptions& options_;
+};
+
 // "a.  b\n" -> "a. b": one line for a message.
 std::string one_line(const std::string& text) {
   std::string out;
@@ -290,9 +312,17 @@ IpoptSolver::IpoptSolver(const SolverOptions& options, const IpoptExtraOptions& 
     : options_(options), extra_(extra), impl_(std::make_unique<Impl>()) {
   // No console unless output is asked for: refused options are reported in
   // option_problems(), not printed.
-  impl_->app = new Ipopt::IpoptApplication(options.print_level > 0);
+  // A log callback replaces the console.
+  const bool to_callback = options.print_level > 0 && static_cast<bool>(options.log);
+  impl_->app = new Ipopt::IpoptApplication(options.print_level > 0 && !to_callback);
   Ipopt::SmartPtr<CapturingJournal> journal = new CapturingJournal();
   impl_->app->Jnlst()->AddJournal(Ipopt::GetRawPtr(journal));
+  if (to_callback) {
+    const auto level = static_cast<Ipopt::EJournalLevel>(
+        std::clamp(options.print_level, 0, static_cast<int>(Ipopt::J_LAST_LEVEL) - 1));
+    Ipopt::SmartPtr<Ipopt::Journal> log = new LogJournal(options_, level);
+    impl_->app->Jnlst()->AddJournal(log);
+  }
   impl_->tnlp = new TnlpAdapter();
   auto opts = impl_->app->Options();
   std::ostringstream errors;

@@ -11,17 +11,66 @@
 //   problem.add_cost(std::make_shared<AutoDiffCost<2, Rosenbrock>>("rosen", {"x"}));
 //
 // Write elementary functions unqualified after `using std::sin;` etc. so that argument-
-// dependent lookup finds Eigen's overloads for AutoDiffScalar.
+// dependent lookup finds Eigen's overloads for AutoDiffScalar. Every one of these works
+// for gradients and for the exact (nested) Hessian: + - * /, sqrt, exp, log, sin, cos,
+// tan, asin, acos, atan, atan2, sinh, cosh, tanh, abs (non-smooth at 0), pow(x, double)
+// (tests/nlp/test_autodiff.cpp). Eigen's module lacks atan and, in the nested type, pow
+// and abs; they are added below.
 // Eigen's AutoDiff module does not include Eigen/Core itself: it must come first.
 #include <Eigen/Core>
 
 #include <unsupported/Eigen/AutoDiff>
 
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
 #include "ppfc/nlp/components.hpp"
+
+namespace ppfc::nlp::detail {
+template <class T>
+struct IsAutoDiff : std::false_type {};
+template <class D>
+struct IsAutoDiff<Eigen::AutoDiffScalar<D>> : std::true_type {};
+// The scalar of an AutoDiffScalar's derivative vector (double, or AutoDiffScalar when nested).
+template <class DerType>
+using AutoDiffInner =
+    typename Eigen::internal::traits<typename Eigen::internal::remove_all<DerType>::type>::Scalar;
+template <class DerType>
+using AutoDiffPlain =
+    Eigen::AutoDiffScalar<typename Eigen::internal::remove_all<DerType>::type::PlainObject>;
+template <class DerType>
+concept NestedAutoDiff = IsAutoDiff<AutoDiffInner<DerType>>::value;
+}  // namespace ppfc::nlp::detail
+
+// Found by argument-dependent lookup, as Eigen's own overloads.
+namespace Eigen {
+// d/dx atan(x) = 1 / (1 + x^2); missing from Eigen's AutoDiff module.
+template <typename DerType>
+ppfc::nlp::detail::AutoDiffPlain<DerType> atan(const AutoDiffScalar<DerType>& x) {
+  using std::atan;
+  using Scalar = ppfc::nlp::detail::AutoDiffInner<DerType>;
+  const Scalar v = x.value();
+  return {atan(v), (x.derivatives() * (Scalar(1.0) / (Scalar(1.0) + v * v))).eval()};
+}
+// The nested (second-order) type: Eigen's pow(x, y) asks for pow(inner, inner), and its
+// abs multiplies the derivatives by an int; neither exists for the inner AutoDiffScalar.
+template <typename DerType>
+requires ppfc::nlp::detail::NestedAutoDiff<DerType> ppfc::nlp::detail::AutoDiffPlain<DerType> pow(
+    const AutoDiffScalar<DerType>& x, double y) {
+  using Scalar = ppfc::nlp::detail::AutoDiffInner<DerType>;
+  const Scalar v = x.value();
+  return {pow(v, y), (x.derivatives() * Scalar(y * pow(v, y - 1.0))).eval()};
+}
+template <typename DerType>
+requires ppfc::nlp::detail::NestedAutoDiff<DerType> ppfc::nlp::detail::AutoDiffPlain<DerType> abs(
+    const AutoDiffScalar<DerType>& x) {
+  using Scalar = ppfc::nlp::detail::AutoDiffInner<DerType>;
+  const Scalar v = x.value();
+  return {abs(v), (x.derivatives() * Scalar(v < 0.0 ? -1.0 : 1.0)).eval()};
+}
+}  // namespace Eigen
 
 namespace ppfc::nlp {
 

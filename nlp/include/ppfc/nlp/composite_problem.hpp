@@ -25,6 +25,9 @@ class PointListener {
 class CompositeProblem final : public Problem {
  public:
   CompositeProblem() = default;
+  // Movable (components are shared, the frozen structure moves with the problem).
+  CompositeProblem(CompositeProblem&&) noexcept = default;
+  CompositeProblem& operator=(CompositeProblem&&) noexcept = default;
 
   // --- building (before finalize) --------------------------------------------------
   void add_variables(VariableSet set);

@@ -74,6 +74,11 @@ class Problem {
 
   Index num_variables() const { return structure().num_variables; }
   Index num_constraints() const { return structure().num_constraints; }
+
+ protected:
+  // Derived problems may be movable (a builder returns them by value); never sliced.
+  Problem(Problem&&) = default;
+  Problem& operator=(Problem&&) = default;
 };
 
 // Checks a structure for consistency (sizes, finite and ordered bounds, patterns in
@@ -83,5 +88,11 @@ void validate_structure(const ProblemStructure& s);
 // Largest violation of the bounds and constraints at x, given g(x).
 double constraint_violation(const ProblemStructure& s, const ConstVectorRef& x,
                             const ConstVectorRef& g);
+// The same with every constraint row's violation divided by max(1, max_j |dg_i/dx_j|)
+// (the row's largest Jacobian entry, values in s.jacobian order), bounds unscaled: the
+// violation as a scaling solver sees it, where rows with large coefficients (HS106's
+// 1.25e6) make the absolute one large at a point that is feasible to round-off.
+double scaled_constraint_violation(const ProblemStructure& s, const ConstVectorRef& x,
+                                   const ConstVectorRef& g, const ConstVectorRef& jacobian);
 
 }  // namespace ppfc::nlp

@@ -7,6 +7,7 @@
 // control re-solves the same problem structure every period, warm-started from the
 // previous result.
 #include <chrono>
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
@@ -62,6 +63,9 @@ struct SolverOptions {
   double time_budget = 0.0;  // seconds of wall time; <= 0: none
   HessianChoice hessian = HessianChoice::kAuto;
   int print_level = 0;  // 0: silent
+  // Where the log goes when print_level > 0: every piece of text a backend prints (Ipopt's
+  // journal, gpsqp's iteration lines) is passed here; unset: stdout.
+  std::function<void(std::string_view text)> log;
   // Backend-specific options by name ("mu_strategy" -> "adaptive", ...). Unknown names
   // or values make the solve return kInvalidOption with a message.
   std::map<std::string, std::variant<int, double, std::string>> backend;
@@ -159,11 +163,12 @@ struct SolveResult {
   Vector lambda;            // constraint multipliers (L = f + lambda^T g)
   Vector z_lower, z_upper;  // bound multipliers (>= 0)
   int iterations = 0;
-  double wall_time = 0.0;  // seconds
-  double constraint_violation = 0.0;
-  double kkt_residual = 0.0;  // inf-norm of grad f + J^T lambda - z_l + z_u
-  SolveCounters counters;     // what the solve did (backends fill what applies to them)
-  SolveTimers timers;         // where its wall time went
+  double wall_time = 0.0;                    // seconds
+  double constraint_violation = 0.0;         // largest absolute bound or row violation
+  double constraint_violation_scaled = 0.0;  // rows scaled by their Jacobian (problem.hpp)
+  double kkt_residual = 0.0;                 // inf-norm of grad f + J^T lambda - z_l + z_u
+  SolveCounters counters;  // what the solve did (backends fill what applies to them)
+  SolveTimers timers;      // where its wall time went
 };
 
 class Solver {
@@ -204,6 +209,11 @@ std::vector<std::string> solver_names();
 // Fills result.g, objective, constraint_violation and kkt_residual from x and the
 // multipliers (the multipliers must be sized; zero vectors are fine).
 void evaluate_result(Problem& problem, SolveResult& result);
+
+// Writes printf-formatted text to options.log, or to stdout when it is unset (how the
+// backends print their logs; longer texts are cut at 1023 characters).
+void log_printf(const SolverOptions& options, const char* format, ...)
+    __attribute__((format(printf, 2, 3)));
 
 // Wall-clock helper.
 class Stopwatch {

@@ -1,0 +1,49 @@
+// Evaluations of an Opti problem (expression cost, least-squares residuals, linear and
+// nonlinear expression constraints, a parameter) allocate nothing after it is built, at
+// new points and after a parameter changed.
+#include <gtest/gtest.h>
+
+#include "ppfc/nlp/opti.hpp"
+#include "ppfc/testing/allocation_counter.hpp"  // this executable's allocator: counted
+
+using namespace ppfc::nlp;
+
+TEST(ExprNoAllocation, EvaluationsAllocateNothing) {
+  Opti opti;
+  const ExprVector x = opti.variable("x", 4, -5.0, 5.0, Vector::Constant(4, 0.5));
+  const Expr p = opti.scalar_parameter("p", 2.0);
+  opti.minimize(square(x[0] - p) + 10.0 * square(x[1] - x[0] * x[0]) + exp(0.1 * x[2]) * x[3] +
+                pow(1.5 + tanh(x[3]), x[2]));
+  opti.subject_to(x[0] + x[1] + x[2] <= 3.0);
+  opti.subject_to(x[0] * sin(x[1]) + atan2(x[2], 2.0 + x[3] * x[3]) >= -1.0);
+  opti.subject_to((0.5 <= sqrt(1.0 + square(x[3])) * abs(x[0])) <= 4.0);
+  CompositeProblem& problem = opti.problem();
+  const ProblemStructure& s = problem.structure();
+  Vector grad(s.num_variables), g(s.num_constraints), jac(s.jacobian.nnz());
+  Vector hess(s.hessian_exact.nnz()), gn(s.hessian_gauss_newton.nnz());
+  const Vector lambda = Vector::Constant(s.num_constraints, 0.3);
+  Vector xv = s.x_initial;
+  double f = 0;
+  auto evaluate_all = [&] {
+    f += problem.objective(xv);
+    problem.gradient(xv, grad);
+    problem.constraints(xv, g);
+    problem.jacobian_values(xv, jac);
+    problem.hessian_values(HessianMode::kExact, xv, 1.0, lambda, hess);
+    problem.hessian_values(HessianMode::kGaussNewton, xv, 1.0, lambda, gn);
+  };
+  evaluate_all();  // first use
+  for (int k = 0; k < 3; ++k) {
+    xv[k] += 0.1;
+    const auto count = ppfc::testing::count_allocations(evaluate_all);
+    EXPECT_EQ(count.operator_new, 0) << "new point " << k;
+    EXPECT_EQ(count.malloc, 0) << "new point " << k;
+  }
+  const double before = problem.objective(xv);
+  const auto count = ppfc::testing::count_allocations([&] {
+    opti.set_value(p, 1.0);
+    evaluate_all();
+  });
+  EXPECT_EQ(count.operator_new + count.malloc, 0);
+  EXPECT_NE(problem.objective(xv), before);  // the parameter reached the tapes
+}
