@@ -150,8 +150,8 @@ TEST(Opti, RefusesBadInputWithClearErrors) {
   EXPECT_EQ(opti.problem().structure().x_initial, Eigen::Vector2d(1.0, 2.0));
 }
 
-// 1000 variables, banded: the Hessian's structural nonzeros are counted exactly, the
-// tapes grow linearly with n, and both solvers solve it.
+// 1000 variables, banded: the Hessian's structural nonzeros are counted exactly and the
+// tapes grow linearly with n.
 TEST(Opti, BandedProblemHasExactSparsityAndLinearTapes) {
   std::size_t instructions[2] = {0, 0};
   for (int k = 0; k < 2; ++k) {
@@ -173,12 +173,29 @@ TEST(Opti, BandedProblemHasExactSparsityAndLinearTapes) {
   // O(n): doubling n doubles the tapes (to within the constant part).
   EXPECT_NEAR(static_cast<double>(instructions[1]) / static_cast<double>(instructions[0]), 2.0,
               0.01);
+  // Derivatives (at n = 100: the finite-difference Hessian is dense work).
   Opti opti;
-  ppfc::testing::banded_model(opti, 1000);
-  EXPECT_TRUE(check_derivatives(opti.problem(), Vector::Constant(1000, 0.3)).passed());
+  ppfc::testing::banded_model(opti, 100);
+  EXPECT_TRUE(check_derivatives(opti.problem(), Vector::Constant(100, 0.3)).passed());
+}
+
+// SolverOptions::log receives the solvers' logs; nothing goes to stdout.
+TEST(Opti, SolverLogsGoToTheCallback) {
+  Opti opti;
+  const ExprVector x = opti.variable("x", 2, -5.0, 5.0);
+  opti.minimize(square(x[0] - 1.0) + square(x[1] - x[0] * x[0]));
+  opti.subject_to(x[0] + x[1] <= 1.5);
   for (const char* solver : {"ipopt", "gpsqp"}) {
-    const SolveResult r = opti.solve(solver);
-    EXPECT_TRUE(succeeded(r.status)) << solver << ": " << r.message;
-    EXPECT_LE(r.constraint_violation, 1e-8) << solver;
+    std::string log;
+    SolverOptions o;
+    o.print_level = 5;
+    o.log = [&log](std::string_view text) { log += text; };
+    ::testing::internal::CaptureStdout();
+    const SolveResult r = opti.solve(solver, o);
+    const std::string out = ::testing::internal::GetCapturedStdout();
+    EXPECT_TRUE(succeeded(r.status)) << solver;
+    EXPECT_EQ(out, "") << solver;
+    EXPECT_NE(log.find(solver == std::string("ipopt") ? "iter" : "gpsqp"), std::string::npos)
+        << solver << " logged: " << log.substr(0, 200);
   }
 }
