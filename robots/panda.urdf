@@ -1,7 +1,7 @@
 <?xml version="1.0"?>
 <!--
-  Franka Emika Panda: kinematic description written for ppfc (kinematics only: no
-  meshes, no inertias, no collision geometry).
+  Franka Emika Panda: kinematic and dynamic description written for ppfc (no meshes, no
+  collision geometry).
 
   Source of the numbers: Franka Emika's published robot and interface specifications
   ("Control parameters documentation", https://frankaemika.github.io/docs/control_parameters.html):
@@ -26,17 +26,68 @@
   Joint acceleration limits (15, 7.5, 10, 12.5, 15, 20, 20 rad/s^2) are not URDF data;
   they are ppfc::kinematics::kPandaAccelerationLimits in ppfc/kinematics/panda.hpp.
   The effort limits (87 N m for joints 1-4, 12 N m for joints 5-7) are Franka's
-  published joint torque limits; ppfc does not use them.
+  published joint torque limits (the MuJoCo plant's torque limits, docs/simulation.md).
+
+  Inertial parameters of links 1-7 (mass [kg], centre of mass [m] and inertia tensor
+  about the centre of mass [kg m^2], both in the link frame above): the identified
+  parameters of C. Gaz, M. Cognetti, A. Oliva, P. Robuffo Giordano, A. De Luca,
+  "Dynamic Identification of the Franka Emika Panda Robot With Retrieval of Feasible
+  Parameters Using Penalty-Based Optimization", IEEE RA-L 4(4), 2019 (the table of
+  feasible dynamic parameters), written out here by hand. Link 7's set is without a
+  gripper; the flange (panda_link8) carries no mass of its own. Their friction model
+  is ppfc::kinematics::kPandaFriction (ppfc/kinematics/panda.hpp).
 -->
 <robot name="panda">
   <link name="panda_link0"/>
-  <link name="panda_link1"/>
-  <link name="panda_link2"/>
-  <link name="panda_link3"/>
-  <link name="panda_link4"/>
-  <link name="panda_link5"/>
-  <link name="panda_link6"/>
-  <link name="panda_link7"/>
+  <link name="panda_link1">
+    <inertial>
+      <origin xyz="0.003875 0.002081 -0.04762" rpy="0 0 0"/>
+      <mass value="4.970684"/>
+      <inertia ixx="0.70337" ixy="-0.000139" ixz="0.006772" iyy="0.70661" iyz="0.019169" izz="0.009117"/>
+    </inertial>
+  </link>
+  <link name="panda_link2">
+    <inertial>
+      <origin xyz="-0.003141 -0.02872 0.003495" rpy="0 0 0"/>
+      <mass value="0.646926"/>
+      <inertia ixx="0.007962" ixy="-0.003925" ixz="0.010254" iyy="0.02811" iyz="0.000704" izz="0.025995"/>
+    </inertial>
+  </link>
+  <link name="panda_link3">
+    <inertial>
+      <origin xyz="0.027518 0.039252 -0.066502" rpy="0 0 0"/>
+      <mass value="3.228604"/>
+      <inertia ixx="0.037242" ixy="-0.004761" ixz="-0.011396" iyy="0.036155" iyz="-0.012805" izz="0.01083"/>
+    </inertial>
+  </link>
+  <link name="panda_link4">
+    <inertial>
+      <origin xyz="-0.05317 0.104419 0.027454" rpy="0 0 0"/>
+      <mass value="3.587895"/>
+      <inertia ixx="0.025853" ixy="0.007796" ixz="-0.001332" iyy="0.019552" iyz="0.008641" izz="0.028323"/>
+    </inertial>
+  </link>
+  <link name="panda_link5">
+    <inertial>
+      <origin xyz="-0.011953 0.041065 -0.038437" rpy="0 0 0"/>
+      <mass value="1.225946"/>
+      <inertia ixx="0.035549" ixy="-0.002117" ixz="-0.004037" iyy="0.029474" iyz="0.000229" izz="0.008627"/>
+    </inertial>
+  </link>
+  <link name="panda_link6">
+    <inertial>
+      <origin xyz="0.060149 -0.014117 -0.010517" rpy="0 0 0"/>
+      <mass value="1.666555"/>
+      <inertia ixx="0.001964" ixy="0.000109" ixz="-0.001158" iyy="0.004354" iyz="0.000341" izz="0.005433"/>
+    </inertial>
+  </link>
+  <link name="panda_link7">
+    <inertial>
+      <origin xyz="0.010517 -0.004252 0.061597" rpy="0 0 0"/>
+      <mass value="0.735522"/>
+      <inertia ixx="0.012516" ixy="-0.000428" ixz="-0.001196" iyy="0.010027" iyz="-0.000741" izz="0.004815"/>
+    </inertial>
+  </link>
   <link name="panda_link8"/>
 
   <joint name="panda_joint1" type="revolute">

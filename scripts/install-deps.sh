@@ -18,6 +18,7 @@ run_packages=(
   gnuplot-nox                          # plots (SVG) for reports and the simulation
   libembree-dev                        # BVH ray casts and closest points on meshes
   libnanoflann-dev                     # kd-tree of point clouds (normals, implicit surface)
+  libmujoco-dev                        # the MuJoCo plant (ppfc simulate --plant mujoco)
 )
 test_packages=(
   libbenchmark-dev libgtest-dev libgmock-dev  # Google Benchmark, GoogleTest

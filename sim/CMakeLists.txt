@@ -12,3 +12,6 @@ ppfc_add_library(sim
 # GCC 12 reports a false -Wnull-dereference inside nanoflann's own buildIndex (a
 # std::vector::resize it inlines); the kd-tree's one source file goes without it.
 set_source_files_properties(src/point_cloud_surface.cpp PROPERTIES COMPILE_OPTIONS -Wno-null-dereference)
+
+# The MuJoCo plant, a library of its own (ppfc::sim_mujoco): only it needs MuJoCo.
+add_subdirectory(mujoco)

@@ -17,6 +17,7 @@
 #include "ppfc/problems/path.hpp"
 #include "ppfc/problems/variants.hpp"
 #include "ppfc/sim/closed_loop.hpp"
+#include "ppfc/sim/mujoco_plant.hpp"
 #include "ppfc/sim/scenario.hpp"
 #include "simulate_flags.hpp"
 
@@ -26,6 +27,7 @@ struct SimulateOptions {
   std::string scenario;
   std::string solver;
   std::string controller;
+  std::string plant;  // overrides plant.kind
   std::string out;
   bool no_external = false;
   bool quiet = false;
@@ -58,6 +60,10 @@ int run_simulate(const SimulateOptions& o) {
     }
   }
   ro.solver = o.solver;
+  ro.plants[ppfc::sim::PlantKind::kMujoco] = ppfc::sim::mujoco_plant_factory();
+  if (!o.plant.empty()) {
+    scenario.plant.kind = ppfc::sim::parse_enum<ppfc::sim::PlantKind>(o.plant, "--plant");
+  }
   if (!o.controller.empty()) {
     ro.controller = ppfc::sim::parse_enum<ppfc::sim::ControllerKind>(o.controller, "--controller");
   }
@@ -150,6 +156,10 @@ const ppfc::app::CommandRegistration kSimulate{ppfc::app::Command{
       sub.add_option("--controller", o->controller,
                      "ppfc (default) or tracking (time-parameterised baseline)")
           ->check(CLI::IsMember({"ppfc", "tracking"}));
+      sub.add_option("--plant", o->plant,
+                     "kinematic (the model itself) or mujoco (the arm's dynamics behind its "
+                     "1 kHz joint controller; overrides plant.kind)")
+          ->check(CLI::IsMember({"kinematic", "mujoco"}));
       sub.add_option("--out", o->out,
                      "Folder for log.csv, summary.json, scenario.json, "
                      "path.csv and SVG plots");

@@ -98,6 +98,32 @@ bool finite(const Eigen::Isometry3d& iso) {
   return iso.matrix().allFinite();
 }
 
+// Adds link's <inertial> (pose `link_in_body` in the body frame) to the body's: masses
+// add, the com is the weighted mean, the inertias move to it (parallel axes).
+void add_inertial(const urdf::Link& link, const Eigen::Isometry3d& link_in_body, Joint& body) {
+  if (!link.inertial) return;
+  const urdf::Inertial& in = *link.inertial;
+  const Eigen::Isometry3d frame = link_in_body * to_isometry(in.origin, "inertial of " + link.name);
+  Eigen::Matrix3d i_link;
+  i_link << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
+  if (!std::isfinite(in.mass) || in.mass < 0.0 || !i_link.allFinite()) {
+    throw KinematicsError("link '" + link.name + "' has a negative or non-finite <inertial>");
+  }
+  const Eigen::Matrix3d r = frame.linear();
+  const Eigen::Vector3d c = frame.translation();
+  Inertial& b = body.inertial;
+  const double mass = b.mass + in.mass;
+  const Eigen::Vector3d com = mass > 0.0 ? ((b.mass * b.com + in.mass * c) / mass).eval() : c;
+  auto shift = [&](double m, const Eigen::Vector3d& d) {  // m (|d|^2 I - d d^T)
+    return (m * (d.squaredNorm() * Eigen::Matrix3d::Identity() - d * d.transpose())).eval();
+  };
+  b.inertia =
+      b.inertia + shift(b.mass, b.com - com) + r * i_link * r.transpose() + shift(in.mass, c - com);
+  b.mass = mass;
+  b.com = com;
+  body.has_inertial = true;
+}
+
 }  // namespace
 
 const char* to_string(JointType type) {
@@ -233,6 +259,10 @@ Chain Chain::from_urdf_string(const std::string& urdf_xml, const std::string& ba
         to_isometry(joint->parent_to_joint_origin_transform, joint->name);
     if (joint->type == urdf::Joint::FIXED) {
       pending = pending * origin;
+      // A link fixed to the last moving body is part of it.
+      if (!chain.joints_.empty()) {
+        add_inertial(*model->getLink(joint->child_link_name), pending, chain.joints_.back());
+      }
       continue;
     }
     Joint j;
@@ -307,6 +337,12 @@ Chain Chain::from_urdf_string(const std::string& urdf_xml, const std::string& ba
         ext != extensions.end() ? ext->second : detail::ExtensionLimits{};
     j.acceleration = limits.acceleration;
     j.jerk = limits.jerk;
+    j.effort = kInf;
+    if (joint->limits && joint->limits->effort > 0.0 && std::isfinite(joint->limits->effort)) {
+      j.effort = joint->limits->effort;
+    }
+    j.link = joint->child_link_name;
+    add_inertial(*model->getLink(joint->child_link_name), Eigen::Isometry3d::Identity(), j);
     chain.joints_.push_back(std::move(j));
   }
   if (chain.joints_.empty()) {

@@ -82,6 +82,8 @@ ClosedLoop::ClosedLoop(Scenario scenario, RunOptions options,
   }
   // A registered external controller: its kind and params, before any output exists.
   (void)make_external_controller(scenario_, options_);
+  // The plant too (a physics plant refuses a robot without inertial data).
+  if (scenario_.plant.kind != PlantKind::kKinematic) (void)make_plant();
 }
 
 ClosedLoop::ClosedLoop(Scenario scenario, RunOptions options)
@@ -156,7 +158,7 @@ struct ClosedLoop::RunState {
   unsigned active = 0;
   const std::shared_ptr<bool> nan_armed = std::make_shared<bool>(false);
   std::unique_ptr<control::Controller> controller;
-  RobotSimulator robot;
+  std::unique_ptr<Plant> robot;  // the plant (sim/plant.hpp)
   DistanceSensor sensor;
   kinematics::ChainData kin;
   std::unique_ptr<ContactForceSensor> force_sensor;
@@ -166,6 +168,7 @@ struct ClosedLoop::RunState {
   ContactReading contact;
   RunSummary sum;
   std::vector<double> lateral, axis, height, tool_speed, arc_rate, solve_ms, iters, outers;
+  double delay_sum = 0.0;      // of the plant's command delay, over the periods
   nlp::SolveTimers timer_sum;  // over the solved periods
   nlp::SolveCounters counter_sum;
   const int substeps;  // robot steps per control period
@@ -181,20 +184,21 @@ ClosedLoop::RunState::RunState(const ClosedLoop& loop)
       solver_name(loop.options_.solver.empty() ? loop.scenario_.solver.name : loop.options_.solver),
       dt(loop.scenario_.ocp.dt),
       controller(loop.make_controller(*this)),
-      robot(loop.world_.chain, loop.world_.q0, make_robot_options(loop.scenario_)),
+      robot(loop.make_plant()),
       sensor(*loop.world_.true_surface, loop.scenario_.sensor),
       kin(loop.world_.chain),
       force_sensor(make_force_sensor(loop.scenario_, loop.world_)),
       monitor(process_targets(loop.scenario_, loop.registry_)),
       substeps(std::max(1, static_cast<int>(std::ceil(dt / loop.scenario_.simulation.dt - 1e-9)))),
       max_periods(static_cast<long>(std::floor(loop.scenario_.simulation.duration / dt)) + 1),
-      previous_cmd(robot.qd()),
-      ramp(robot.qd()) {
+      previous_cmd(robot->qd()),
+      ramp(robot->qd()) {
   const Scenario& sc = loop.scenario_;
   sum.scenario = sc.name;
   sum.controller = to_string(kind);
   sum.solver = kind == ControllerKind::kPpfc ? solver_name : "none";
   sum.formulation = problems::to_string(sc.ocp.formulation);
+  sum.plant = to_string(sc.plant.kind);
   sum.settling_time = sc.simulation.settling_time;
   sum.path_length = loop.world_.path.length();
   sum.v_d_mm_s = 1e3 * sc.ocp.v_d;
@@ -237,6 +241,17 @@ RunSummary ClosedLoop::run() {
     apply_command(state, cmd);
   }
   return finish_summary(state);
+}
+
+std::unique_ptr<Plant> ClosedLoop::make_plant() const {
+  if (scenario_.plant.kind == PlantKind::kKinematic) return make_kinematic_plant(scenario_, world_);
+  const auto found = options_.plants.find(scenario_.plant.kind);
+  if (found == options_.plants.end() || !found->second) {
+    throw ScenarioError(std::string("plant.kind: \"") + to_string(scenario_.plant.kind) +
+                        "\" is not available in this program (the MuJoCo plant is "
+                        "ppfc::sim_mujoco's, RunOptions::plants)");
+  }
+  return found->second(scenario_, world_);
 }
 
 std::unique_ptr<control::Controller> ClosedLoop::make_controller(RunState& state) const {
@@ -302,7 +317,7 @@ void ClosedLoop::activate_faults(RunState& state, double t) const {
 control::Measurement ClosedLoop::measure(RunState& state, double t) const {
   const unsigned active = state.active;
   // The Jacobian too: the tool's velocity J_p q' gives the logged tool speed.
-  kinematics::compute_jacobian(world_.chain, state.kin, state.robot.q());
+  kinematics::compute_jacobian(world_.chain, state.kin, state.robot->q());
   const Eigen::Vector3d& position = state.kin.position;
   const Eigen::Vector3d& axis = state.kin.axis;
   SensorReading& reading = state.reading;
@@ -326,8 +341,8 @@ control::Measurement ClosedLoop::measure(RunState& state, double t) const {
   state.truth = state.sensor.ideal(t, position, axis);
   control::Measurement m;
   m.time = t;
-  m.q = state.robot.q();
-  m.qd = state.robot.qd();
+  m.q = state.robot->measured_q();
+  m.qd = state.robot->measured_qd();
   m.process.reading_valid = reading.valid;
   m.process.reading_stale = reading.stale;
   m.process.reading = reading.value;
@@ -381,6 +396,9 @@ void ClosedLoop::record_period(RunState& state, long k, const control::Measureme
   }
   rec.fault = fault_names(state.active);
   rec.contact_force = state.force_sensor ? state.contact.force : std::nan("");
+  rec.command_delay =
+      scenario_.plant.kind == PlantKind::kKinematic ? std::nan("") : state.robot->command_delay();
+  if (std::isfinite(rec.command_delay)) state.delay_sum += rec.command_delay;
 }
 
 void ClosedLoop::accumulate(RunState& state, double t) const {
@@ -435,7 +453,7 @@ void ClosedLoop::apply_command(RunState& state, const VectorXd& cmd) const {
   bool active = false;
   for (int s = 1; s <= n; ++s) {
     state.ramp = state.previous_cmd + (static_cast<double>(s) / n) * (cmd - state.previous_cmd);
-    active = state.robot.step(state.ramp, state.dt / n).limit_active || active;
+    active = state.robot->step(state.ramp, state.dt / n).limit_active || active;
   }
   if (active) ++state.sum.limit_active_periods;
   state.previous_cmd = cmd;
@@ -471,15 +489,19 @@ RunSummary ClosedLoop::finish_summary(RunState& state) const {
       sum.solver_counters[name] = structural ? v : v / solved;
     });
   }
-  sum.min_joint_margin = state.robot.min_limit_margin();
-  sum.joint_limit_violations = state.robot.violations();
-  sum.velocity_limit_violations = state.robot.velocity_violations();
-  sum.acceleration_limit_violations = state.robot.acceleration_violations();
-  sum.jerk_limit_violations = state.robot.jerk_violations();
-  sum.max_velocity_ratio = state.robot.max_velocity_ratio();
-  sum.max_acceleration_ratio = state.robot.max_acceleration_ratio();
-  sum.max_jerk_ratio = state.robot.max_jerk_ratio();
-  sum.saturated_commands = state.robot.saturated_steps();
+  const JointLimitMonitor& limits = state.robot->limits();
+  sum.min_joint_margin = limits.min_limit_margin();
+  sum.joint_limit_violations = limits.violations();
+  sum.velocity_limit_violations = limits.velocity_violations();
+  sum.acceleration_limit_violations = limits.acceleration_violations();
+  sum.jerk_limit_violations = limits.jerk_violations();
+  sum.max_velocity_ratio = limits.max_velocity_ratio();
+  sum.max_acceleration_ratio = limits.max_acceleration_ratio();
+  sum.max_jerk_ratio = limits.max_jerk_ratio();
+  sum.saturated_commands = state.robot->saturated_steps();
+  sum.plant_figures = state.robot->figures();
+  sum.mean_command_delay_ms =
+      1e3 * state.delay_sum / std::max<double>(1.0, static_cast<double>(sum.periods));
   sum.process_metrics = state.monitor.metrics();
   return std::move(sum);
 }

@@ -71,7 +71,9 @@ void write_records_csv(const std::vector<PeriodRecord>& records,
         "height_measured,height_true,lateral_error,axis_error_deg,height_error,tool_speed,"
         "arc_length_rate,solve_time,iterations,outer_iterations,status,mode,limited_joints,normal_"
         "velocity,"
-        "fault,event\n";
+        "fault,event";
+  const bool delay = !records.empty() && std::isfinite(records.front().command_delay);
+  os << (delay ? ",command_delay\n" : "\n");
   for (const auto& r : records) {
     os << r.time;
     for (int a = 0; a < n; ++a) os << ',' << r.q[a];
@@ -85,7 +87,9 @@ void write_records_csv(const std::vector<PeriodRecord>& records,
        << ',' << r.arc_length_rate << ',' << r.solve_time << ',' << r.iterations << ','
        << r.outer_iterations << ',' << r.solve_status << ',' << control::to_string(r.mode) << ','
        << r.limited_joints << ',' << r.normal_velocity << ',' << csv_field(r.fault) << ','
-       << csv_field(r.event) << '\n';
+       << csv_field(r.event);
+    if (delay) os << ',' << r.command_delay;
+    os << '\n';
   }
   write_text_file(file, os.str());
 }
@@ -143,6 +147,13 @@ std::string summary_json(const RunSummary& s) {
   j["faults_injected_periods"] = s.faults;
   j["machine"] = s.machine;
   if (!s.process_metrics.empty()) j["process_metrics"] = s.process_metrics;
+  if (s.plant != "kinematic") {
+    j["plant"] = {{"kind", s.plant},
+                  {"torque_limit_violations", s.plant_figures.torque_limit_violations},
+                  {"max_torque_ratio", s.plant_figures.max_torque_ratio},
+                  {"torque_rate_limited", s.plant_figures.torque_rate_limited},
+                  {"mean_command_delay_ms", s.mean_command_delay_ms}};
+  }
   return j.dump(2) + "\n";
 }
 

@@ -66,6 +66,8 @@ constexpr NameTable<ExternalControllerKind, 3> kExternalKinds{
      {ExternalControllerKind::kNone, "none"}}};
 constexpr NameTable<ControllerKind, 2> kControllerKinds{
     {{ControllerKind::kPpfc, "ppfc"}, {ControllerKind::kTracking, "tracking"}}};
+constexpr NameTable<PlantKind, 2> kPlantKinds{
+    {{PlantKind::kKinematic, "kinematic"}, {PlantKind::kMujoco, "mujoco"}}};
 constexpr NameTable<StartMode, 2> kStartModes{
     {{StartMode::kAuto, "auto"}, {StartMode::kExplicit, "explicit"}}};
 constexpr NameTable<problems::SegmentSwitching, 2> kSegmentSwitchings{
@@ -97,6 +99,9 @@ constexpr const auto& names_of(ExternalControllerKind) {
 }
 constexpr const auto& names_of(ControllerKind) {
   return kControllerKinds;
+}
+constexpr const auto& names_of(PlantKind) {
+  return kPlantKinds;
 }
 constexpr const auto& names_of(StartMode) {
   return kStartModes;
@@ -158,6 +163,7 @@ PPFC_SIM_SCENARIO_ENUM(SurfaceShape)
 PPFC_SIM_SCENARIO_ENUM(PathSource)
 PPFC_SIM_SCENARIO_ENUM(ExternalControllerKind)
 PPFC_SIM_SCENARIO_ENUM(ControllerKind)
+PPFC_SIM_SCENARIO_ENUM(PlantKind)
 PPFC_SIM_SCENARIO_ENUM(StartMode)
 PPFC_SIM_SCENARIO_ENUM(problems::SegmentSwitching)
 PPFC_SIM_SCENARIO_ENUM(problems::AxisInterpolation)
@@ -170,6 +176,9 @@ const char* to_string(SurfaceShape shape) {
 }
 const char* to_string(PathSource source) {
   return enum_name(source);
+}
+const char* to_string(PlantKind kind) {
+  return enum_name(kind);
 }
 const char* to_string(ExternalControllerKind kind) {
   return kind == ExternalControllerKind::kRegistered ? "registered" : enum_name(kind);

@@ -420,6 +420,7 @@ Scenario read_scenario(const json& root, const std::string& source,
   read_controller(r.object("controller"), s.controller);
   read_sensor(r.object("sensor"), s.sensor);
   read_simulation(r.object("simulation"), s.simulation);
+  read_plant(r.object("plant"), s.plant);
   if (const json* f = r.get("faults")) read_faults(r, *f, s.faults);
   r.finish();
 

@@ -105,6 +105,31 @@ void read_faults(Reader& r, const json& v, std::vector<FaultWindow>& out) {
   }
 }
 
+void read_plant(Reader r, PlantConfig& c) {
+  std::string kind = to_string(c.kind);
+  r.string("kind", kind);
+  c.kind = parse_enum<PlantKind>(kind, r.child("kind"));
+  r.number("tool_mass", c.tool_mass, kNonNegative, "must be >= 0");
+  r.number("payload_mass", c.payload_mass, kNonNegative, "must be >= 0");
+  r.number("stiffness", c.stiffness, kNonNegative, "must be >= 0");
+  r.number("damping", c.damping, kNonNegative, "must be >= 0");
+  r.numbers("torque_limits", c.torque_limits);
+  for (std::size_t i = 0; i < c.torque_limits.size(); ++i) {
+    if (!(c.torque_limits[i] > 0.0)) {
+      r.fail_at(r.child("torque_limits") + "[" + std::to_string(i) + "]",
+                "must be > 0, got " + Reader::repr(c.torque_limits[i]));
+    }
+  }
+  r.number("torque_rate_limit", c.torque_rate_limit, kPositive, "must be > 0");
+  r.number("friction_scale", c.friction_scale, kNonNegative, "must be >= 0");
+  r.boolean("friction_compensation", c.friction_compensation);
+  r.number("latency_periods", c.latency_periods, kNonNegative, "must be >= 0");
+  r.number("noise_q", c.noise_q, kNonNegative, "must be >= 0");
+  r.number("noise_qd", c.noise_qd, kNonNegative, "must be >= 0");
+  r.unsigned64("seed", c.seed);
+  r.finish();
+}
+
 void read_sensor(Reader r, SensorOptions& o) {
   r.number("noise_std", o.noise_std, kNonNegative, "must be >= 0");
   r.number("rate_hz", o.rate_hz, kNonNegative, "must be >= 0 (0: every call)");

@@ -14,5 +14,6 @@ void read_external(Reader r, ExternalControllerConfig& c);
 void read_controller(Reader r, ControllerConfig& c);
 void read_faults(Reader& r, const nlohmann::json& v, std::vector<FaultWindow>& out);
 void read_sensor(Reader r, SensorOptions& o);
+void read_plant(Reader r, PlantConfig& c);
 
 }  // namespace ppfc::sim::detail

@@ -100,9 +100,19 @@ void check_with_chain(const std::string& source, Scenario& s) {
   }
   for (auto [key, v] : {std::pair{"robot.jerk_limits", &s.robot.jerk_limits},
                         {"robot.position_lower", &s.robot.position_lower},
-                        {"robot.position_upper", &s.robot.position_upper}}) {
+                        {"robot.position_upper", &s.robot.position_upper},
+                        {"plant.torque_limits", &s.plant.torque_limits}}) {
     if (!v->empty() && static_cast<int>(v->size()) != n) {
       fail(key, "expected " + std::to_string(n) + " values, got " + std::to_string(v->size()));
+    }
+  }
+  // A physics plant needs every moving link's mass and inertia (MuJoCo refuses less).
+  if (s.plant.kind == PlantKind::kMujoco) {
+    for (const kinematics::Joint& j : chain.joints()) {
+      if (!j.has_inertial) {
+        fail("plant.kind", "\"mujoco\" needs the mass and inertia of every moving link: link '" +
+                               j.link + "' (moved by joint '" + j.name + "') has no <inertial>");
+      }
     }
   }
   if (!s.robot.acceleration_limits.empty() &&

@@ -289,6 +289,22 @@ void write_loop_sections(const Scenario& s, ojson& j) {
               {"nominal", vec_json(c.start.nominal)}, {"limit_margin", c.start.limit_margin}};
     j["simulation"] = r;
   }
+  if (s.plant.kind != PlantKind::kKinematic) {
+    const PlantConfig& c = s.plant;
+    j["plant"] = ojson{{"kind", to_string(c.kind)},
+                       {"tool_mass", c.tool_mass},
+                       {"payload_mass", c.payload_mass},
+                       {"stiffness", c.stiffness},
+                       {"damping", c.damping},
+                       {"torque_limits", c.torque_limits},
+                       {"torque_rate_limit", c.torque_rate_limit},
+                       {"friction_scale", c.friction_scale},
+                       {"friction_compensation", c.friction_compensation},
+                       {"latency_periods", c.latency_periods},
+                       {"noise_q", c.noise_q},
+                       {"noise_qd", c.noise_qd},
+                       {"seed", c.seed}};
+  }
   if (!s.faults.empty()) {
     ojson f = ojson::array();
     for (const FaultWindow& w : s.faults) {

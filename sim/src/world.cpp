@@ -193,6 +193,10 @@ nlp::SolverOptions make_solver_options(const SolverConfig& c) {
   return o;
 }
 
+std::unique_ptr<Plant> make_kinematic_plant(const Scenario& scenario, const World& world) {
+  return std::make_unique<RobotSimulator>(world.chain, world.q0, make_robot_options(scenario));
+}
+
 RobotOptions make_robot_options(const Scenario& s) {
   RobotOptions o;
   o.dt = s.simulation.dt;

@@ -39,3 +39,9 @@ if(TARGET ppfc_cli)
   add_dependencies(ppfc_scan_closed_loop_tests ppfc_cli)
   target_compile_definitions(ppfc_scan_closed_loop_tests PRIVATE PPFC_CLI="$<TARGET_FILE:ppfc_cli>")
 endif()
+
+# The MuJoCo plant (issue 18, docs/simulation.md "Plants").
+if(TARGET ppfc_sim_mujoco)
+  ppfc_add_test(ppfc_mujoco_plant_tests SOURCES test_mujoco_plant.cpp
+    LIBS ppfc::sim_mujoco ppfc::sim ppfc::solvers ppfc_dep::mujoco)
+endif()

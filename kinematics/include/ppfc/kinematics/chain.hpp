@@ -14,6 +14,15 @@ enum class JointType { kRevolute, kContinuous, kPrismatic };
 
 const char* to_string(JointType type);
 
+// The rigid body a moving joint carries (its child link, with the links fixed to it
+// further along the chain folded in): what a dynamics model needs. ppfc's own
+// kinematics never read it.
+struct Inertial {
+  double mass = 0.0;                                  // [kg]
+  Eigen::Vector3d com = Eigen::Vector3d::Zero();      // centre of mass, link frame [m]
+  Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();  // about the com, link axes [kg m^2]
+};
+
 // One moving joint of the chain, as described by the URDF.
 struct Joint {
   std::string name;
@@ -30,6 +39,12 @@ struct Joint {
   // docs/scenario.md); infinity where the URDF gives none.
   double acceleration = 0.0;  // rad/s^2 or m/s^2
   double jerk = 0.0;          // rad/s^3 or m/s^3
+  double effort = 0.0;        // <limit effort> [N m or N]; infinity if the URDF gives none
+  // The child link's <inertial> (with the fixed links up to the next moving joint, or
+  // the tip link after the last one, folded in); false: none of them has one.
+  bool has_inertial = false;
+  Inertial inertial;
+  std::string link;  // the child link's name (errors name it)
 };
 
 // URDF rpy: fixed-axis roll-pitch-yaw, R = Rz(yaw) Ry(pitch) Rx(roll).

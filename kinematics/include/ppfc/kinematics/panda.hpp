@@ -20,6 +20,20 @@ inline constexpr std::array<double, kPandaJoints> kPandaAccelerationLimits = {
 inline constexpr std::array<double, kPandaJoints> kPandaJerkLimits = {
     7500.0, 3750.0, 5000.0, 6250.0, 7500.0, 10000.0, 10000.0};
 
+// Joint friction identified by Gaz, Cognetti, Oliva, Robuffo Giordano, De Luca (RA-L
+// 2019, "Dynamic Identification of the Franka Emika Panda Robot With Retrieval of
+// Feasible Parameters Using Penalty-Based Optimization"), their sigmoid model
+//   tau_f,i(q'_i) = phi1_i / (1 + exp(-phi2_i (q'_i + phi3_i))) - phi1_i / (1 + exp(-phi2_i
+//   phi3_i))
+// [N m]; the link inertials of the same paper are in robots/panda.urdf.
+struct PandaFriction {
+  std::array<double, kPandaJoints> phi1, phi2, phi3;
+};
+inline constexpr PandaFriction kPandaFriction = {
+    {0.54615, 0.87224, 0.64068, 1.2794, 0.83904, 0.30301, 0.56489},
+    {5.1181, 9.0657, 10.136, 5.5903, 8.3469, 17.133, 10.336},
+    {0.039533, 0.025882, -0.04607, 0.036194, 0.026226, -0.021047, 0.0035526}};
+
 // The text of robots/panda.urdf as it was at build time.
 std::string_view panda_urdf();
 

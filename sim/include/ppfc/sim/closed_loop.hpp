@@ -6,6 +6,7 @@
 // recorded; the summary holds the letter's Table II figures and the solver statistics.
 #include <Eigen/Core>
 
+#include <cmath>
 #include <filesystem>
 #include <functional>
 #include <map>
@@ -17,6 +18,7 @@
 #include "ppfc/control/controller.hpp"
 #include "ppfc/control/external_registry.hpp"
 #include "ppfc/problems/cost_registry.hpp"
+#include "ppfc/sim/plant.hpp"
 #include "ppfc/sim/robot.hpp"
 #include "ppfc/sim/scenario.hpp"
 #include "ppfc/sim/sensor.hpp"
@@ -53,6 +55,9 @@ struct PeriodRecord {
   double contact_force = 0.0;    // measured contact force [N] (contact_force only, else NaN)
   std::string event;             // why the mode is not normal / the reading was not used
   std::string fault;             // injected faults active this period ("a+b"; empty: none)
+  // How old the command the plant's joint controller tracks is [s] (its latency; NaN on
+  // the kinematic plant, which has none: the column is then left out of log.csv).
+  double command_delay = std::nan("");
 };
 
 struct Statistic {
@@ -63,7 +68,8 @@ Statistic statistic(const std::vector<double>& values);
 
 struct RunSummary {
   std::string scenario, controller, solver, formulation;
-  bool completed = false;  // the path end was reached and the robot stopped
+  std::string plant = "kinematic";  // plant.kind
+  bool completed = false;           // the path end was reached and the robot stopped
   // How the run ended: "completed"; "stalled_at_limit" or "left_path" (the controller's
   // safe stop, braked to rest); "timeout" (simulation.duration ran out). The detail says
   // why in words.
@@ -111,6 +117,10 @@ struct RunSummary {
   // Metrics of the process variant (docs/variants.md), filled when the scenario has
   // process targets (torch angles, weave, contact force, tool cone); empty otherwise.
   std::map<std::string, double> process_metrics;
+  // A physics plant's own figures (sim/plant.hpp) and its mean command delay [ms];
+  // written to summary.json only for a plant other than the kinematic one.
+  PlantFigures plant_figures;
+  double mean_command_delay_ms = 0.0;
 };
 
 struct RunOptions {
@@ -121,6 +131,9 @@ struct RunOptions {
   // The external controllers a scenario's external_controller.kind may name beyond the
   // built-in ones (a plugin's: ppfc/control/plugin.hpp).
   control::ExternalControllerRegistry external_controllers;
+  // The plants a scenario's plant.kind may name besides "kinematic" (the MuJoCo plant:
+  // ppfc::sim_mujoco's mujoco_plant_factory()).
+  std::map<PlantKind, PlantFactory> plants;
   // Fault injection (tests, reliability runs): called with every OCP solution.
   control::SolutionHook solution_hook;
   // Progress: called every `progress_every` periods with the fraction of path done.
@@ -151,6 +164,7 @@ class ClosedLoop {
   // is the period loop over these steps.
   struct RunState;
   std::unique_ptr<control::Controller> make_controller(RunState& state) const;
+  std::unique_ptr<Plant> make_plant() const;
   void activate_faults(RunState& state, double t) const;  // this period's fault windows
   control::Measurement measure(RunState& state, double t) const;
   void record_period(RunState& state, long k, const control::Measurement& m) const;

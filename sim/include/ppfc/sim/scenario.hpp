@@ -77,11 +77,13 @@ enum class PathSource { kRaster, kCsv, kFillet };  // "raster" | "csv" | "fillet
 enum class ExternalControllerKind { kLayerHeight, kContactForce, kNone, kRegistered };
 enum class ControllerKind { kPpfc, kTracking };  // "tracking": the time-parameterised baseline
 enum class StartMode { kAuto, kExplicit };
+enum class PlantKind { kKinematic, kMujoco };  // sim/plant.hpp
 const char* to_string(SurfaceShape shape);
 const char* to_string(PathSource source);
 const char* to_string(ExternalControllerKind kind);
 const char* to_string(ControllerKind kind);
 const char* to_string(StartMode mode);
+const char* to_string(PlantKind kind);
 
 // The JSON names of every enum-like field: the types above and the lower layers' enums
 // the scenario uses (problems::SegmentSwitching, problems::AxisInterpolation,
@@ -245,6 +247,24 @@ struct SimulationConfig {
   StartConfig start;
 };
 
+/// The plant (sim/plant.hpp, docs/scenario.md "plant"). Every field but `kind` is the
+/// MuJoCo plant's (ppfc/sim/mujoco_plant.hpp); written only when kind is "mujoco".
+struct PlantConfig {
+  PlantKind kind = PlantKind::kKinematic;
+  double tool_mass = 0.3;             // [kg] the print head, known to the joint controller
+  double payload_mass = 0.0;          // [kg] at the TCP, unknown to the joint controller
+  double stiffness = 2500.0;          // [1/s^2] joint impedance K (per unit inertia)
+  double damping = 100.0;             // [1/s] joint impedance D
+  std::vector<double> torque_limits;  // [N m] one per joint; empty: the URDF's efforts
+  double torque_rate_limit = 1000.0;  // [N m/s]
+  double friction_scale = 1.0;        // x the identified Panda friction (0: none)
+  bool friction_compensation = true;  // the joint controller compensates the friction model
+  double latency_periods = 1.0;       // command latency [control periods, ocp.dt]
+  double noise_q = 1e-6;              // [rad] standard deviation of the measured q
+  double noise_qd = 1e-4;             // [rad/s] of the measured q'
+  std::uint64_t seed = 1;
+};
+
 struct Scenario {
   std::string name = "bioprinting";
   std::string description;
@@ -262,6 +282,7 @@ struct Scenario {
   ControllerConfig controller;
   SensorOptions sensor;
   SimulationConfig simulation;
+  PlantConfig plant;
   /// Fault injection windows (sim/faults.hpp); empty: none.
   std::vector<FaultWindow> faults;
 };

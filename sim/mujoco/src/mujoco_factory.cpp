@@ -1,0 +1,57 @@
+// plant.kind "mujoco": the scenario's plant section (docs/scenario.md "plant") as
+// MujocoPlantOptions.
+#include "ppfc/kinematics/panda.hpp"
+#include "ppfc/sim/mujoco_plant.hpp"
+#include "ppfc/sim/scenario.hpp"
+#include "ppfc/sim/world.hpp"
+
+namespace ppfc::sim {
+
+namespace {
+
+MujocoPlantOptions plant_options(const Scenario& s, const kinematics::Chain& chain) {
+  const PlantConfig& p = s.plant;
+  MujocoPlantOptions o;
+  o.model.timestep = s.simulation.dt;
+  o.model.tool_mass = p.tool_mass;
+  o.model.payload_mass = p.payload_mass;
+  o.stiffness = p.stiffness;
+  o.damping = p.damping;
+  const Eigen::Index n = chain.num_joints();
+  o.torque_limits.resize(n);
+  for (Eigen::Index j = 0; j < n; ++j) {
+    o.torque_limits[j] = p.torque_limits.empty()
+                             ? chain.joints()[static_cast<std::size_t>(j)].effort
+                             : p.torque_limits[static_cast<std::size_t>(j)];
+  }
+  o.torque_rate_limit = p.torque_rate_limit;
+  // The identified friction belongs to the embedded Panda; other arms have none.
+  if (s.robot.urdf == "embedded:panda" && n == kinematics::kPandaJoints && p.friction_scale > 0.0) {
+    const auto& f = kinematics::kPandaFriction;
+    o.friction.phi1 = p.friction_scale * Eigen::Map<const Eigen::VectorXd>(f.phi1.data(), n);
+    o.friction.phi2 = Eigen::Map<const Eigen::VectorXd>(f.phi2.data(), n);
+    o.friction.phi3 = Eigen::Map<const Eigen::VectorXd>(f.phi3.data(), n);
+  }
+  o.friction_compensation = p.friction_compensation;
+  o.latency = p.latency_periods * s.ocp.dt;
+  o.noise_q = p.noise_q;
+  o.noise_qd = p.noise_qd;
+  o.seed = p.seed;
+  o.saturate = s.robot.saturate_velocity;
+  o.jerk_limits = make_robot_options(s).jerk_limits;
+  return o;
+}
+
+}  // namespace
+
+PlantFactory mujoco_plant_factory() {
+  return [](const Scenario& s, const World& world) -> std::unique_ptr<Plant> {
+    try {
+      return std::make_unique<MujocoPlant>(world.chain, world.q0, plant_options(s, world.chain));
+    } catch (const std::invalid_argument& e) {
+      throw ScenarioError(std::string("plant: ") + e.what());
+    }
+  };
+}
+
+}  // namespace ppfc::sim
