@@ -7,4 +7,5 @@ ppfc_add_library(nlp
     src/problem.cpp
     src/solver.cpp
     src/sparsity.cpp
+    src/stages.cpp
   PUBLIC_DEPS Eigen3::Eigen)

@@ -20,6 +20,8 @@
 //       problems/tool_residual.hpp instead of the hand-derived ones).
 //   GaussNewton/<formulation>/hp:<hp>   Gauss-Newton Hessian values.
 //   HS/<solver>/<problem>   each Hock-Schittkowski problem from its standard start.
+//   OcpHorizon/<gpsqp-condensed|gpsqp-structured>/hp:<hp>/warm   the horizon sweep of
+//       horizon.hpp (hp 8..128, condensed dense path against the structured path).
 //
 // By default the heavy combinations are left out (ipopt-lbfgs beyond hp 16 and on the
 // sparse formulation, ipopt at hp 64, gpsqp-dense at hp 64); --ppfc_full registers them.
@@ -43,6 +45,7 @@
 #include <string>
 #include <vector>
 
+#include "horizon.hpp"
 #include "ppfc/control/ocp_driver.hpp"
 #include "ppfc/nlp/solver.hpp"
 #include "ppfc/problems/ocp.hpp"
@@ -402,6 +405,7 @@ std::vector<ppfc::bench::PlannedBenchmark> register_all(bool full) {
       }
     }
   }
+  register_horizon_benchmarks(plan);
   for (const std::string solver : {"ipopt", "gpsqp"}) {
     for (const auto& hs : ppfc::testing::hs::hs_problems()) {
       const std::string name = "HS/" + solver + "/" + hs.name;

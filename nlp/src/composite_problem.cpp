@@ -6,6 +6,7 @@
 #include <limits>
 #include <set>
 #include <sstream>
+#include <utility>
 
 namespace ppfc::nlp {
 
@@ -320,6 +321,12 @@ CompositeProblem::Binding& CompositeProblem::binding_of(const Component& c) cons
     if (b.component == &c) return b;
   }
   throw ProblemError("component '" + c.name() + "' is not part of this problem");
+}
+
+void CompositeProblem::set_stage_structure(StageStructure stages) {
+  require_finalized("set_stage_structure");
+  validate_stage_structure(stages, structure_);
+  stages_ = std::move(stages);
 }
 
 void CompositeProblem::refresh_bounds() {

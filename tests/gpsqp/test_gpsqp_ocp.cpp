@@ -50,9 +50,10 @@ struct Outcome {
 };
 
 Outcome run(problems::Formulation formulation, const char* linear_solver, int states,
-            double tolerance = 1e-10) {
+            double tolerance = 1e-10, int hp = 8) {
   problems::OcpOptions oo;
   oo.formulation = formulation;
+  oo.hp = hp;
   problems::PpfcOcp a(ppfc::testing::printing_panda(), ppfc::testing::cylinder_raster(), oo);
   problems::PpfcOcp b(ppfc::testing::printing_panda(), ppfc::testing::cylinder_raster(), oo);
   control::OcpDriver da(a), db(b);
@@ -154,6 +155,18 @@ TEST(GpsqpOcp, SparseFormulationWithCholmodMatchesIpopt) {
   report(o);
   EXPECT_GE(o.compared, 20);
   EXPECT_EQ(o.capped, 0);
+}
+
+TEST(GpsqpOcp, StructuredPathMatchesIpoptAtSeveralHorizons) {
+  // The stage-wise KKT factorisation (docs/gpsqp.md section 14) on the sparse formulation.
+  for (const int hp : {8, 16, 32}) {
+    const auto o = run(problems::Formulation::kSparse, "structured", 12, 1e-10, hp);
+    std::printf("hp %d: ", hp);
+    report(o);
+    EXPECT_GE(o.compared, 10) << "hp " << hp;
+    EXPECT_GE(o.matched, 10) << "hp " << hp;
+    EXPECT_EQ(o.capped, 0) << "hp " << hp;
+  }
 }
 
 // Receding horizon along the raster: 60 periods, the state follows u_1 through the

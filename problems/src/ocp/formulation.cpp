@@ -1,10 +1,13 @@
 // The formulation's names and its memory estimate: the NLP structure of a formulation
 // is sized from hp, n and the cost terms before anything is allocated, so that a
-// horizon that would not fit is refused with a clear error instead of std::bad_alloc.
+// horizon that would not fit is refused with a clear error instead of std::bad_alloc;
+// the sparse formulation's stage structure (nlp/stages.hpp).
 #include <cstdio>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
+#include "limits.hpp"
 #include "ppfc/problems/ocp.hpp"
 
 namespace ppfc::problems {
@@ -86,6 +89,25 @@ void check_formulation_memory(const OcpOptions& o, int n,
                               " (estimated from the sizes), above ocp.memory_limit_mib = " +
                               std::to_string(static_cast<long>(o.memory_limit_mib)) + " MiB; " +
                               advice);
+}
+
+void PpfcOcp::declare_stages() {
+  // Stage i = (u_{i+1}, q_{i+1}, q'_{i+1}); the slacks sigma read every stage's position
+  // rows: global variables (they come last).
+  if (options_.formulation != Formulation::kSparse) return;
+  const int hp = options_.hp;
+  nlp::StageStructure stages;
+  stages.variables.resize(static_cast<std::size_t>(hp));
+  for (int i = 0; i < hp; ++i) {
+    auto& v = stages.variables[static_cast<std::size_t>(i)];
+    for (int a = 0; a < n_; ++a) v.push_back(n_ * i + a);
+    for (int j = 0; j < 2 * n_; ++j) v.push_back(n_ * hp + 2 * n_ * i + j);
+  }
+  if (detail::has_position_slacks(*this)) {
+    for (int j = 0; j < 2 * n_; ++j) stages.global.push_back(3 * n_ * hp + j);
+  }
+  nlp::assign_rows_to_stages(stages, problem_->structure());
+  problem_->set_stage_structure(std::move(stages));
 }
 
 }  // namespace ppfc::problems

@@ -446,6 +446,7 @@ PpfcOcp::PpfcOcp(kinematics::Chain chain, Path path, OcpOptions options,
   if (detail::has_position_slacks(*this)) problem_->add_cost(detail::make_slack_penalty());
   problem_->add_point_listener(std::shared_ptr<nlp::PointListener>(impl_.get(), [](auto*) {}));
   problem_->finalize();
+  declare_stages();
 
   x_work_.setZero(problem_->num_variables());
   k_work_.assign(static_cast<std::size_t>(hp), 0);

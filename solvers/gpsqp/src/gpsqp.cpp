@@ -13,7 +13,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "sqp_phases.hpp"
+#include "stagewise.hpp"
 
 namespace ppfc::solvers {
 
@@ -32,6 +32,7 @@ struct GpsqpSolver::Impl final : CorrectionQp {
   QpModel model;
   EqualityReduction reduction;
   ActiveSetStrategy full_strategy, reduced_strategy;
+  StagewiseStrategy stagewise;  // the structured path (stagewise.hpp) replaces full_strategy
   ElasticQp elastic_qp;
   Globalization globalization;
   HessianUpdate hessian_update;
@@ -46,6 +47,7 @@ struct GpsqpSolver::Impl final : CorrectionQp {
   Vector step, zero, stationarity_work;
   double last_shift = 0.0;
   bool reducing = false;  // this solve runs the QPs on the reduced space
+  bool structured = false;
 
   // --- per solve ---------------------------------------------------------------------------
   nlp::SolveCounters counters;
@@ -58,7 +60,8 @@ struct GpsqpSolver::Impl final : CorrectionQp {
   Evaluator* eval = nullptr;
   long factorizations_before = 0;
 
-  void setup(const nlp::ProblemStructure& s, nlp::HessianMode mode, bool quasi_newton);
+  void setup(const nlp::ProblemStructure& s, const nlp::StageStructure* stages,
+             nlp::HessianMode mode, bool quasi_newton);
   void configure(Index n, Index m);
   void start_point(const nlp::ProblemStructure& s, const SolveResult& result, StartPoint start);
   void evaluate_all(const Iterate& at_x, Iterate& out);
@@ -78,15 +81,17 @@ struct GpsqpSolver::Impl final : CorrectionQp {
   void iterate(const nlp::ProblemStructure& s, SolveResult& result, SolveStatus& status,
                const char*& message, double& kkt);
   long total_factorizations() const {
-    return model.factor.factorizations() + reduction.factor.factorizations();
+    return model.factor.factorizations() + reduction.factor.factorizations() +
+           stagewise.factorizations();
   }
 };
 
 // --- setup -------------------------------------------------------------------------------
 
-void GpsqpSolver::Impl::setup(const nlp::ProblemStructure& s, nlp::HessianMode mode,
-                              bool quasi_newton) {
-  model.setup(s, mode, quasi_newton, *o);
+void GpsqpSolver::Impl::setup(const nlp::ProblemStructure& s, const nlp::StageStructure* stages,
+                              nlp::HessianMode mode, bool quasi_newton) {
+  structured = use_structured(stages, s, mode, quasi_newton, *o);
+  model.setup(s, mode, quasi_newton, *o, structured);
   const Index n = model.num_variables();
   const Index m = model.num_constraints();
   current.resize(n, m, s.jacobian.nnz());
@@ -102,6 +107,8 @@ void GpsqpSolver::Impl::setup(const nlp::ProblemStructure& s, nlp::HessianMode m
       o->gauss_newton_secant && !quasi_newton && mode == nlp::HessianMode::kGaussNewton;
   hessian_update.setup(n, quasi_newton, secant, model.factor.is_sparse());
   full_strategy.setup(model.qp);
+  if (structured) stagewise.setup_stages(*stages, s, model);
+  if (structured) stagewise.setup(model.qp);
   elastic_qp.setup(model, *o);
   globalization.setup(n, m);
   convergence.setup(n);
@@ -122,6 +129,7 @@ void GpsqpSolver::Impl::configure(Index n, Index m) {
   projection_settings.deadline = 0.0;
   full_strategy.configure(qp_settings, projection_settings, o->cauchy_step);
   reduced_strategy.configure(qp_settings, projection_settings, o->cauchy_step);
+  stagewise.configure(qp_settings, projection_settings, o->cauchy_step);
   hessian_update.set_damping(o->bfgs_damping);
 }
 
@@ -198,7 +206,7 @@ bool GpsqpSolver::Impl::project_start(const nlp::ProblemStructure& s) {
 
 void GpsqpSolver::Impl::start_reduction(const nlp::ProblemStructure& s) {
   Timer t(timers, &nlp::SolveTimers::assembly);
-  reducing = reduction.update(s, model, current.jac, *o);
+  reducing = !structured && reduction.update(s, model, current.jac, *o);
   if (reduction.rebuilt()) reduced_strategy.setup(reduction.qp);
   counters.eliminated_equalities = reducing ? static_cast<int>(reduction.eliminated()) : 0;
   const Index n = model.num_variables();
@@ -234,6 +242,7 @@ void GpsqpSolver::Impl::build_model(const nlp::ProblemStructure& s) {
 // positive semidefinite by construction: a failed factor means singular, not indefinite,
 // and a small shift is the right repair.
 bool GpsqpSolver::Impl::factor_model(bool allow_convexification) {
+  if (structured) return false;  // factored stage by stage inside the QP
   Timer t(timers, &nlp::SolveTimers::factorization);
   SpdFactor& f = reducing ? reduction.factor : model.factor;
   if (f.factor(0.0)) {
@@ -262,10 +271,11 @@ QpStatus GpsqpSolver::Impl::solve_qp(bool allow_cauchy) {
   Timer t(timers, &nlp::SolveTimers::qp);
   const QpStart start{reducing ? reduced_guess : guess, guess.size > 0, allow_cauchy};
   if (!reducing) {
-    const QpStatus st = full_strategy.solve(model.qp, start, step, counters);
+    QpStrategy& full = structured ? static_cast<QpStrategy&>(stagewise) : full_strategy;
+    const QpStatus st = full.solve(model.qp, start, step, counters);
     if (st == QpStatus::kInfeasible) return st;
-    take_full_multipliers(full_strategy.multipliers(), model.num_variables());
-    remember_active_set(full_strategy);
+    take_full_multipliers(full.multipliers(), model.num_variables());
+    remember_active_set(full);
     return st;
   }
   // In the null space of the equalities: the guess in the reduced ids (without the
@@ -459,19 +469,6 @@ GpsqpSolver::~GpsqpSolver() = default;
 
 namespace {
 
-void check_bounds(const nlp::ProblemStructure& s) {
-  for (Index j = 0; j < s.num_variables; ++j) {
-    if (!(s.x_lower[j] <= s.x_upper[j]) || s.x_lower[j] == kInf || s.x_upper[j] == -kInf) {
-      throw nlp::ProblemError("variable bounds are invalid");
-    }
-  }
-  for (Index r = 0; r < s.num_constraints; ++r) {
-    if (!(s.g_lower[r] <= s.g_upper[r]) || s.g_lower[r] == kInf || s.g_upper[r] == -kInf) {
-      throw nlp::ProblemError("constraint bounds are invalid");
-    }
-  }
-}
-
 void fail(SolveResult& result, SolveStatus status, const std::string& message,
           const Stopwatch& clock) {
   result.status = status;
@@ -522,14 +519,14 @@ void GpsqpSolver::solve(nlp::Problem& problem, SolveResult& result, StartPoint s
     }
     if (!im.model.same_structure(s, mode, qn, extra_.linear_solver)) {
       nlp::validate_structure(s);
-      im.setup(s, mode, qn);
+      im.setup(s, problem.stage_structure(), mode, qn);
       im.factorizations_before = im.total_factorizations();
     } else {
       check_bounds(s);  // bounds may have changed since the last solve
     }
     const Index n = im.model.num_variables();
     const Index m = im.model.num_constraints();
-    im.counters.sparse_linear_algebra = im.model.factor.is_sparse() ? 1 : 0;
+    im.counters.sparse_linear_algebra = im.structured ? 2 : (im.model.factor.is_sparse() ? 1 : 0);
     im.counters.constraint_blocks = static_cast<int>(im.full_strategy.num_blocks());
     im.configure(n, m);
     im.start_point(s, result, start);

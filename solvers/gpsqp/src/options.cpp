@@ -56,10 +56,14 @@ GpsqpOptions parse_gpsqp_options(const SolverOptions& options) {
         o.linear_solver = GpsqpOptions::LinearSolver::kDense;
       } else if (s == "sparse" || s == "cholmod") {
         o.linear_solver = GpsqpOptions::LinearSolver::kSparse;
+      } else if (s == "structured") {
+        o.linear_solver = GpsqpOptions::LinearSolver::kStructured;
       } else {
         throw std::invalid_argument("gpsqp option 'linear_solver': unknown value '" + s +
-                                    "' (auto, dense, sparse)");
+                                    "' (auto, dense, sparse, structured)");
       }
+    } else if (name == "structured_min_stages") {
+      o.structured_min_stages = as_int(name, v);
     } else if (name == "sparse_threshold") {
       o.sparse_threshold = as_int(name, v);
     } else if (name == "sparse_max_density") {
@@ -140,6 +144,9 @@ void check_options(const SolverOptions& so, const GpsqpOptions& o) {
   positive("tolerance", so.tolerance);
   if (so.max_iterations < 0) throw std::invalid_argument("max_iterations must be >= 0");
   if (o.sparse_threshold < 0) throw std::invalid_argument("gpsqp option 'sparse_threshold' < 0");
+  if (o.structured_min_stages < 0) {
+    throw std::invalid_argument("gpsqp option 'structured_min_stages' < 0");
+  }
   if (!(o.sparse_max_density >= 0.0 && o.sparse_max_density <= 1.0)) {
     throw std::invalid_argument("gpsqp option 'sparse_max_density' must be in [0, 1]");
   }

@@ -92,6 +92,19 @@ void ActiveGuess::reserve(Index capacity) {
 
 // --- structure -------------------------------------------------------------------------------
 
+void check_bounds(const nlp::ProblemStructure& s) {
+  for (Index j = 0; j < s.num_variables; ++j) {
+    if (!(s.x_lower[j] <= s.x_upper[j]) || s.x_lower[j] == kInf || s.x_upper[j] == -kInf) {
+      throw nlp::ProblemError("variable bounds are invalid");
+    }
+  }
+  for (Index r = 0; r < s.num_constraints; ++r) {
+    if (!(s.g_lower[r] <= s.g_upper[r]) || s.g_lower[r] == kInf || s.g_upper[r] == -kInf) {
+      throw nlp::ProblemError("constraint bounds are invalid");
+    }
+  }
+}
+
 bool QpModel::same_structure(const nlp::ProblemStructure& s, nlp::HessianMode mode,
                              bool quasi_newton, GpsqpOptions::LinearSolver requested) const {
   if (!ready_ || s.num_variables != n_ || s.num_constraints != m_ || mode != mode_ ||
@@ -109,7 +122,7 @@ bool QpModel::same_structure(const nlp::ProblemStructure& s, nlp::HessianMode mo
 }
 
 void QpModel::setup(const nlp::ProblemStructure& s, nlp::HessianMode mode, bool quasi_newton,
-                    const GpsqpOptions& o) {
+                    const GpsqpOptions& o, bool structured) {
   ready_ = false;
   n_ = s.num_variables;
   m_ = s.num_constraints;
@@ -134,11 +147,12 @@ void QpModel::setup(const nlp::ProblemStructure& s, nlp::HessianMode mode, bool 
       sparse = false;
       break;
     case GpsqpOptions::LinearSolver::kSparse:
+    case GpsqpOptions::LinearSolver::kStructured:
       sparse = true;
       break;
     case GpsqpOptions::LinearSolver::kAuto:
-      sparse = !quasi_newton && n_ >= o.sparse_threshold &&
-               nnz_lower <= o.sparse_max_density * full_lower;
+      sparse = structured || (!quasi_newton && n_ >= o.sparse_threshold &&
+                              nnz_lower <= o.sparse_max_density * full_lower);
       break;
   }
   hessian_slot_.assign(hess_row_.size(), 0);

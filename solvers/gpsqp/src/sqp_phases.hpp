@@ -117,10 +117,15 @@ struct ActiveGuess {
 
 // Frozen structure of the problem, and the QP model at an iterate:
 // min 1/2 d'Hd + grad'd  s.t.  the linearised constraints and bounds (qp).
+// Throws ProblemError when a bound pair is not ordered or a bound is +-inf the wrong way
+// (the bounds may change between solves of one structure).
+void check_bounds(const nlp::ProblemStructure& s);
+
 class QpModel {
  public:
+  // structured: the stage-wise path reads the Hessian values (CSC layout, no dense n x n).
   void setup(const nlp::ProblemStructure& s, nlp::HessianMode mode, bool quasi_newton,
-             const GpsqpOptions& o);  // allocates
+             const GpsqpOptions& o, bool structured);  // allocates
   bool same_structure(const nlp::ProblemStructure& s, nlp::HessianMode mode, bool quasi_newton,
                       GpsqpOptions::LinearSolver requested) const;
   void invalidate() { ready_ = false; }

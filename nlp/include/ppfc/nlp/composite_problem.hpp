@@ -35,6 +35,11 @@ class CompositeProblem final : public Problem {
   // repeated names, size mismatches, out-of-range or non-triangular patterns, bad bounds.
   void finalize();
   bool finalized() const { return finalized_; }
+  // Declares the stage structure (after finalize; validated against structure()).
+  void set_stage_structure(StageStructure stages);
+  const StageStructure* stage_structure() const override {
+    return stages_.variables.empty() ? nullptr : &stages_;
+  }
 
   // --- after finalize: values may change, structure may not --------------------------
   // Re-reads every constraint set's bounds (e.g. after the state of an MPC changed).
@@ -110,6 +115,7 @@ class CompositeProblem final : public Problem {
   void check_finite(const Binding& b, const Vector& values, const char* what) const;
 
   bool finalized_ = false;
+  StageStructure stages_;
   std::vector<VariableSet> variable_sets_;
   std::vector<Index> variable_offsets_;
   std::map<std::string, Index> variable_index_;

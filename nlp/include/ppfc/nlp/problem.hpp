@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "ppfc/nlp/sparsity.hpp"
+#include "ppfc/nlp/stages.hpp"
 #include "ppfc/nlp/types.hpp"
 
 namespace ppfc::nlp {
@@ -65,6 +66,10 @@ class Problem {
   // checks as hessian_values (non-finite values throw EvaluationError), allocation-free.
   virtual bool hessian_dense(HessianMode mode, const ConstVectorRef& x, double sigma,
                              const ConstVectorRef& lambda, MatrixRef H);
+
+  // The stage structure (stages.hpp), or nullptr when the problem declares none (the
+  // default); a declared one has passed validate_stage_structure.
+  virtual const StageStructure* stage_structure() const { return nullptr; }
 
   // Names for messages and derivative reports ("mu[12]", "joint_limits[3]").
   virtual std::string variable_name(Index j) const;

@@ -128,7 +128,9 @@ class PpfcOcp {
   struct Impl;
 
  private:
-  void add_slack_variables();  // "sigma" (limits.hpp), when position_slack_penalty > 0
+  void add_slack_variables();
+  void declare_stages();  // the sparse formulation's stages (nlp/stages.hpp)  // "sigma"
+                          // (limits.hpp), when position_slack_penalty > 0
 
   kinematics::Chain chain_;
   Path path_;

@@ -3,6 +3,8 @@
 //   min 1/2 x'Px + q'x  s.t.  gl <= A x <= gu,  xl <= x <= xu
 // with the sparsity of A and of the lower triangle of P taken from their nonzeros.
 #include <random>
+#include <utility>
+#include <vector>
 
 #include "ppfc/nlp/problem.hpp"
 #include "ppfc/nlp/sparsity.hpp"
@@ -47,6 +49,17 @@ class QpProblem final : public nlp::Problem {
   }
 
   const nlp::ProblemStructure& structure() const override { return s_; }
+  // Declares stages (nlp/stages.hpp): the variables per stage, rows to their last stage.
+  void set_stages(std::vector<std::vector<nlp::Index>> variables,
+                  std::vector<nlp::Index> global = {}) {
+    stages_.variables = std::move(variables);
+    stages_.global = std::move(global);
+    nlp::assign_rows_to_stages(stages_, s_);
+    nlp::validate_stage_structure(stages_, s_);
+  }
+  const nlp::StageStructure* stage_structure() const override {
+    return stages_.variables.empty() ? nullptr : &stages_;
+  }
   nlp::ProblemStructure& mutable_structure() { return s_; }
   nlp::Vector& linear_term() { return q_; }
   const nlp::Matrix& hessian() const { return p_; }
@@ -82,6 +95,7 @@ class QpProblem final : public nlp::Problem {
   nlp::Vector q_;
   nlp::Matrix a_;
   nlp::ProblemStructure s_;
+  nlp::StageStructure stages_;
 };
 
 }  // namespace ppfc::testing

@@ -48,7 +48,7 @@ using nlp::Vector;
 
 struct GpsqpOptions {
   // --- linear algebra -------------------------------------------------------------
-  enum class LinearSolver { kAuto, kDense, kSparse };
+  enum class LinearSolver { kAuto, kDense, kSparse, kStructured };
   // "auto": sparse CHOLMOD when num_variables >= sparse_threshold and the Hessian
   // pattern fills at most sparse_max_density of the lower triangle; else dense Eigen LLT.
   // "dense" / "sparse" force a path (the quasi-Newton matrix is dense: with
@@ -56,6 +56,11 @@ struct GpsqpOptions {
   LinearSolver linear_solver = LinearSolver::kAuto;
   int sparse_threshold = 300;        // variables
   double sparse_max_density = 0.05;  // nnz(lower triangle) / (n (n + 1) / 2)
+  // "structured": the stage-wise KKT factorisation (docs/gpsqp.md section 14) for a
+  // problem that declares its stages (nlp/stages.hpp), linearly constrained, with an
+  // exact or Gauss-Newton Hessian; "auto" takes it for such a problem from this many
+  // stages (the measured crossover against the other paths on the same problem).
+  int structured_min_stages = 24;
 
   // --- QP (active-set) --------------------------------------------------------------
   // When to take a projected-gradient (Cauchy) step before the active-set iterations:

@@ -1,0 +1,13 @@
+#pragma once
+// bench_solve's horizon sweep (bench/README.md, docs/gpsqp.md section 14): warm gpsqp
+// solves along the recorded trajectory at hp 8..128, the condensed formulation (dense
+// path) against the sparse one on the structured (stage-wise KKT) path, in one run.
+#include <vector>
+
+#include "progress.hpp"
+
+namespace ppfc::bench {
+
+void register_horizon_benchmarks(std::vector<PlannedBenchmark>& plan);
+
+}  // namespace ppfc::bench
