@@ -33,7 +33,7 @@ bool use_structured(const nlp::StageStructure* stages, const nlp::ProblemStructu
     }
     return true;
   }
-  return possible && stages->num_stages() >= o.structured_min_stages;
+  return possible && o.structured_min_stages > 0 && stages->num_stages() >= o.structured_min_stages;
 }
 
 void StagewiseKkt::setup(const nlp::StageStructure& st, const nlp::ProblemStructure& s,
