@@ -11,6 +11,7 @@
 #include "ppfc/control/ocp_driver.hpp"
 #include "ppfc/nlp/solver.hpp"
 #include "ppfc/sim/scenario.hpp"
+#include "ppfc/sim/world.hpp"
 #include "recorded.hpp"
 
 namespace ppfc::bench {

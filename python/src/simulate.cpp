@@ -96,7 +96,7 @@ void write_outputs(const std::filesystem::path& out, const sim::ClosedLoop& loop
                        sim::to_json(sim::resolved_scenario(scenario, loop.world().chain)));
   sim::write_text_file(out / "path.csv", problems::format_path_csv(loop.world().path));
   std::string message;
-  (void)plot::write_run_plots(loop.records(), loop.world(), summary, out, message);
+  (void)plot::write_run_plots(loop.records(), loop.world(), scenario, summary, out, message);
   if (!message.empty()) {
     PyErr_WarnEx(PyExc_RuntimeWarning, ("ppfc.simulate: " + message).c_str(), 1);
   }

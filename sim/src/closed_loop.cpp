@@ -188,9 +188,8 @@ struct ClosedLoop::RunState {
   RunSummary sum;
   std::vector<double> lateral, axis, height, tool_speed, arc_rate, solve_ms, iters, outers;
   std::vector<double> preparation_ms;  // RTI
+  double delay_sum = 0.0;              // of the plant's command delay, over the periods
   nlp::SolveTimers timer_sum;          // over the solved periods
-  double delay_sum = 0.0;      // of the plant's command delay, over the periods
-  nlp::SolveTimers timer_sum;  // over the solved periods
   nlp::SolveCounters counter_sum;
   const int substeps;  // robot steps per control period
   const long max_periods;

@@ -48,7 +48,11 @@ void dump_pretty(const ojson& j, std::string& out, int indent) {
       out += pad + ojson(it.key()).dump() + ": ";
       dump_pretty(it.value(), out, indent + 2);
     }
-    out += "\n" + std::string(static_cast<std::size_t>(indent), ' ') + "}";
+    // Appended piecewise: GCC 12 -O3 warns (-Wrestrict, a false positive) on
+    // "literal" + std::string&& here.
+    out += '\n';
+    out.append(static_cast<std::size_t>(indent), ' ');
+    out += '}';
   } else if (j.is_array()) {
     bool flat = true;
     for (const auto& e : j) flat = flat && e.is_primitive();
@@ -64,7 +68,9 @@ void dump_pretty(const ojson& j, std::string& out, int indent) {
       out += pad;
       dump_pretty(j[i], out, indent + 2);
     }
-    out += "\n" + std::string(static_cast<std::size_t>(indent), ' ') + "]";
+    out += '\n';
+    out.append(static_cast<std::size_t>(indent), ' ');
+    out += ']';
   } else {
     out += j.dump();
   }

@@ -23,7 +23,7 @@ using Timer = PhaseTimers::Scope;
 void RealTimeIteration::setup(const nlp::ProblemStructure& s, nlp::HessianMode mode,
                               const GpsqpOptions& o) {
   nlp::validate_structure(s);
-  model.setup(s, mode, false, o);
+  model.setup(s, mode, false, o, /*structured=*/false);
   const Index n = model.num_variables();
   const Index m = model.num_constraints();
   point.resize(n, m, s.jacobian.nnz());

@@ -1,5 +1,5 @@
 #pragma once
-// gpsqp's structured path (docs/gpsqp.md section 14): for a problem that declares its
+// gpsqp's structured path (docs/gpsqp.md section 15): for a problem that declares its
 // stages (nlp/stages.hpp), the QP's KKT system is block tridiagonal in the stages, with
 // the block of stage k holding its variables and the multipliers of its working rows
 // (the always-active equalities such as the dynamics, then the active bounds and rows).

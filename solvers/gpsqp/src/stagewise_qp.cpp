@@ -112,7 +112,7 @@ QpStatus StagewiseStrategy::iterate(const QpData& qp, Vector& d, QpCounters& qc)
         // stage's block singular (more working rows in one stage than the stage's
         // freedom, e.g. all of a joint's q, q' and u bounds at one step: the dynamics
         // would need the previous stage). Stop at the feasible d reached so far, a
-        // descent step, as at the iteration cap (docs/gpsqp.md section 14).
+        // descent step, as at the iteration cap (docs/gpsqp.md section 15).
         if (last_added < 0) return QpStatus::kNumerical;
         sigma_[uz(last_added)] = 0;
         active_.pop_back();

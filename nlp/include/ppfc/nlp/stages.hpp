@@ -5,7 +5,7 @@
 // simple bounds read stage k alone), and the Hessian of the Lagrangian couples only
 // stages k and k-1, k, k+1 (block tridiagonal). A solver may then factor its QP's KKT
 // system stage by stage in O(N) instead of O(N^3) (gpsqp's structured path,
-// docs/gpsqp.md section 14).
+// docs/gpsqp.md section 15).
 #include <vector>
 
 #include "ppfc/nlp/types.hpp"

@@ -56,7 +56,7 @@ struct GpsqpOptions {
   LinearSolver linear_solver = LinearSolver::kAuto;
   int sparse_threshold = 300;        // variables
   double sparse_max_density = 0.05;  // nnz(lower triangle) / (n (n + 1) / 2)
-  // "structured": the stage-wise KKT factorisation (docs/gpsqp.md section 14) for a
+  // "structured": the stage-wise KKT factorisation (docs/gpsqp.md section 15) for a
   // problem that declares its stages (nlp/stages.hpp), linearly constrained, with an
   // exact or Gauss-Newton Hessian; "auto" takes it for such a problem from this many
   // stages (0, the default: never; the crossover is not measured yet and the path stops
