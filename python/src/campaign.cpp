@@ -19,7 +19,7 @@ namespace {
 
 template <class V>
 void visit(sim::Statistic& s, V& v) {
-  v(s.rms), v(s.mean), v(s.std), v(s.max_abs), v(s.p99), v(s.count);
+  v(s.rms), v(s.mean), v(s.std), v(s.max_abs), v(s.p99), v(s.median), v(s.count);
 }
 
 // Every field of a RunSummary, once: the pickled state is this sequence.
@@ -39,6 +39,9 @@ void visit(sim::RunSummary& s, V& v) {
   v(s.nonviable_periods), v(s.limit_active_periods), v(s.speed_capped_periods);
   v(s.saturated_commands), v(s.invalid_readings), v(s.late_solves), v(s.external_holds);
   v(s.faults), v(s.nonfinite_commands), v(s.machine), v(s.process_metrics);
+  v(s.plant), v(s.controller_mode), visit(s.preparation_time_ms, v);
+  v(s.plant_figures.torque_limit_violations), v(s.plant_figures.max_torque_ratio);
+  v(s.plant_figures.torque_rate_limited), v(s.mean_command_delay_ms);
 }
 
 template <class V>
