@@ -64,7 +64,7 @@ TEST(Expr, ComparisonsBuildConstraints) {
   EXPECT_EQ(c.upper, 2.0);
   EXPECT_EQ(d.lower, 1.0);
   EXPECT_EQ(d.upper, 3.0);
-  EXPECT_THROW((x <= 3.0) <= 4.0, std::invalid_argument);
+  EXPECT_THROW((void)((x <= 3.0) <= 4.0), std::invalid_argument);
   const ExprConstraint e = x * x >= x;  // x^2 - x >= 0
   EXPECT_EQ(e.lower, 0.0);
   EXPECT_DOUBLE_EQ(eval(e.g, Vector::Constant(1, 3.0)), 6.0);

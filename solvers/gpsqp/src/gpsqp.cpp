@@ -149,24 +149,7 @@ void GpsqpSolver::Impl::start_point(const nlp::ProblemStructure& s, const SolveR
   } else {
     if (result.x.size() != n) throw nlp::ProblemError("warm start: result.x has the wrong size");
     x = result.x;
-    if (start == StartPoint::kPrimalDual) {
-      if (result.lambda.size() != m || result.z_lower.size() != n || result.z_upper.size() != n) {
-        throw nlp::ProblemError("warm start: the multipliers have the wrong sizes");
-      }
-      multipliers.lambda = result.lambda;
-      multipliers.z_lower = result.z_lower;
-      multipliers.z_upper = result.z_upper;
-      for (Index j = 0; j < n; ++j) {
-        if (multipliers.z_lower[j] > 0.0) {
-          guess.push(j, 1);
-        } else if (multipliers.z_upper[j] > 0.0) {
-          guess.push(j, -1);
-        }
-      }
-      for (Index r = 0; r < m; ++r) {
-        if (multipliers.lambda[r] != 0.0) guess.push(n + r, multipliers.lambda[r] > 0.0 ? -1 : 1);
-      }
-    }
+    if (start == StartPoint::kPrimalDual) read_warm_multipliers(result, n, m, multipliers, guess);
   }
   if (!x.allFinite()) throw nlp::ProblemError("the start point is not finite");
   for (Index j = 0; j < n; ++j) x[j] = std::clamp(x[j], s.x_lower[j], s.x_upper[j]);

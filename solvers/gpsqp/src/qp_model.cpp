@@ -84,6 +84,26 @@ void Multipliers::swap(Multipliers& other) {
   z_upper.swap(other.z_upper);
 }
 
+void read_warm_multipliers(const nlp::SolveResult& result, Index n, Index m,
+                           Multipliers& multipliers, ActiveGuess& guess) {
+  if (result.lambda.size() != m || result.z_lower.size() != n || result.z_upper.size() != n) {
+    throw nlp::ProblemError("warm start: the multipliers have the wrong sizes");
+  }
+  multipliers.lambda = result.lambda;
+  multipliers.z_lower = result.z_lower;
+  multipliers.z_upper = result.z_upper;
+  for (Index j = 0; j < n; ++j) {
+    if (multipliers.z_lower[j] > 0.0) {
+      guess.push(j, 1);
+    } else if (multipliers.z_upper[j] > 0.0) {
+      guess.push(j, -1);
+    }
+  }
+  for (Index r = 0; r < m; ++r) {
+    if (multipliers.lambda[r] != 0.0) guess.push(n + r, multipliers.lambda[r] > 0.0 ? -1 : 1);
+  }
+}
+
 void ActiveGuess::reserve(Index capacity) {
   ids.assign(uz(capacity), 0);
   sigmas.assign(uz(capacity), 0);

@@ -113,6 +113,12 @@ struct ActiveGuess {
   }
 };
 
+// A primal-dual warm start: the result's multipliers into `multipliers` and the active
+// set their signs predict into `guess` (bounds first, then rows). Throws ProblemError
+// when their sizes do not match n and m.
+void read_warm_multipliers(const nlp::SolveResult& result, Index n, Index m,
+                           Multipliers& multipliers, ActiveGuess& guess);
+
 // --- the QP model ------------------------------------------------------------------------
 
 // Frozen structure of the problem, and the QP model at an iterate:
