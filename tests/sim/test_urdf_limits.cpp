@@ -31,7 +31,12 @@ std::filesystem::path urdf_with_extension_limits() {
     xml.insert(at + 7, extra);
   }
   EXPECT_EQ(joint, 6);
-  const auto file = std::filesystem::temp_directory_path() / "ppfc_test_urdf_limits.urdf";
+  // One file per test: ctest runs the cases of this file in parallel processes, and one
+  // case's remove() raced the other's read (seen once in the ASan tree).
+  const auto file =
+      std::filesystem::temp_directory_path() /
+      ("ppfc_test_urdf_limits_" +
+       std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + ".urdf");
   std::ofstream(file) << xml;
   return file;
 }
