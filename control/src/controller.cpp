@@ -221,6 +221,7 @@ const VectorXd& PpfcController::update(const Measurement& m) {
     state_.u0 = u_prev_;
     state_.k0 = tracker_.index();
     ocp_->set_state(state_);
+    solution_.deadline_time = -1.0;
     solve_ocp();
     if (hook_) hook_(solution_);
     status_.solve_status = solution_.status;
@@ -229,8 +230,9 @@ const VectorXd& PpfcController::update(const Measurement& m) {
     status_.outer_iterations = solution_.outer_iterations;
     status_.counters = solution_.counters;
     status_.timers = solution_.timers;
-    status_.solve_late =
-        options_.solve_deadline > 0.0 && !(solution_.solve_time <= options_.solve_deadline);
+    const double charged =
+        solution_.deadline_time >= 0.0 ? solution_.deadline_time : solution_.solve_time;
+    status_.solve_late = options_.solve_deadline > 0.0 && !(charged <= options_.solve_deadline);
     if (nlp::usable(solution_.status) && !status_.solve_late && solution_.mu.size() == n_ * hp_ &&
         solution_.mu.allFinite() && std::isfinite(solution_.objective)) {
       mu_prev_ = solution_.mu;
@@ -245,8 +247,8 @@ const VectorXd& PpfcController::update(const Measurement& m) {
     } else {
       status_.solve_failed = true;
       char late[96];
-      std::snprintf(late, sizeof late, "solve late (%.3g ms > deadline %.3g ms)",
-                    1e3 * solution_.solve_time, 1e3 * options_.solve_deadline);
+      std::snprintf(late, sizeof late, "solve late (%.3g ms > deadline %.3g ms)", 1e3 * charged,
+                    1e3 * options_.solve_deadline);
       const std::string why =
           status_.solve_late ? std::string(late)
           : nlp::usable(solution_.status)

@@ -123,6 +123,7 @@ Scenario random_scenario(const CampaignOptions& o, int index, CampaignRun& drawn
   s.sensor.seed = rng();
   // Faults: up to three windows after the start transient.
   s.controller.solve_deadline = 0.0;
+  s.controller.deadline_clock = DeadlineClock::kWall;
   if (o.faults) {
     const int windows = pick(4);
     for (int w = 0; w < windows; ++w) {
@@ -135,9 +136,10 @@ Scenario random_scenario(const CampaignOptions& o, int index, CampaignRun& drawn
       // after reanchor_after periods and follows it (docs/simulation.md "Faults").
       if (f.kind == FaultKind::kSensorOutlier) f.end = f.start + uniform(0.005, 0.025);
       if (f.kind == FaultKind::kBudgetOverrun) {
-        // Far from any real solve time (even under a sanitizer on a loaded machine),
-        // so that only the injected overruns are late and the campaign is reproducible.
+        // The deadline sees the injected overruns only: a real solve preempted on a
+        // loaded machine must not change run i (a replay of its scenario gives its row).
         s.controller.solve_deadline = 4.0 * s.ocp.dt;
+        s.controller.deadline_clock = DeadlineClock::kInjected;
         f.magnitude = 10.0 * s.ocp.dt;
       }
       s.faults.push_back(f);

@@ -301,19 +301,23 @@ std::unique_ptr<control::Controller> ClosedLoop::make_controller(RunState& state
       ocp, nlp::make_solver(state.solver_name, make_solver_options(sc.solver)),
       make_external_controller(sc, options_), make_controller_options(sc));
   // The hook points into `state`, which owns the controller and so outlives it.
-  ppfc->set_solution_hook([faults = &sc.faults, active = &state.active, dt,
-                           user = options_.solution_hook](control::OcpSolution& sol) {
-    if (has_fault(*active, FaultKind::kSolverFailure)) {
-      sol.status = nlp::SolveStatus::kNumericalFailure;
-      sol.message = "injected fault: solver_failure";
-    }
-    if (has_fault(*active, FaultKind::kBudgetOverrun)) {
-      sol.status = nlp::SolveStatus::kTimeBudget;
-      sol.solve_time = fault_magnitude(*faults, *active, FaultKind::kBudgetOverrun, 3.0 * dt);
-      sol.message = "injected fault: budget_overrun";
-    }
-    if (user) user(sol);
-  });
+  ppfc->set_solution_hook(
+      [faults = &sc.faults, active = &state.active, dt,
+       injected_clock = sc.controller.deadline_clock == DeadlineClock::kInjected,
+       user = options_.solution_hook](control::OcpSolution& sol) {
+        if (injected_clock) sol.deadline_time = 0.0;
+        if (has_fault(*active, FaultKind::kSolverFailure)) {
+          sol.status = nlp::SolveStatus::kNumericalFailure;
+          sol.message = "injected fault: solver_failure";
+        }
+        if (has_fault(*active, FaultKind::kBudgetOverrun)) {
+          sol.status = nlp::SolveStatus::kTimeBudget;
+          sol.solve_time = fault_magnitude(*faults, *active, FaultKind::kBudgetOverrun, 3.0 * dt);
+          if (injected_clock) sol.deadline_time = sol.solve_time;
+          sol.message = "injected fault: budget_overrun";
+        }
+        if (user) user(sol);
+      });
   return ppfc;
 }
 

@@ -70,6 +70,8 @@ constexpr NameTable<PlantKind, 2> kPlantKinds{
     {{PlantKind::kKinematic, "kinematic"}, {PlantKind::kMujoco, "mujoco"}}};
 constexpr NameTable<StartMode, 2> kStartModes{
     {{StartMode::kAuto, "auto"}, {StartMode::kExplicit, "explicit"}}};
+constexpr NameTable<DeadlineClock, 2> kDeadlineClocks{
+    {{DeadlineClock::kWall, "wall"}, {DeadlineClock::kInjected, "injected"}}};
 constexpr NameTable<problems::SegmentSwitching, 2> kSegmentSwitchings{
     {{problems::SegmentSwitching::kEndPlane, "end_plane"},
      {problems::SegmentSwitching::kBisector, "bisector"}}};
@@ -111,6 +113,9 @@ constexpr const auto& names_of(PlantKind) {
 }
 constexpr const auto& names_of(StartMode) {
   return kStartModes;
+}
+constexpr const auto& names_of(DeadlineClock) {
+  return kDeadlineClocks;
 }
 constexpr const auto& names_of(problems::SegmentSwitching) {
   return kSegmentSwitchings;
@@ -171,6 +176,7 @@ PPFC_SIM_SCENARIO_ENUM(ExternalControllerKind)
 PPFC_SIM_SCENARIO_ENUM(ControllerKind)
 PPFC_SIM_SCENARIO_ENUM(PlantKind)
 PPFC_SIM_SCENARIO_ENUM(StartMode)
+PPFC_SIM_SCENARIO_ENUM(DeadlineClock)
 PPFC_SIM_SCENARIO_ENUM(problems::SegmentSwitching)
 PPFC_SIM_SCENARIO_ENUM(problems::AxisInterpolation)
 PPFC_SIM_SCENARIO_ENUM(nlp::HessianChoice)

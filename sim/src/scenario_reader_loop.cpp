@@ -69,6 +69,7 @@ void read_controller(Reader r, ControllerConfig& c) {
   r.number("orientation_gain", c.orientation_gain, kNonNegative, "must be >= 0");
   r.number("tracking_damping", c.tracking_damping, kNonNegative, "must be >= 0");
   r.number("solve_deadline", c.solve_deadline, kNonNegative, "must be >= 0 (0: no deadline)");
+  r.choice("deadline_clock", c.deadline_clock);
   r.finish();
 }
 

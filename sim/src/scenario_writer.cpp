@@ -264,7 +264,8 @@ void write_loop_sections(const Scenario& s, ojson& j) {
                             {"position_gain", c.position_gain},
                             {"orientation_gain", c.orientation_gain},
                             {"tracking_damping", c.tracking_damping},
-                            {"solve_deadline", c.solve_deadline}};
+                            {"solve_deadline", c.solve_deadline},
+                            {"deadline_clock", enum_name(c.deadline_clock)}};
   }
   {
     const SensorOptions& o = s.sensor;

@@ -134,6 +134,39 @@ TEST(Faults, BudgetOverrunIsLateAgainstTheDeadlineAndUsableWithout) {
   }
 }
 
+// controller.deadline_clock: injected. A deadline no real solve can meet (1 ns): on
+// the wall clock every solve is late and the run degrades to a stop; on the injected
+// clock only the overrun window is late and the run is the same as without a deadline
+// elsewhere, whatever the machine's load (the campaign's setting).
+TEST(Faults, TheInjectedDeadlineClockChargesOnlyTheOverruns) {
+  auto sc = short_scenario(5.0);
+  sc.faults = {{FaultKind::kBudgetOverrun, 3.0, 3.05, 0.0}};
+  sc.controller.solve_deadline = 1e-9;
+  sc.controller.deadline_clock = sim::DeadlineClock::kWall;
+  const LoopRun wall = run(sc);
+  expect_safe(wall);
+  EXPECT_GT(wall.summary.late_solves, 100);
+  EXPECT_EQ(mode_count(wall.summary, "normal"), 0);
+  sc.controller.deadline_clock = sim::DeadlineClock::kInjected;
+  const LoopRun injected = run(sc);
+  expect_safe(injected);
+  ASSERT_DOUBLE_EQ(sc.ocp.dt, 0.01);  // the overrun's default charge: 3 dt = 30 ms
+  EXPECT_EQ(injected.summary.late_solves, 5);
+  for (const auto* rec : during(injected, 3.0, 3.05)) {
+    EXPECT_EQ(rec->mode, control::ControlMode::kReuse);
+    EXPECT_NE(rec->event.find("solve late (30 ms > deadline 1e-06 ms)"), std::string::npos)
+        << rec->event;
+  }
+  // Outside the window the run is the no-deadline one, record by record.
+  sc.controller.solve_deadline = 0.0;
+  const LoopRun none = run(sc);
+  ASSERT_EQ(none.records.size(), injected.records.size());
+  for (std::size_t i = 0; i < none.records.size(); ++i) {
+    if (none.records[i].time >= 3.0 - 1e-9) break;
+    ASSERT_EQ(none.records[i].q, injected.records[i].q) << "period " << i;
+  }
+}
+
 class NanCost : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(NanCost, TheSolverReportsItAndTheControllerReuses) {

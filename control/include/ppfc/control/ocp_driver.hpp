@@ -29,6 +29,10 @@ struct OcpSolution {
   double solve_time = 0.0;        // seconds, all outer iterations (RTI: the feedback only)
   double preparation_time = 0.0;  // seconds, RTI: the preparation this feedback used
   double constraint_violation = 0.0;
+  // [s] when >= 0, what ControllerOptions::solve_deadline is checked against instead of
+  // solve_time: a simulation's solution hook charges injected overruns only, so that a
+  // run does not depend on the machine's load. The controller resets it to -1 each solve.
+  double deadline_time = -1.0;
   nlp::SolveCounters counters;  // summed over the inner solves
   nlp::SolveTimers timers;      // summed over the inner solves
 };

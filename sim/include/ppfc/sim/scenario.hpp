@@ -78,6 +78,9 @@ enum class ExternalControllerKind { kLayerHeight, kContactForce, kNone, kRegiste
 enum class ControllerKind { kPpfc, kTracking };  // "tracking": the time-parameterised baseline
 enum class StartMode { kAuto, kExplicit };
 enum class PlantKind { kKinematic, kMujoco };  // sim/plant.hpp
+// What controller.solve_deadline is checked against: the solve's wall time, or only the
+// injected budget_overrun faults (real solves count 0 s: reproducible under any load).
+enum class DeadlineClock { kWall, kInjected };
 const char* to_string(SurfaceShape shape);
 const char* to_string(PathSource source);
 const char* to_string(ExternalControllerKind kind);
@@ -227,6 +230,7 @@ struct ControllerConfig {
   double orientation_gain = 20.0;      // [1/s] tracking baseline
   double tracking_damping = 1e-3;      // tracking baseline
   double solve_deadline = 0.0;         // [s] later solutions are discarded; 0: no deadline
+  DeadlineClock deadline_clock = DeadlineClock::kWall;
 };
 
 struct StartConfig {
