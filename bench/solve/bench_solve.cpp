@@ -21,7 +21,7 @@
 //   GaussNewton/<formulation>/hp:<hp>   Gauss-Newton Hessian values.
 //   HS/<solver>/<problem>   each Hock-Schittkowski problem from its standard start.
 //   OcpHorizon/<gpsqp-condensed|gpsqp-structured>/hp:<hp>/warm   the horizon sweep of
-//       horizon.hpp (hp 8..128, condensed dense path against the structured path).
+//       horizon.hpp (condensed dense path at hp 8..64 against the structured path at 8..128).
 //
 // By default the heavy combinations are left out (ipopt-lbfgs beyond hp 16 and on the
 // sparse formulation, ipopt at hp 64, gpsqp-dense at hp 64); --ppfc_full registers them.

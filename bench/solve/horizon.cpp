@@ -1,4 +1,5 @@
-// OcpHorizon/<gpsqp-condensed|gpsqp-structured>/hp:<hp>/warm (horizon.hpp). The
+// OcpHorizon/<gpsqp-condensed|gpsqp-structured>/hp:<hp>/warm (horizon.hpp; condensed to hp
+// 64, structured to 128). The
 // scenario's OCP without the position slacks (a global block the structured path does not
 // take; with them inactive the optimum is the same), no reference (Ipopt at hp 128 would
 // dominate the run): t_median_ms, t_p99_ms, SQP and QP iterations per solve.
@@ -6,6 +7,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <memory>
+#include <stdexcept>
 #include <string>
 
 #include "ppfc/control/ocp_driver.hpp"
@@ -33,7 +36,14 @@ void BM_OcpHorizon(benchmark::State& state, bool structured, int hp) {
   auto oo = ocp_options(
       hp, structured ? problems::Formulation::kSparse : problems::Formulation::kCondensed);
   oo.position_slack_penalty = 0.0;
-  problems::PpfcOcp ocp(t.chain, t.path, oo);
+  std::unique_ptr<problems::PpfcOcp> owned;
+  try {
+    owned = std::make_unique<problems::PpfcOcp>(t.chain, t.path, oo);
+  } catch (const std::invalid_argument& e) {  // a formulation that would not fit
+    state.SkipWithError(e.what());
+    return;
+  }
+  problems::PpfcOcp& ocp = *owned;
   nlp::SolverOptions so = sim::make_solver_options(t.scenario.solver);
   so.hessian = nlp::HessianChoice::kGaussNewton;
   so.backend["linear_solver"] = std::string(structured ? "structured" : "dense");
@@ -91,6 +101,8 @@ void BM_OcpHorizon(benchmark::State& state, bool structured, int hp) {
 void register_horizon_benchmarks(std::vector<PlannedBenchmark>& plan) {
   for (const bool structured : {false, true}) {
     for (const int hp : {8, 16, 32, 64, 128}) {
+      // The condensed form at hp 128 needs ~2 GiB (ocp.memory_limit_mib refuses it).
+      if (!structured && hp > 64) continue;
       const std::string kind = structured ? "gpsqp-structured" : "gpsqp-condensed";
       const std::string name = "OcpHorizon/" + kind + "/hp:" + std::to_string(hp) + "/warm";
       // Solves per benchmark: fewer where a condensed solve takes 0.1-1 s.
