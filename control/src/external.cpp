@@ -9,8 +9,14 @@
 namespace ppfc::control {
 
 LayerHeightController::LayerHeightController(double gain, double desired_height, double max_speed,
-                                             ReadingGuard guard)
-    : gain_(gain), desired_height_(desired_height), max_speed_(max_speed), guard_(guard) {
+                                             ReadingGuard guard, double integral_gain,
+                                             double integral_limit)
+    : gain_(gain),
+      desired_height_(desired_height),
+      max_speed_(max_speed),
+      guard_(guard),
+      integral_gain_(integral_gain),
+      integral_limit_(integral_limit) {
   if (!std::isfinite(gain) || gain < 0.0) {
     throw std::invalid_argument("layer-height controller: gain k_h must be finite and >= 0");
   }
@@ -29,11 +35,18 @@ LayerHeightController::LayerHeightController(double gain, double desired_height,
   if (guard.reanchor_after < 1) {
     throw std::invalid_argument("layer-height controller: reanchor_after must be >= 1");
   }
+  if (!std::isfinite(integral_gain) || integral_gain < 0.0) {
+    throw std::invalid_argument("layer-height controller: integral gain k_i must be finite, >= 0");
+  }
+  if (!std::isfinite(integral_limit) || !(integral_limit > 0.0)) {
+    throw std::invalid_argument("layer-height controller: integral_limit must be finite and > 0");
+  }
 }
 
 void LayerHeightController::reset() {
   have_accepted_ = false;
   rejected_in_row_ = 0;
+  integral_ = 0.0;
   event_ = {};
 }
 
@@ -64,7 +77,16 @@ double LayerHeightController::normal_velocity(const ExternalInput& in) {
     have_accepted_ = true;
   }
   // Too far from the surface (h_m > h_d): move along n, toward it.
-  const double v = gain_ * (in.reading - desired_height_);
+  const double e = in.reading - desired_height_;
+  if (integral_gain_ > 0.0 && !in.reading_stale && in.dt > 0.0) {
+    // Conditional integration (anti-windup): not while the output is saturated in the
+    // error's direction; the term itself bounded by integral_limit.
+    const double bound = integral_limit_ / integral_gain_;
+    const double next = std::clamp(integral_ + e * in.dt, -bound, bound);
+    const double v_next = gain_ * e + integral_gain_ * next;
+    if (std::abs(v_next) <= max_speed_ || std::abs(next) < std::abs(integral_)) integral_ = next;
+  }
+  const double v = gain_ * e + integral_gain_ * integral_;
   return std::clamp(v, -max_speed_, max_speed_);
 }
 

@@ -121,7 +121,7 @@ std::unique_ptr<control::ExternalController> make_external_controller(const Scen
   guard.max_reading_age = ec.max_reading_age;
   guard.outlier_gate = ec.outlier_gate;
   return std::make_unique<control::LayerHeightController>(
-      ec.k_h, ec.h_d, std::numeric_limits<double>::infinity(), guard);
+      ec.k_h, ec.h_d, std::numeric_limits<double>::infinity(), guard, ec.k_i, ec.integral_limit);
 }
 
 control::ControllerOptions make_controller_options(const Scenario& sc) {

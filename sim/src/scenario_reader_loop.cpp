@@ -41,6 +41,8 @@ void read_external(Reader r, ExternalControllerConfig& c) {
   }
   r.number("k_h", c.k_h, kNonNegative, "must be >= 0");
   r.number("h_d", c.h_d, kNonNegative, "must be >= 0");
+  r.number("k_i", c.k_i, kNonNegative, "must be >= 0 (0: the letter's proportional eq. 22)");
+  r.number("integral_limit", c.integral_limit, kPositive, "must be > 0");
   r.number("stiffness", c.stiffness, kPositive, "must be > 0");
   r.number("desired_force", c.desired_force, kNonNegative, "must be >= 0");
   r.number("gain", c.gain, kNonNegative, "must be >= 0");

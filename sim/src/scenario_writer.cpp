@@ -239,6 +239,8 @@ void write_loop_sections(const Scenario& s, ojson& j) {
                                 : std::string(to_string(s.external_controller.kind))},
             {"k_h", s.external_controller.k_h},
             {"h_d", s.external_controller.h_d},
+            {"k_i", s.external_controller.k_i},
+            {"integral_limit", s.external_controller.integral_limit},
             {"max_reading_age", s.external_controller.max_reading_age},
             {"outlier_gate", s.external_controller.outlier_gate}};
   if (registered) j["external_controller"]["params"] = s.external_controller.params;

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "ppfc/control/controller.hpp"
 #include "ppfc/control/external.hpp"
@@ -250,4 +251,47 @@ TEST(ReadingGuard, AnIsolatedJumpIsRejectedAPersistentOneAccepted) {
   // Bad guard values are refused by name.
   guard.max_reading_age = 0.0;
   EXPECT_THROW(control::LayerHeightController(4.0, 0.0008, 1.0, guard), std::invalid_argument);
+}
+
+namespace {
+
+// The decoupled DoF as an integrator: the surface falls away from the tool at `rate`
+// [m/s] while the tool moves toward it at v_n. Returns h - h_d after `seconds`.
+double ramp_error(control::LayerHeightController& ext, double rate, double seconds,
+                  double dt = 0.01) {
+  double h = 0.0008;
+  for (double t = 0.0; t < seconds; t += dt) {
+    control::ExternalInput in = reading(h);
+    in.dt = dt;
+    h += dt * (rate - ext.normal_velocity(in));
+  }
+  return h - 0.0008;
+}
+
+}  // namespace
+
+// Eq. 22 on a sloped surface lags by rate / k_h (the type-1 loop's ramp error, the
+// campaign's worst height figure, docs/simulation.md "Layer height on sloped
+// surfaces"); the integral term removes it, and its bound stops windup.
+TEST(LayerHeightIntegral, RemovesTheRampLagThatTheProportionalLawKeeps) {
+  const double rate = 4e-4, k_h = 5.0;
+  control::LayerHeightController p(k_h, 0.0008);
+  EXPECT_NEAR(ramp_error(p, rate, 5.0), rate / k_h, 1e-3 * rate / k_h);
+  // k_i = k_h^2 / 4: critically damped, time constant 2 / k_h.
+  control::LayerHeightController pi(k_h, 0.0008, std::numeric_limits<double>::infinity(), {},
+                                    k_h * k_h / 4.0);
+  EXPECT_LT(std::abs(ramp_error(pi, rate, 10.0)), 1e-3 * rate / k_h);
+  // Bounded: the integral term never exceeds integral_limit, so a ramp faster than the
+  // bound (the tool held, a sensor bias) keeps a proportional error, not a runaway.
+  control::LayerHeightController bounded(k_h, 0.0008, std::numeric_limits<double>::infinity(), {},
+                                         k_h * k_h / 4.0, 1e-4);
+  EXPECT_NEAR(ramp_error(bounded, rate, 20.0), (rate - 1e-4) / k_h, 1e-3 * rate / k_h);
+  // Reset clears it: the first output is the proportional one again.
+  pi.reset();
+  control::ExternalInput in = reading(0.0009);
+  in.dt = 0.01;
+  EXPECT_NEAR(pi.normal_velocity(in), k_h * 1e-4 + k_h * k_h / 4.0 * 1e-4 * 0.01, 1e-15);
+  EXPECT_THROW(control::LayerHeightController(k_h, 0.0008, 1.0, {}, -1.0), std::invalid_argument);
+  EXPECT_THROW(control::LayerHeightController(k_h, 0.0008, 1.0, {}, 1.0, 0.0),
+               std::invalid_argument);
 }

@@ -51,20 +51,29 @@ struct ReadingGuard {
 // guard.max_reading_age, then holds; outliers are gated (ReadingGuard).
 class LayerHeightController final : public ExternalController {
  public:
+  // integral_gain k_i [1/s^2] adds k_i * integral of (h_m - h_d) dt to eq. 22 (a ppfc
+  // option, 0 = the letter's proportional law): a P law on this integrating DoF lags a
+  // surface that rises or falls along the path at a rate r by r / k_h; the integral
+  // removes that lag. The integral's contribution is bounded by integral_limit [m/s]
+  // and it integrates only fresh, accepted readings while the output is not saturated.
   LayerHeightController(double gain, double desired_height,
                         double max_speed = std::numeric_limits<double>::infinity(),
-                        ReadingGuard guard = {});
+                        ReadingGuard guard = {}, double integral_gain = 0.0,
+                        double integral_limit = 0.002);
   std::string name() const override { return "layer_height"; }
   double normal_velocity(const ExternalInput& in) override;
   std::string_view event() const override { return event_; }
   void reset() override;
   double gain() const { return gain_; }
   double desired_height() const { return desired_height_; }
+  double integral_gain() const { return integral_gain_; }
   const ReadingGuard& guard() const { return guard_; }
 
  private:
   double gain_, desired_height_, max_speed_;
   ReadingGuard guard_;
+  double integral_gain_, integral_limit_;
+  double integral_ = 0.0;  // [m s] of (h_m - h_d)
   bool have_accepted_ = false;
   double last_accepted_ = 0.0;
   int rejected_in_row_ = 0;

@@ -187,6 +187,9 @@ struct ExternalControllerConfig {
   ExternalControllerKind kind = ExternalControllerKind::kLayerHeight;
   double k_h = 5.0;     // [1/s] gain of eq. 22
   double h_d = 0.0008;  // [m] desired layer height
+  // layer_height: an optional integral term (control::LayerHeightController), 0 = eq. 22.
+  double k_i = 0.0;               // [1/s^2]
+  double integral_limit = 0.002;  // [m/s] bound of the integral term's velocity
   // contact_force (polishing, docs/variants.md): v_n = gain (desired_force - F_m), the
   // force F_m = stiffness * penetration + noise from a simulated contact. Written only
   // when kind is "contact_force".
