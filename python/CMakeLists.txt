@@ -55,13 +55,13 @@ message(STATUS "ppfc Python module: ${Python_EXECUTABLE} (${Python_VERSION})")
 # NO_EXTRAS: no link-time optimisation (minutes of serial link time on a 2-core machine);
 # the hot code is in the ppfc libraries, built as for every other program.
 pybind11_add_module(ppfc_python MODULE NO_EXTRAS
-  src/module.cpp src/kinematics.cpp src/nlp.cpp src/scenario.cpp src/simulate.cpp
+  src/module.cpp src/kinematics.cpp src/nlp.cpp src/expr.cpp src/opti.cpp src/scenario.cpp src/simulate.cpp
   src/control.cpp src/campaign.cpp)
 set_target_properties(ppfc_python PROPERTIES OUTPUT_NAME _ppfc
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/ppfc)
 target_link_libraries(ppfc_python PRIVATE ppfc::sim ppfc::solvers ppfc_plot
   nlohmann_json::nlohmann_json ppfc_warnings)
-set(_ppfc_py_sources __init__.py _campaign.py)
+set(_ppfc_py_sources __init__.py _campaign.py _expr.py _opti.py)
 foreach(f ${_ppfc_py_sources})
   configure_file(ppfc/${f} ${CMAKE_CURRENT_BINARY_DIR}/ppfc/${f} COPYONLY)
 endforeach()

@@ -12,6 +12,8 @@ namespace py = pybind11;
 void bind_errors(py::module_& m);
 void bind_kinematics(py::module_& m);
 void bind_nlp(py::module_& m);
+void bind_expr(py::module_& m);
+void bind_opti(py::module_& m);
 void bind_scenario(py::module_& m);
 void bind_simulate(py::module_& m);
 void bind_control(py::module_& m);

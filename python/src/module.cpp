@@ -34,6 +34,8 @@ PYBIND11_MODULE(_ppfc, m) {
   ppfc::python::bind_errors(m);
   ppfc::python::bind_kinematics(m);
   ppfc::python::bind_nlp(m);
+  ppfc::python::bind_expr(m);
+  ppfc::python::bind_opti(m);
   ppfc::python::bind_scenario(m);
   ppfc::python::bind_simulate(m);
   ppfc::python::bind_control(m);

@@ -7,10 +7,12 @@
 #include <pybind11/stl.h>
 
 #include <memory>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "bindings.hpp"
+#include "ppfc/nlp/derivative_checker.hpp"
 #include "ppfc/nlp/problem.hpp"
 #include "ppfc/nlp/solver.hpp"
 #include "ppfc/nlp/sparsity.hpp"
@@ -229,6 +231,51 @@ py::dict timers_dict(const nlp::SolveTimers& t) {
   return d;
 }
 
+void bind_derivative_check(py::module_& m) {
+  py::class_<nlp::BlockCheck>(m, "BlockCheck", "One block of a derivative check (nlp::BlockCheck).")
+      .def_readonly("block", &nlp::BlockCheck::block)
+      .def_readonly("max_abs_error", &nlp::BlockCheck::max_abs_error)
+      .def_readonly("max_rel_error", &nlp::BlockCheck::max_rel_error)
+      .def_readonly("where", &nlp::BlockCheck::where)
+      .def_readonly("analytic", &nlp::BlockCheck::analytic)
+      .def_readonly("finite_difference", &nlp::BlockCheck::finite_difference)
+      .def_readonly("entries", &nlp::BlockCheck::entries)
+      .def_readonly("passed", &nlp::BlockCheck::passed);
+  py::class_<nlp::DerivativeReport>(m, "DerivativeReport",
+                                    "What check_derivatives found, per block.")
+      .def_readonly("blocks", &nlp::DerivativeReport::blocks)
+      .def_property_readonly("passed", &nlp::DerivativeReport::passed)
+      .def_property_readonly("max_rel_error", &nlp::DerivativeReport::max_rel_error)
+      .def("__str__", [](const nlp::DerivativeReport& r) {
+        std::ostringstream os;
+        r.print(os);
+        return os.str();
+      });
+  m.def(
+      "check_derivatives",
+      [](nlp::Problem& p, const py::object& x, double step, double tolerance, bool hessian) {
+        Vector at = p.structure().x_initial;
+        if (!x.is_none()) {
+          const Array a = Array::ensure(x);
+          if (!a || a.ndim() != 1 || a.shape(0) != at.size()) {
+            throw ProblemError("ppfc.check_derivatives: x: expected " + std::to_string(at.size()) +
+                               " values");
+          }
+          at = Eigen::Map<const Vector>(a.data(), at.size());
+        }
+        nlp::DerivativeCheckOptions o;
+        o.step = step;
+        o.tolerance = tolerance;
+        o.check_hessian = hessian && p.structure().has_exact_hessian;
+        return nlp::check_derivatives(p, at, o);
+      },
+      py::arg("problem"), py::arg("x") = py::none(), py::kw_only(), py::arg("step") = 1e-4,
+      py::arg("tolerance") = 1e-6, py::arg("hessian") = true,
+      "Central finite differences (Richardson) against the problem's gradient, Jacobian "
+      "and exact Hessian of the Lagrangian at x (default: x_initial); relative errors "
+      "normwise per block (nlp/derivative_checker.hpp).");
+}
+
 }  // namespace
 
 void bind_nlp(py::module_& m) {
@@ -239,6 +286,11 @@ void bind_nlp(py::module_& m) {
       .def_property_readonly("num_constraints", &nlp::Problem::num_constraints)
       .def_property_readonly("x_initial",
                              [](const nlp::Problem& p) { return p.structure().x_initial; })
+      .def_property_readonly("has_exact_hessian",
+                             [](const nlp::Problem& p) { return p.structure().has_exact_hessian; })
+      .def_property_readonly(
+          "has_gauss_newton_hessian",
+          [](const nlp::Problem& p) { return p.structure().has_gauss_newton_hessian; })
       .def(
           "objective", [](nlp::Problem& p, const Vector& x) { return p.objective(x); },
           py::arg("x"))
@@ -329,6 +381,7 @@ void bind_nlp(py::module_& m) {
       "[s], hessian ('auto', 'exact', 'gauss_newton', 'quasi_newton'), print_level; any "
       "other keyword is a backend option (e.g. mu_strategy='adaptive' for ipopt).");
   m.def("solver_names", &nlp::solver_names, "The registered solver backends.");
+  bind_derivative_check(m);
 }
 
 }  // namespace ppfc::python
