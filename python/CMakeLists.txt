@@ -77,11 +77,13 @@ install(FILES ${_ppfc_py_sources} DESTINATION ${PPFC_PYTHON_INSTALL_DIR}/ppfc CO
 
 # pytest under ctest (Release tree). Labelled `python`: ctest -L python runs them alone.
 if(PPFC_BUILD_TESTS)
-  execute_process(COMMAND ${Python_EXECUTABLE} -c "import numpy, pytest"
+  # ensurepip, setuptools, wheel: test_pip_install's venv and `pip install .`.
+  execute_process(COMMAND ${Python_EXECUTABLE} -c "import numpy, pytest, ensurepip, setuptools, wheel"
     RESULT_VARIABLE _ppfc_pytest_missing OUTPUT_QUIET ERROR_QUIET)
   if(_ppfc_pytest_missing)
-    message(FATAL_ERROR "${Python_EXECUTABLE} lacks numpy or pytest (Debian: python3-numpy "
-      "python3-pytest), or configure with -DPPFC_BUILD_PYTHON=OFF")
+    message(FATAL_ERROR "${Python_EXECUTABLE} lacks numpy, pytest, venv, setuptools or wheel "
+      "(Debian: python3-numpy python3-pytest python3-venv python3-setuptools python3-wheel; "
+      "scripts/install-deps.sh), or configure with -DPPFC_BUILD_PYTHON=OFF")
   endif()
   file(GLOB _ppfc_py_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_*.py)
   foreach(t ${_ppfc_py_tests})

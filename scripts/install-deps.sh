@@ -28,6 +28,7 @@ test_packages=(
   chromium                             # the 3D view's browser test (headless)
   pybind11-dev python3-dev python3-numpy  # the Python module ppfc (docs/python.md; not the program's)
   python3-pytest python3-distributed   # the Python tests, Dask campaigns
+  python3-venv python3-pip python3-setuptools python3-wheel  # pip install . (offline, in a venv)
 )
 case "$set_name" in
   run) packages=("${run_packages[@]}") ;;
