@@ -55,13 +55,13 @@ message(STATUS "ppfc Python module: ${Python_EXECUTABLE} (${Python_VERSION})")
 # NO_EXTRAS: no link-time optimisation (minutes of serial link time on a 2-core machine);
 # the hot code is in the ppfc libraries, built as for every other program.
 pybind11_add_module(ppfc_python MODULE NO_EXTRAS
-  src/module.cpp src/kinematics.cpp src/nlp.cpp src/scenario.cpp src/simulate.cpp
+  src/module.cpp src/kinematics.cpp src/nlp.cpp src/expr.cpp src/opti.cpp src/scenario.cpp src/simulate.cpp
   src/control.cpp src/campaign.cpp)
 set_target_properties(ppfc_python PROPERTIES OUTPUT_NAME _ppfc
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/ppfc)
 target_link_libraries(ppfc_python PRIVATE ppfc::sim ppfc::solvers ppfc_plot
   nlohmann_json::nlohmann_json ppfc_warnings)
-set(_ppfc_py_sources __init__.py _campaign.py)
+set(_ppfc_py_sources __init__.py _campaign.py _expr.py _opti.py)
 foreach(f ${_ppfc_py_sources})
   configure_file(ppfc/${f} ${CMAKE_CURRENT_BINARY_DIR}/ppfc/${f} COPYONLY)
 endforeach()
@@ -77,11 +77,13 @@ install(FILES ${_ppfc_py_sources} DESTINATION ${PPFC_PYTHON_INSTALL_DIR}/ppfc CO
 
 # pytest under ctest (Release tree). Labelled `python`: ctest -L python runs them alone.
 if(PPFC_BUILD_TESTS)
-  execute_process(COMMAND ${Python_EXECUTABLE} -c "import numpy, pytest"
+  # ensurepip, setuptools, wheel: test_pip_install's venv and `pip install .`.
+  execute_process(COMMAND ${Python_EXECUTABLE} -c "import numpy, pytest, ensurepip, setuptools, wheel"
     RESULT_VARIABLE _ppfc_pytest_missing OUTPUT_QUIET ERROR_QUIET)
   if(_ppfc_pytest_missing)
-    message(FATAL_ERROR "${Python_EXECUTABLE} lacks numpy or pytest (Debian: python3-numpy "
-      "python3-pytest), or configure with -DPPFC_BUILD_PYTHON=OFF")
+    message(FATAL_ERROR "${Python_EXECUTABLE} lacks numpy, pytest, venv, setuptools or wheel "
+      "(Debian: python3-numpy python3-pytest python3-venv python3-setuptools python3-wheel; "
+      "scripts/install-deps.sh), or configure with -DPPFC_BUILD_PYTHON=OFF")
   endif()
   file(GLOB _ppfc_py_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_*.py)
   foreach(t ${_ppfc_py_tests})
