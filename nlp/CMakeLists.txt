@@ -6,6 +6,7 @@ ppfc_add_library(nlp
     src/derivative_checker.cpp
     src/expr.cpp
     src/expr_components.cpp
+    src/expr_external.cpp
     src/expr_tape.cpp
     src/opti.cpp
     src/problem.cpp

@@ -1,1 +1,2 @@
-ppfc_add_bench(bench_expr SOURCES bench_expr.cpp LIBS ppfc::nlp ppfc::testing)
+ppfc_add_bench(bench_expr SOURCES bench_expr.cpp bench_expr_path_terms.cpp
+  LIBS ppfc::nlp ppfc::problems ppfc::testing)

@@ -1,6 +1,8 @@
 // The expression graph: node construction with structural simplification.
 #include "ppfc/nlp/expr.hpp"
 
+#include "ppfc/nlp/expr_external.hpp"
+
 #include <atomic>
 #include <cmath>
 #include <ostream>
@@ -34,6 +36,8 @@ int arity(ExprOp op) {
     case ExprOp::kVariable:
     case ExprOp::kParameter:
     case ExprOp::kMultiplier:
+    case ExprOp::kExternal:  // operands: the call's arguments
+    case ExprOp::kExternalJacobian:
       return 0;
     case ExprOp::kAdd:
     case ExprOp::kSub:
@@ -103,6 +107,10 @@ const char* to_string(ExprOp op) {
       return "sign";
     case ExprOp::kStep:
       return "step";
+    case ExprOp::kExternal:
+      return "external";
+    case ExprOp::kExternalJacobian:
+      return "external_jacobian";
   }
   return "?";
 }
@@ -189,6 +197,17 @@ double apply_binary(ExprOp op, double a, double b) {
     default:
       throw std::logic_error(std::string("not a binary operation: ") + to_string(op));
   }
+}
+
+Expr Expr::external(std::shared_ptr<const ExternalCall> call, int output, int column) {
+  if (!call) throw std::invalid_argument("Expr::external: no call");
+  auto n = std::make_shared<ExprNode>();
+  n->op = column < 0 ? ExprOp::kExternal : ExprOp::kExternalJacobian;
+  n->index = output;
+  n->column = column;
+  n->call = std::move(call);
+  n->id = g_next_id.fetch_add(1, std::memory_order_relaxed);
+  return Expr(std::move(n));
 }
 
 Expr Expr::unary(ExprOp op, const Expr& a) {
@@ -339,12 +358,29 @@ Expr step(const Expr& a) {
 }
 
 namespace {
+void print(std::ostream& os, const Expr& e);
+
+// name[k](args) or d name[k] / d arg j (args).
+void print_external(std::ostream& os, const ExprNode& n) {
+  if (n.op == ExprOp::kExternalJacobian) os << "d ";
+  os << n.call->function->name() << "[" << n.index << "]";
+  if (n.op == ExprOp::kExternalJacobian) os << " / d arg" << n.column;
+  os << "(";
+  for (std::size_t k = 0; k < n.call->args.size(); ++k) {
+    if (k > 0) os << ", ";
+    print(os, n.call->args[k]);
+  }
+  os << ")";
+}
+
 void print(std::ostream& os, const Expr& e) {
   const ExprNode& n = e.node();
   switch (arity(n.op)) {
     case 0:
       if (n.op == ExprOp::kConstant) {
         os << n.value;
+      } else if (n.call) {
+        print_external(os, n);
       } else {
         os << to_string(n.op) << n.index;
       }
@@ -400,6 +436,9 @@ std::size_t node_count(const Expr& e) {
     if (!seen.insert(n).second) continue;
     if (n->a) stack.push_back(n->a.get());
     if (n->b) stack.push_back(n->b.get());
+    if (n->call) {
+      for (const Expr& arg : n->call->args) stack.push_back(arg.get());
+    }
   }
   return seen.size();
 }

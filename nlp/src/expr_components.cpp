@@ -3,6 +3,8 @@
 
 #include <utility>
 
+#include "ppfc/nlp/expr_external.hpp"
+
 namespace ppfc::nlp {
 namespace {
 
@@ -54,6 +56,8 @@ ExpressionCost::ExpressionCost(std::string name, std::vector<std::string> depend
   const SparseGradient g = nlp::gradient(f_);
   for (std::size_t k = 0; k < g.index.size(); ++k) dense[g.index[k]] = g.value[k];
   gradient_ = Tape(dense, n, np, 0);
+  twice_differentiable_ = nlp::twice_differentiable(f_);
+  if (!twice_differentiable_) return;  // external nodes: gradient only
   std::vector<Expr> entries;
   hessian_pattern_ = hessian_of({f_}, n, entries);
   hessian_ = Tape(entries, n, np, 1);
@@ -89,6 +93,11 @@ ExpressionResidual::ExpressionResidual(std::string name, std::vector<std::string
   bool constant = false;
   jacobian_pattern_ = jacobian_of(r_, n, entries, constant);
   jacobian_ = Tape(entries, n, np, 0);
+  twice_differentiable_ = nlp::twice_differentiable(r_);
+  if (!twice_differentiable_) {  // external nodes: Gauss-Newton only
+    affine_ = constant;
+    return;
+  }
   hessian_pattern_ = hessian_of(r_, n, entries);
   affine_ = hessian_pattern_.nnz() == 0;
   hessian_ = Tape(entries, n, np, static_cast<int>(r_.size()));
@@ -126,6 +135,8 @@ ExpressionConstraints::ExpressionConstraints(std::string name,
   std::vector<Expr> entries;
   jacobian_pattern_ = jacobian_of(g_, n, entries, linear_);
   jacobian_ = Tape(entries, n, np, 0);
+  twice_differentiable_ = nlp::twice_differentiable(g_);
+  if (!twice_differentiable_) return;  // external nodes: no Hessian of lambda^T g
   hessian_pattern_ = hessian_of(g_, n, entries);
   hessian_ = Tape(entries, n, np, static_cast<int>(g_.size()));
 }

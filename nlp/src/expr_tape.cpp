@@ -8,6 +8,8 @@
 #include <string>
 #include <unordered_map>
 
+#include "ppfc/nlp/expr_external.hpp"
+
 namespace ppfc::nlp {
 
 double apply_unary(ExprOp op, double a, double c);  // expr.cpp
@@ -34,6 +36,10 @@ std::vector<Expr> post_order(const std::vector<Expr>& roots) {
     const int n = arity(e.op());
     if (n == 2) stack.emplace_back(e.b(), false);
     if (n >= 1) stack.emplace_back(e.a(), false);
+    if (e.node().call) {
+      const std::vector<Expr>& args = e.node().call->args;
+      for (auto it = args.rbegin(); it != args.rend(); ++it) stack.emplace_back(*it, false);
+    }
   }
   return order;
 }
@@ -122,6 +128,25 @@ void partials(const Expr& e, Expr& da, Expr& db) {
   }
 }
 
+// Chain rule through an external output k: adjoint(u_j) += adjoint(y_k) dF_k/du_j.
+void propagate_external(const Expr& e, const Expr& adjoint_e,
+                        const std::unordered_map<const ExprNode*, std::size_t>& position,
+                        std::vector<Expr>& adjoint, std::vector<bool>& reached) {
+  const ExprNode& n = e.node();
+  if (n.op == ExprOp::kExternalJacobian) {
+    throw std::logic_error("external function '" + n.call->function->name() +
+                           "' has no second derivatives (use the Gauss-Newton Hessian)");
+  }
+  const std::vector<Expr>& args = n.call->args;
+  for (std::size_t j = 0; j < args.size(); ++j) {
+    if (!n.call->function->jacobian_nonzero(n.index, static_cast<int>(j))) continue;
+    const Expr d = adjoint_e * Expr::external(n.call, n.index, static_cast<int>(j));
+    const std::size_t ia = position.at(args[j].get());
+    adjoint[ia] = reached[ia] ? adjoint[ia] + d : d;
+    reached[ia] = true;
+  }
+}
+
 }  // namespace
 
 SparseGradient gradient(const Expr& y) {
@@ -137,6 +162,10 @@ SparseGradient gradient(const Expr& y) {
   for (std::size_t k = order.size(); k-- > 0;) {
     if (!reached[k] || adjoint[k].is_zero()) continue;
     const Expr& e = order[k];
+    if (e.node().call) {
+      propagate_external(e, adjoint[k], position, adjoint, reached);
+      continue;
+    }
     const int n = arity(e.op());
     if (n == 0) {
       if (e.op() == ExprOp::kVariable) found.emplace_back(e.node().index, adjoint[k]);
@@ -261,7 +290,21 @@ Tape::Tape(const std::vector<Expr>& outputs, int num_variables, int num_paramete
       }
     }
   };
+  std::unordered_map<const ExternalCall*, int> record_of;
+  std::vector<CallRecord> calls;
   for (const Expr& e : order) {
+    if (const ExternalCall* c = e.node().call.get()) {
+      auto [rit, radded] = record_of.try_emplace(c, static_cast<int>(calls.size()));
+      if (radded) calls.push_back(make_record(*c, slot));
+      const int m = static_cast<int>(c->args.size());
+      const int entry =
+          e.op() == ExprOp::kExternal ? e.node().index : e.node().index * m + e.node().column;
+      Key key{e.op(), rit->second, entry, 0u};
+      auto [it, added] = merged.try_emplace(key, kTempBit | static_cast<int>(code.size()));
+      if (added) code.push_back({key.op, key.a, key.b, 0.0});
+      slot[e.get()] = it->second;
+      continue;
+    }
     const int n = arity(e.op());
     if (n == 0) {
       slot[e.get()] = leaf_slot(e);
@@ -276,13 +319,47 @@ Tape::Tape(const std::vector<Expr>& outputs, int num_variables, int num_paramete
   first_temp_ = inputs + static_cast<int>(constants.size());
   auto resolve = [&](int s) { return (s & kTempBit) != 0 ? first_temp_ + (s & ~kTempBit) : s; };
   for (Instruction& ins : code) {
+    if (ins.op == ExprOp::kExternal || ins.op == ExprOp::kExternalJacobian) continue;
     ins.a = resolve(ins.a);
     if (ins.b >= 0) ins.b = resolve(ins.b);
   }
+  for (CallRecord& r : calls) {
+    for (int& s : r.arg_slot) s = resolve(s);
+  }
   code_ = std::move(code);
+  calls_ = std::move(calls);
   work_.assign(static_cast<std::size_t>(first_temp_) + code_.size(), 0.0);
   std::copy(constants.begin(), constants.end(), work_.begin() + inputs);
   for (const Expr& e : outputs) out_slot_.push_back(resolve(slot.at(e.get())));
+}
+
+Tape::CallRecord Tape::make_record(const ExternalCall& c,
+                                   const std::unordered_map<const ExprNode*, int>& slot) {
+  CallRecord r;
+  r.function = c.function;
+  for (const Expr& arg : c.args) r.arg_slot.push_back(slot.at(arg.get()));
+  const auto m = static_cast<std::size_t>(c.function->num_inputs());
+  const auto n = static_cast<std::size_t>(c.function->num_outputs());
+  r.u.assign(m, 0.0);
+  r.y.assign(n, 0.0);
+  r.J.assign(n * m, 0.0);
+  return r;
+}
+
+// The first read of a call's value (Jacobian) in this evaluation calls the function.
+double Tape::external_entry(CallRecord& r, ExprOp op, int entry, const double* v) {
+  const bool jacobian = op == ExprOp::kExternalJacobian;
+  bool& done = jacobian ? r.jacobian_done : r.value_done;
+  if (!done) {
+    for (std::size_t j = 0; j < r.arg_slot.size(); ++j) r.u[j] = v[r.arg_slot[j]];
+    if (jacobian) {
+      r.function->jacobian(r.u.data(), r.J.data());
+    } else {
+      r.function->eval(r.u.data(), r.y.data());
+    }
+    done = true;
+  }
+  return jacobian ? r.J[static_cast<std::size_t>(entry)] : r.y[static_cast<std::size_t>(entry)];
 }
 
 void Tape::evaluate(const double* x, const double* p, const double* w, double* out) {
@@ -292,7 +369,12 @@ void Tape::evaluate(const double* x, const double* p, const double* w, double* o
   if (np_ > 0) std::copy(p, p + np_, v + nx_);
   if (nw_ > 0) std::copy(w, w + nw_, v + nx_ + np_);
   double* t = v + first_temp_;
+  for (CallRecord& r : calls_) r.value_done = r.jacobian_done = false;
   for (const Instruction& ins : code_) {
+    if (ins.op == ExprOp::kExternal || ins.op == ExprOp::kExternalJacobian) {
+      *t++ = external_entry(calls_[static_cast<std::size_t>(ins.a)], ins.op, ins.b, v);
+      continue;
+    }
     const double a = v[ins.a];
     switch (ins.op) {
       case ExprOp::kAdd:

@@ -56,17 +56,26 @@ enum class ExprOp : std::uint8_t {
   kMax,
   kSign,  // -1, 0, 1
   kStep,  // a >= 0 ? 1 : 0
+  // Output `index` of an external function applied to its arguments (expr_external.hpp).
+  kExternal,
+  // d output `index` / d argument `column` of an external function.
+  kExternalJacobian,
 };
 
-// Number of operands of an operation (0 for leaves).
+// Number of Expr operands a, b of an operation (0 for leaves; 0 for the external nodes,
+// whose operands are their call's arguments).
 int arity(ExprOp op);
 const char* to_string(ExprOp op);
+
+struct ExternalCall;  // expr_external.hpp
 
 struct ExprNode {
   ExprOp op = ExprOp::kConstant;
   double value = 0.0;  // constant, or the exponent of kPowConst
-  int index = -1;      // symbol index
+  int index = -1;      // symbol index; output of an external function
+  int column = -1;     // argument of kExternalJacobian
   std::shared_ptr<const ExprNode> a, b;
+  std::shared_ptr<const ExternalCall> call;  // kExternal, kExternalJacobian: the call
   std::uint64_t id = 0;  // creation number: a deterministic order for hashing and sorting
 };
 
@@ -84,6 +93,9 @@ class Expr {
   static Expr unary(ExprOp op, const Expr& a);
   static Expr binary(ExprOp op, const Expr& a, const Expr& b);
   static Expr pow_const(const Expr& a, double exponent);
+  // Output `output` of `call` (kExternal), or its derivative in argument `column`
+  // (kExternalJacobian, column >= 0).
+  static Expr external(std::shared_ptr<const ExternalCall> call, int output, int column = -1);
 
   ExprOp op() const { return node_->op; }
   const ExprNode& node() const { return *node_; }

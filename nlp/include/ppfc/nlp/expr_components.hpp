@@ -8,6 +8,10 @@
 // concatenation of its dependencies, as for every component). Parameter k reads
 // (*parameters)[k] at every evaluation, so parameters change without rebuilding
 // (call CompositeProblem::invalidate_point() after changing them).
+//
+// Expressions with external functions (expr_external.hpp) have first derivatives only:
+// the components then offer no exact Hessian (has_hessian() false; ExpressionResidual
+// keeps Gauss-Newton).
 #include <memory>
 #include <string>
 #include <vector>
@@ -35,7 +39,7 @@ class ExpressionCost final : public CostTerm {
   void on_bind() override;
   double value(const ConstVectorRef& x) override;
   void gradient(const ConstVectorRef& x, VectorRef grad) override;
-  bool has_hessian() const override { return true; }
+  bool has_hessian() const override { return twice_differentiable_; }
   SparsityPattern hessian_sparsity() const override { return hessian_pattern_; }
   void hessian_values(const ConstVectorRef& x, double factor, VectorRef values) override;
   const Expr& expression() const { return f_; }
@@ -46,6 +50,7 @@ class ExpressionCost final : public CostTerm {
   Tape value_, gradient_, hessian_;
   SparsityPattern hessian_pattern_;
   double out_ = 0.0;
+  bool twice_differentiable_ = true;
 };
 
 // weight * sum_i w_i r_i(x, p)^2 with the residuals' sparse Jacobian and, for the exact
@@ -59,7 +64,7 @@ class ExpressionResidual final : public LeastSquaresTerm {
   SparsityPattern residual_jacobian_sparsity() const override { return jacobian_pattern_; }
   void residual_jacobian_values(const ConstVectorRef& x, VectorRef values) override;
   bool is_affine() const override { return affine_; }
-  bool has_residual_hessian() const override { return !affine_; }
+  bool has_residual_hessian() const override { return !affine_ && twice_differentiable_; }
   SparsityPattern residual_hessian_sparsity() const override { return hessian_pattern_; }
   void residual_hessian_values(const ConstVectorRef& x, const ConstVectorRef& c,
                                VectorRef values) override;
@@ -74,6 +79,7 @@ class ExpressionResidual final : public LeastSquaresTerm {
   Tape residual_, jacobian_, hessian_;
   SparsityPattern jacobian_pattern_, hessian_pattern_;
   bool affine_ = false;
+  bool twice_differentiable_ = true;
 };
 
 // lower <= g(x, p) <= upper, with the sparse Jacobian and the exact Hessian of
@@ -88,7 +94,7 @@ class ExpressionConstraints final : public ConstraintSet {
   void evaluate(const ConstVectorRef& x, VectorRef g) override;
   SparsityPattern jacobian_sparsity() const override { return jacobian_pattern_; }
   void jacobian_values(const ConstVectorRef& x, VectorRef values) override;
-  bool has_hessian() const override { return true; }
+  bool has_hessian() const override { return twice_differentiable_; }
   SparsityPattern hessian_sparsity() const override { return hessian_pattern_; }
   void hessian_values(const ConstVectorRef& x, const ConstVectorRef& lambda,
                       VectorRef values) override;
@@ -104,6 +110,7 @@ class ExpressionConstraints final : public ConstraintSet {
   Tape value_, jacobian_, hessian_;
   SparsityPattern jacobian_pattern_, hessian_pattern_;
   bool linear_ = false;
+  bool twice_differentiable_ = true;
 };
 
 }  // namespace ppfc::nlp

@@ -10,8 +10,12 @@
 // A Tape compiles any number of output expressions once into a sequence of instructions
 // over one work array (inputs x, p, w; constants; one slot per instruction), merging
 // identical subexpressions (same operation on the same slots). Evaluation copies the
-// inputs in, runs the instructions and copies the outputs out: no allocation.
+// inputs in, runs the instructions and copies the outputs out: no allocation. External
+// functions (expr_external.hpp) are called at most once per evaluation each for their
+// value and their Jacobian.
 #include <cstdint>
+#include <memory>
+#include <unordered_map>
 #include <vector>
 
 #include "ppfc/nlp/expr.hpp"
@@ -19,6 +23,9 @@
 #include "ppfc/nlp/types.hpp"
 
 namespace ppfc::nlp {
+
+class ExternalFunction;
+struct ExternalCall;
 
 // Nonzero entries of a symbolic gradient, sorted by variable index.
 struct SparseGradient {
@@ -59,11 +66,22 @@ class Tape {
     int a, b;
     double c;
   };
+  // An external call's function, argument slots and buffers.
+  struct CallRecord {
+    std::shared_ptr<ExternalFunction> function;
+    std::vector<int> arg_slot;
+    std::vector<double> u, y, J;
+    bool value_done = false, jacobian_done = false;
+  };
+  static CallRecord make_record(const ExternalCall& c,
+                                const std::unordered_map<const ExprNode*, int>& slot);
+  static double external_entry(CallRecord& r, ExprOp op, int entry, const double* v);
   int nx_ = 0, np_ = 0, nw_ = 0;
   int first_temp_ = 0;  // slot of the first instruction's result
   std::vector<Instruction> code_;
   std::vector<double> work_;
   std::vector<int> out_slot_;
+  std::vector<CallRecord> calls_;
 };
 
 }  // namespace ppfc::nlp
