@@ -24,29 +24,25 @@ std::vector<std::string> model_names() {
 class HsOpti : public ::testing::TestWithParam<std::string> {};
 
 // Runs that do not end at the published optimum, with the reason. The test requires them
-// still to miss it (or, for kFeasibility, still to be less feasible than 1e-6), so that a
-// change is noticed. The first five are the documented exceptions of the hand-written
-// suites (tests/hs, tests/gpsqp) and happen the same way here.
-enum class Miss { kOptimum, kFeasibility };
+// still to miss it, so that a change is noticed. The first six are the documented exceptions of the
+// hand-written suites (tests/hs, tests/gpsqp) and happen the same way here.
 struct KnownMiss {
   const char* problem;
   const char* solver;
-  Miss miss;
   const char* reason;
 };
 constexpr KnownMiss kKnownMisses[] = {
-    {"HS2", "ipopt", Miss::kOptimum, "Newton steps reach the other local minimizer, f = 4.94123"},
-    {"HS2", "gpsqp", Miss::kOptimum, "as Ipopt: the local minimizer f = 4.94123"},
-    {"HS33", "gpsqp", Miss::kOptimum, "x2 = 0 is kept by symmetry: KKT point f = -4"},
-    {"HS44", "ipopt", Miss::kOptimum, "the local minimizer at the vertex (3, 0, 4, 0), f = -13"},
-    {"HS108", "ipopt", Miss::kOptimum, "a local solution of the hexagon problem, f = -0.67498"},
-    {"HS116", "gpsqp", Miss::kOptimum, "500-iteration cap, as the hand-written problem"},
-    {"HS108", "gpsqp", Miss::kOptimum,
-     "the QP breaks down on a dependent working set after 12 iterations (the hand-written "
-     "rows, written 1 - a^2 - b^2 >= 0 in another order, reach f*); not investigated"},
-    {"HS114", "ipopt", Miss::kFeasibility,
-     "f* reached, scaled violation 1.6e-5 at the converged point (the hand-written rows, "
-     "grouped differently, end below 1e-6); not investigated"},
+    {"HS2", "ipopt", "Newton steps reach the other local minimizer, f = 4.94123"},
+    {"HS2", "gpsqp", "as Ipopt: the local minimizer f = 4.94123"},
+    {"HS33", "gpsqp", "x2 = 0 is kept by symmetry: KKT point f = -4"},
+    {"HS44", "ipopt", "the local minimizer at the vertex (3, 0, 4, 0), f = -13"},
+    {"HS108", "ipopt", "a local solution of the hexagon problem, f = -0.67498"},
+    {"HS116", "gpsqp", "500-iteration cap, as the hand-written problem"},
+    {"HS108", "gpsqp",
+     "the QP breaks down on a dependent working set at iteration 12 (f = -0.866644): the "
+     "hexagon's optimum has dependent active rows, and gpsqp's working set there is decided "
+     "by rounding: a^2 + b^2 <= 1 fails, the same rows written a^2 + b^2 - 1 <= 0 (the "
+     "hand-written form, identical Jacobian) converge in 14; a gpsqp degeneracy weakness"},
 };
 
 const KnownMiss* known_miss(const std::string& problem, const std::string& solver) {
@@ -111,13 +107,16 @@ TEST_P(HsOpti, BothSolversReachTheOptimum) {
     options.tolerance = 1e-8;
     options.max_iterations = 500;
     options.hessian = HessianChoice::kExact;
+    // Unrelaxed bounds, as the hand-written suite (tests/hs/test_hs_ipopt.cpp): Ipopt widens
+    // each bound by 1e-8 max(1, |bound|), 2e-5 at HS114's active x5 <= 2000.
+    if (std::string(solver) == "ipopt") options.backend["bound_relax_factor"] = 0.0;
     const SolveResult r = opti.solve(solver, options);
     RecordProperty(std::string(solver) + "_iterations", r.iterations);
     const bool optimum =
         std::abs(r.objective - info.f_star) <= 1e-6 * std::max(1.0, std::abs(info.f_star));
     const bool feasible = r.constraint_violation_scaled <= 1e-6;
     if (const KnownMiss* k = known_miss(GetParam(), solver)) {
-      EXPECT_FALSE(k->miss == Miss::kOptimum ? optimum && usable(r.status) : feasible)
+      EXPECT_FALSE(optimum && usable(r.status))
           << solver << " now succeeds (" << k->reason << "): update kKnownMisses";
       continue;
     }
