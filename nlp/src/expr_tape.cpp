@@ -290,19 +290,27 @@ Tape::Tape(const std::vector<Expr>& outputs, int num_variables, int num_paramete
       }
     }
   };
+  // External outputs live in blocks after the temporaries (numbered apart, kBlockBit):
+  // the call instruction writes them there, their nodes read them in place.
+  constexpr int kBlockBit = 1 << 29;
+  int block_size = 0;
   std::unordered_map<const ExternalCall*, int> record_of;
   std::vector<CallRecord> calls;
   for (const Expr& e : order) {
     if (const ExternalCall* c = e.node().call.get()) {
       auto [rit, radded] = record_of.try_emplace(c, static_cast<int>(calls.size()));
       if (radded) calls.push_back(make_record(*c, slot));
-      const int m = static_cast<int>(c->args.size());
-      const int entry =
-          e.op() == ExprOp::kExternal ? e.node().index : e.node().index * m + e.node().column;
-      Key key{e.op(), rit->second, entry, 0u};
-      auto [it, added] = merged.try_emplace(key, kTempBit | static_cast<int>(code.size()));
-      if (added) code.push_back({key.op, key.a, key.b, 0.0});
-      slot[e.get()] = it->second;
+      CallRecord& r = calls[static_cast<std::size_t>(rit->second)];
+      const bool jacobian = e.op() == ExprOp::kExternalJacobian;
+      int& first = jacobian ? r.jacobian_slot : r.value_slot;
+      if (first < 0) {  // the first use: the call, after its arguments (post order)
+        first = kBlockBit | block_size;
+        block_size += static_cast<int>(jacobian ? r.u.size() * r.num_outputs : r.num_outputs);
+        code.push_back({e.op(), rit->second, -1, 0.0});
+      }
+      const int entry = jacobian ? e.node().index * static_cast<int>(r.u.size()) + e.node().column
+                                 : e.node().index;
+      slot[e.get()] = first + entry;
       continue;
     }
     const int n = arity(e.op());
@@ -317,7 +325,12 @@ Tape::Tape(const std::vector<Expr>& outputs, int num_variables, int num_paramete
     slot[e.get()] = it->second;
   }
   first_temp_ = inputs + static_cast<int>(constants.size());
-  auto resolve = [&](int s) { return (s & kTempBit) != 0 ? first_temp_ + (s & ~kTempBit) : s; };
+  const int first_block = first_temp_ + static_cast<int>(code.size());
+  auto resolve = [&](int s) {
+    if ((s & kTempBit) != 0) return first_temp_ + (s & ~kTempBit);
+    if ((s & kBlockBit) != 0) return first_block + (s & ~kBlockBit);
+    return s;
+  };
   for (Instruction& ins : code) {
     if (ins.op == ExprOp::kExternal || ins.op == ExprOp::kExternalJacobian) continue;
     ins.a = resolve(ins.a);
@@ -325,10 +338,12 @@ Tape::Tape(const std::vector<Expr>& outputs, int num_variables, int num_paramete
   }
   for (CallRecord& r : calls) {
     for (int& s : r.arg_slot) s = resolve(s);
+    if (r.value_slot >= 0) r.value_slot = resolve(r.value_slot);
+    if (r.jacobian_slot >= 0) r.jacobian_slot = resolve(r.jacobian_slot);
   }
   code_ = std::move(code);
   calls_ = std::move(calls);
-  work_.assign(static_cast<std::size_t>(first_temp_) + code_.size(), 0.0);
+  work_.assign(static_cast<std::size_t>(first_block + block_size), 0.0);
   std::copy(constants.begin(), constants.end(), work_.begin() + inputs);
   for (const Expr& e : outputs) out_slot_.push_back(resolve(slot.at(e.get())));
 }
@@ -338,28 +353,19 @@ Tape::CallRecord Tape::make_record(const ExternalCall& c,
   CallRecord r;
   r.function = c.function;
   for (const Expr& arg : c.args) r.arg_slot.push_back(slot.at(arg.get()));
-  const auto m = static_cast<std::size_t>(c.function->num_inputs());
-  const auto n = static_cast<std::size_t>(c.function->num_outputs());
-  r.u.assign(m, 0.0);
-  r.y.assign(n, 0.0);
-  r.J.assign(n * m, 0.0);
+  r.u.assign(static_cast<std::size_t>(c.function->num_inputs()), 0.0);
+  r.num_outputs = static_cast<std::size_t>(c.function->num_outputs());
   return r;
 }
 
-// The first read of a call's value (Jacobian) in this evaluation calls the function.
-double Tape::external_entry(CallRecord& r, ExprOp op, int entry, const double* v) {
-  const bool jacobian = op == ExprOp::kExternalJacobian;
-  bool& done = jacobian ? r.jacobian_done : r.value_done;
-  if (!done) {
-    for (std::size_t j = 0; j < r.arg_slot.size(); ++j) r.u[j] = v[r.arg_slot[j]];
-    if (jacobian) {
-      r.function->jacobian(r.u.data(), r.J.data());
-    } else {
-      r.function->eval(r.u.data(), r.y.data());
-    }
-    done = true;
+// F's value or Jacobian at the arguments' slots, written into its block of the work array.
+void Tape::call_external(CallRecord& r, ExprOp op, double* v) {
+  for (std::size_t j = 0; j < r.arg_slot.size(); ++j) r.u[j] = v[r.arg_slot[j]];
+  if (op == ExprOp::kExternalJacobian) {
+    r.function->jacobian(r.u.data(), v + r.jacobian_slot);
+  } else {
+    r.function->eval(r.u.data(), v + r.value_slot);
   }
-  return jacobian ? r.J[static_cast<std::size_t>(entry)] : r.y[static_cast<std::size_t>(entry)];
 }
 
 void Tape::evaluate(const double* x, const double* p, const double* w, double* out) {
@@ -369,10 +375,10 @@ void Tape::evaluate(const double* x, const double* p, const double* w, double* o
   if (np_ > 0) std::copy(p, p + np_, v + nx_);
   if (nw_ > 0) std::copy(w, w + nw_, v + nx_ + np_);
   double* t = v + first_temp_;
-  for (CallRecord& r : calls_) r.value_done = r.jacobian_done = false;
   for (const Instruction& ins : code_) {
     if (ins.op == ExprOp::kExternal || ins.op == ExprOp::kExternalJacobian) {
-      *t++ = external_entry(calls_[static_cast<std::size_t>(ins.a)], ins.op, ins.b, v);
+      call_external(calls_[static_cast<std::size_t>(ins.a)], ins.op, v);
+      *t++ = 0.0;
       continue;
     }
     const double a = v[ins.a];

@@ -11,8 +11,8 @@
 // over one work array (inputs x, p, w; constants; one slot per instruction), merging
 // identical subexpressions (same operation on the same slots). Evaluation copies the
 // inputs in, runs the instructions and copies the outputs out: no allocation. External
-// functions (expr_external.hpp) are called at most once per evaluation each for their
-// value and their Jacobian.
+// functions (expr_external.hpp) are one instruction each for their value and their
+// Jacobian, writing into the work array where the nodes that read them find them.
 #include <cstdint>
 #include <memory>
 #include <unordered_map>
@@ -66,16 +66,18 @@ class Tape {
     int a, b;
     double c;
   };
-  // An external call's function, argument slots and buffers.
+  // An external call: its function, argument slots, input buffer and the first slots of
+  // its value and Jacobian (row-major) blocks in the work array (-1: not used).
   struct CallRecord {
     std::shared_ptr<ExternalFunction> function;
     std::vector<int> arg_slot;
-    std::vector<double> u, y, J;
-    bool value_done = false, jacobian_done = false;
+    std::vector<double> u;
+    std::size_t num_outputs = 0;
+    int value_slot = -1, jacobian_slot = -1;
   };
   static CallRecord make_record(const ExternalCall& c,
                                 const std::unordered_map<const ExprNode*, int>& slot);
-  static double external_entry(CallRecord& r, ExprOp op, int entry, const double* v);
+  static void call_external(CallRecord& r, ExprOp op, double* v);
   int nx_ = 0, np_ = 0, nw_ = 0;
   int first_temp_ = 0;  // slot of the first instruction's result
   std::vector<Instruction> code_;
