@@ -1,10 +1,13 @@
 // Evaluations of an Opti problem (expression cost, least-squares residuals, linear and
 // nonlinear expression constraints, a parameter) allocate nothing after it is built, at
-// new points and after a parameter changed.
+// new points and after a parameter changed; neither do the PPFC path terms through the
+// layer (an external kinematics node) at new states and segments.
 #include <gtest/gtest.h>
 
 #include "ppfc/nlp/opti.hpp"
+#include "ppfc/problems/expr_path_terms.hpp"
 #include "ppfc/testing/allocation_counter.hpp"  // this executable's allocator: counted
+#include "ppfc/testing/ocp_fixture.hpp"
 
 using namespace ppfc::nlp;
 
@@ -46,4 +49,29 @@ TEST(ExprNoAllocation, EvaluationsAllocateNothing) {
   });
   EXPECT_EQ(count.operator_new + count.malloc, 0);
   EXPECT_NE(problem.objective(xv), before);  // the parameter reached the tapes
+}
+
+TEST(ExprNoAllocation, PathTermsWithTheExternalKinematicsAllocateNothing) {
+  const ppfc::kinematics::Chain chain = ppfc::testing::printing_panda();
+  const ppfc::problems::Path path = ppfc::testing::cylinder_raster();
+  ppfc::problems::ExprPathTerms terms(chain);
+  const int n = chain.num_joints();
+  const ppfc::problems::Segment& s = path.segment(0);
+  Eigen::VectorXd q = ppfc::testing::solve_ik(chain, s.p, s.n),
+                  qd = Eigen::VectorXd::Constant(n, 0.1);
+  Eigen::Vector3d r;
+  Eigen::MatrixXd dq(3, n), dqd(3, n);
+  auto evaluate = [&](std::size_t k) {
+    terms.set_segment(path.segment(k), 0.012);
+    terms.calc(q, qd, r);
+    terms.calc_diff(q, qd, dq, dqd);
+  };
+  evaluate(0);  // first use
+  for (std::size_t k = 1; k < 4; ++k) {
+    q[0] += 0.01;
+    qd[1] -= 0.02;
+    const auto count = ppfc::testing::count_allocations([&] { evaluate(k); });
+    EXPECT_EQ(count.operator_new + count.malloc, 0) << "segment " << k;
+  }
+  EXPECT_NE(dqd.row(2).norm(), 0.0);
 }
