@@ -8,6 +8,8 @@
 #include <string>
 #include <unordered_map>
 
+#include "ppfc/nlp/expr_external.hpp"
+
 namespace ppfc::nlp {
 
 double apply_unary(ExprOp op, double a, double c);  // expr.cpp
@@ -34,6 +36,10 @@ std::vector<Expr> post_order(const std::vector<Expr>& roots) {
     const int n = arity(e.op());
     if (n == 2) stack.emplace_back(e.b(), false);
     if (n >= 1) stack.emplace_back(e.a(), false);
+    if (e.node().call) {
+      const std::vector<Expr>& args = e.node().call->args;
+      for (auto it = args.rbegin(); it != args.rend(); ++it) stack.emplace_back(*it, false);
+    }
   }
   return order;
 }
@@ -122,6 +128,25 @@ void partials(const Expr& e, Expr& da, Expr& db) {
   }
 }
 
+// Chain rule through an external output k: adjoint(u_j) += adjoint(y_k) dF_k/du_j.
+void propagate_external(const Expr& e, const Expr& adjoint_e,
+                        const std::unordered_map<const ExprNode*, std::size_t>& position,
+                        std::vector<Expr>& adjoint, std::vector<bool>& reached) {
+  const ExprNode& n = e.node();
+  if (n.op == ExprOp::kExternalJacobian) {
+    throw std::logic_error("external function '" + n.call->function->name() +
+                           "' has no second derivatives (use the Gauss-Newton Hessian)");
+  }
+  const std::vector<Expr>& args = n.call->args;
+  for (std::size_t j = 0; j < args.size(); ++j) {
+    if (!n.call->function->jacobian_nonzero(n.index, static_cast<int>(j))) continue;
+    const Expr d = adjoint_e * Expr::external(n.call, n.index, static_cast<int>(j));
+    const std::size_t ia = position.at(args[j].get());
+    adjoint[ia] = reached[ia] ? adjoint[ia] + d : d;
+    reached[ia] = true;
+  }
+}
+
 }  // namespace
 
 SparseGradient gradient(const Expr& y) {
@@ -137,6 +162,10 @@ SparseGradient gradient(const Expr& y) {
   for (std::size_t k = order.size(); k-- > 0;) {
     if (!reached[k] || adjoint[k].is_zero()) continue;
     const Expr& e = order[k];
+    if (e.node().call) {
+      propagate_external(e, adjoint[k], position, adjoint, reached);
+      continue;
+    }
     const int n = arity(e.op());
     if (n == 0) {
       if (e.op() == ExprOp::kVariable) found.emplace_back(e.node().index, adjoint[k]);
@@ -261,7 +290,29 @@ Tape::Tape(const std::vector<Expr>& outputs, int num_variables, int num_paramete
       }
     }
   };
+  // External outputs live in blocks after the temporaries (numbered apart, kBlockBit):
+  // the call instruction writes them there, their nodes read them in place.
+  constexpr int kBlockBit = 1 << 29;
+  int block_size = 0;
+  std::unordered_map<const ExternalCall*, int> record_of;
+  std::vector<CallRecord> calls;
   for (const Expr& e : order) {
+    if (const ExternalCall* c = e.node().call.get()) {
+      auto [rit, radded] = record_of.try_emplace(c, static_cast<int>(calls.size()));
+      if (radded) calls.push_back(make_record(*c, slot));
+      CallRecord& r = calls[static_cast<std::size_t>(rit->second)];
+      const bool jacobian = e.op() == ExprOp::kExternalJacobian;
+      int& first = jacobian ? r.jacobian_slot : r.value_slot;
+      if (first < 0) {  // the first use: the call, after its arguments (post order)
+        first = kBlockBit | block_size;
+        block_size += static_cast<int>(jacobian ? r.u.size() * r.num_outputs : r.num_outputs);
+        code.push_back({e.op(), rit->second, -1, 0.0});
+      }
+      const int entry = jacobian ? e.node().index * static_cast<int>(r.u.size()) + e.node().column
+                                 : e.node().index;
+      slot[e.get()] = first + entry;
+      continue;
+    }
     const int n = arity(e.op());
     if (n == 0) {
       slot[e.get()] = leaf_slot(e);
@@ -274,15 +325,47 @@ Tape::Tape(const std::vector<Expr>& outputs, int num_variables, int num_paramete
     slot[e.get()] = it->second;
   }
   first_temp_ = inputs + static_cast<int>(constants.size());
-  auto resolve = [&](int s) { return (s & kTempBit) != 0 ? first_temp_ + (s & ~kTempBit) : s; };
+  const int first_block = first_temp_ + static_cast<int>(code.size());
+  auto resolve = [&](int s) {
+    if ((s & kTempBit) != 0) return first_temp_ + (s & ~kTempBit);
+    if ((s & kBlockBit) != 0) return first_block + (s & ~kBlockBit);
+    return s;
+  };
   for (Instruction& ins : code) {
+    if (ins.op == ExprOp::kExternal || ins.op == ExprOp::kExternalJacobian) continue;
     ins.a = resolve(ins.a);
     if (ins.b >= 0) ins.b = resolve(ins.b);
   }
+  for (CallRecord& r : calls) {
+    for (int& s : r.arg_slot) s = resolve(s);
+    if (r.value_slot >= 0) r.value_slot = resolve(r.value_slot);
+    if (r.jacobian_slot >= 0) r.jacobian_slot = resolve(r.jacobian_slot);
+  }
   code_ = std::move(code);
-  work_.assign(static_cast<std::size_t>(first_temp_) + code_.size(), 0.0);
+  calls_ = std::move(calls);
+  work_.assign(static_cast<std::size_t>(first_block + block_size), 0.0);
   std::copy(constants.begin(), constants.end(), work_.begin() + inputs);
   for (const Expr& e : outputs) out_slot_.push_back(resolve(slot.at(e.get())));
+}
+
+Tape::CallRecord Tape::make_record(const ExternalCall& c,
+                                   const std::unordered_map<const ExprNode*, int>& slot) {
+  CallRecord r;
+  r.function = c.function;
+  for (const Expr& arg : c.args) r.arg_slot.push_back(slot.at(arg.get()));
+  r.u.assign(static_cast<std::size_t>(c.function->num_inputs()), 0.0);
+  r.num_outputs = static_cast<std::size_t>(c.function->num_outputs());
+  return r;
+}
+
+// F's value or Jacobian at the arguments' slots, written into its block of the work array.
+void Tape::call_external(CallRecord& r, ExprOp op, double* v) {
+  for (std::size_t j = 0; j < r.arg_slot.size(); ++j) r.u[j] = v[r.arg_slot[j]];
+  if (op == ExprOp::kExternalJacobian) {
+    r.function->jacobian(r.u.data(), v + r.jacobian_slot);
+  } else {
+    r.function->eval(r.u.data(), v + r.value_slot);
+  }
 }
 
 void Tape::evaluate(const double* x, const double* p, const double* w, double* out) {
@@ -293,6 +376,11 @@ void Tape::evaluate(const double* x, const double* p, const double* w, double* o
   if (nw_ > 0) std::copy(w, w + nw_, v + nx_ + np_);
   double* t = v + first_temp_;
   for (const Instruction& ins : code_) {
+    if (ins.op == ExprOp::kExternal || ins.op == ExprOp::kExternalJacobian) {
+      call_external(calls_[static_cast<std::size_t>(ins.a)], ins.op, v);
+      *t++ = 0.0;
+      continue;
+    }
     const double a = v[ins.a];
     switch (ins.op) {
       case ExprOp::kAdd:

@@ -10,8 +10,12 @@
 // A Tape compiles any number of output expressions once into a sequence of instructions
 // over one work array (inputs x, p, w; constants; one slot per instruction), merging
 // identical subexpressions (same operation on the same slots). Evaluation copies the
-// inputs in, runs the instructions and copies the outputs out: no allocation.
+// inputs in, runs the instructions and copies the outputs out: no allocation. External
+// functions (expr_external.hpp) are one instruction each for their value and their
+// Jacobian, writing into the work array where the nodes that read them find them.
 #include <cstdint>
+#include <memory>
+#include <unordered_map>
 #include <vector>
 
 #include "ppfc/nlp/expr.hpp"
@@ -19,6 +23,9 @@
 #include "ppfc/nlp/types.hpp"
 
 namespace ppfc::nlp {
+
+class ExternalFunction;
+struct ExternalCall;
 
 // Nonzero entries of a symbolic gradient, sorted by variable index.
 struct SparseGradient {
@@ -59,11 +66,24 @@ class Tape {
     int a, b;
     double c;
   };
+  // An external call: its function, argument slots, input buffer and the first slots of
+  // its value and Jacobian (row-major) blocks in the work array (-1: not used).
+  struct CallRecord {
+    std::shared_ptr<ExternalFunction> function;
+    std::vector<int> arg_slot;
+    std::vector<double> u;
+    std::size_t num_outputs = 0;
+    int value_slot = -1, jacobian_slot = -1;
+  };
+  static CallRecord make_record(const ExternalCall& c,
+                                const std::unordered_map<const ExprNode*, int>& slot);
+  static void call_external(CallRecord& r, ExprOp op, double* v);
   int nx_ = 0, np_ = 0, nw_ = 0;
   int first_temp_ = 0;  // slot of the first instruction's result
   std::vector<Instruction> code_;
   std::vector<double> work_;
   std::vector<int> out_slot_;
+  std::vector<CallRecord> calls_;
 };
 
 }  // namespace ppfc::nlp
