@@ -1,4 +1,4 @@
-// gpsqp's structured path (docs/gpsqp.md section 14) against the dense path: random
+// gpsqp's structured path (docs/gpsqp.md section 15) against the dense path: random
 // stage-wise QPs with active bounds and rows (one SQP iteration each: exact Hessian) and
 // the PPFC OCP's sparse formulation.
 #include <gtest/gtest.h>
@@ -116,10 +116,30 @@ int active_bounds(const nlp::ProblemStructure& s, const Vector& x) {
   return count;
 }
 
+// The most active constraints (bounds and inequality rows, with a nonzero multiplier)
+// of any stage at the dense path's solution (stages: 2 inputs then 3 states, as built).
+int max_stage_activity(const ppfc::testing::QpProblem& qp, const nlp::SolveResult& r) {
+  const auto& s = qp.structure();
+  const int nu = 2, nx = 3;
+  const auto stages = static_cast<int>(s.num_variables / (nu + nx));  // a global slack: + 1
+  int most = 0;
+  for (int k = 0; k < stages; ++k) {
+    int count = 0;
+    auto bound = [&](Index j) {
+      count += std::abs(r.z_lower[j]) + std::abs(r.z_upper[j]) > 1e-8 ? 1 : 0;
+    };
+    for (int j = 0; j < nu; ++j) bound(nu * k + j);
+    for (int j = 0; j < nx; ++j) bound(nu * stages + nx * k + j);
+    count += std::abs(r.lambda[(nx + 1) * k + nx]) > 1e-8 ? 1 : 0;
+    most = std::max(most, count);
+  }
+  return most;
+}
+
 TEST(GpsqpStagewise, RandomStageQpsEqualTheDensePathWithActiveBounds) {
   std::mt19937 rng(7);
   int with_bounds = 0, with_rows = 0;
-  int global_active = 0, global_positive = 0, compared = 0, stopped = 0;
+  int global_active = 0, global_positive = 0, compared = 0, stopped = 0, crowded = 0;
   for (int trial = 0; trial < 40; ++trial) {
     const bool global = trial >= 20;
     auto qp = random_stage_qp(4 + trial % 9, rng, global);
@@ -131,12 +151,14 @@ TEST(GpsqpStagewise, RandomStageQpsEqualTheDensePathWithActiveBounds) {
     }
     ++compared;
     ASSERT_EQ(rd.status, nlp::SolveStatus::kConverged) << "trial " << trial << ": " << rd.message;
+    // Every QP must solve, also with a stage holding more working constraints than its
+    // inputs (the regularised block and the refinement).
+    EXPECT_EQ(rs.status, nlp::SolveStatus::kConverged) << "trial " << trial << ": " << rs.message;
     if (rs.status != nlp::SolveStatus::kConverged) {
-      // A stage with more working constraints than its freedom (section 14's limit): the
-      // QPs stop early (counted, not compared).
       ++stopped;
       continue;
     }
+    crowded += max_stage_activity(*qp, rd) > 2 ? 1 : 0;
     EXPECT_EQ(rs.counters.sparse_linear_algebra, 2);
     EXPECT_EQ(rd.counters.sparse_linear_algebra, 0);
     const double scale = 1.0 + rd.x.lpNorm<Eigen::Infinity>();
@@ -162,10 +184,13 @@ TEST(GpsqpStagewise, RandomStageQpsEqualTheDensePathWithActiveBounds) {
   // The global variable both at its bound and free (the border with and without a bound).
   EXPECT_GE(global_active, 3);
   EXPECT_GE(global_positive, 2);
-  // The comparison covers the hard case: binding bounds and binding stage rows.
-  std::printf("%d of 40 compared, %d stopped by a singular stage block\n", compared - stopped,
-              stopped);
-  EXPECT_GE(compared - stopped, 15);
+  // The comparison covers the hard case: binding bounds and binding stage rows, and
+  // stages with more active constraints than inputs (2).
+  std::printf("%d of 40 compared, %d not converged, %d with a stage of > 2 active constraints\n",
+              compared - stopped, stopped, crowded);
+  EXPECT_EQ(stopped, 0);
+  EXPECT_GE(compared, 35);
+  EXPECT_GE(crowded, 10);
   EXPECT_GE(with_bounds, 15);
   EXPECT_GE(with_rows, 5);
 }

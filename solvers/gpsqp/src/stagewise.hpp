@@ -36,12 +36,17 @@ class StagewiseKkt {
   void clear_working_set();
   const std::vector<Index>& working(Index k) const { return stages_[uz(k)].active; }
 
-  // Factors the stages whose block changed (and all before them); false when a block is
-  // numerically singular (a dependent working set or a Hessian singular on its null space).
+  // Factors the stages whose block changed (and all before them). A block singular with
+  // working inequalities is factored regularised (stagewise_kkt.cpp); false when it stays
+  // singular (dependent equalities, or a Hessian singular on the null space).
   bool factor(const QpData& qp);
   // The EQP on the working set: H x + c = A_W' y, A_W x = b_W (b: the active bound of
   // each working constraint, the equalities' value); x and y (size dim + rows, zero off W).
-  void solve(const QpData& qp, const std::vector<int>& sigma, Vector& x, Vector& y);
+  // With a regularised stage (factor()), iterative refinement on the exact system; false
+  // when it does not converge (the working set is dependent globally, not only in a stage).
+  bool solve(const QpData& qp, const std::vector<int>& sigma, Vector& x, Vector& y);
+  // Stages factored with the -delta I regularisation (statistics, tests).
+  long regularised_factorizations() const { return regularised_; }
   long factorizations() const { return factorizations_; }
 
  private:
@@ -56,17 +61,30 @@ class StagewiseKkt {
     Matrix x;                    // D_k^{-1} E_k
     std::vector<Index> perm;     // LU row pivots
     Vector r, z;                 // right-hand side, D_k^{-1} r~_k, then y_k
+    double delta = 0.0;          // -delta on its working inequality slots (0: exact block)
     Index size() const { return static_cast<Index>(vars.size() + eq_rows.size() + active.size()); }
     Index nv() const { return static_cast<Index>(vars.size()); }
   };
   // Constraint id of multiplier slot i of stage k.
   Index slot_id(const Stage& st, Index i) const;
   void assemble(Index k, const QpData& qp);
+  bool factor_stage(Index k, const QpData& qp);
+  // One block sweep: rx (stationarity, by variable), rw (by constraint id) -> x, y.
+  void sweep(const Vector& rx, const Vector& rw, Vector& x, Vector& y);
+  // rx = -c - H x + A_W' y, rw = b_W - A_W x (the exact system's residual); its max norm.
+  double residual(const QpData& qp, const std::vector<int>& sigma, const Vector& x,
+                  const Vector& y);
+  template <class F>
+  void for_each_working(F&& f) const;  // f(id) over every working id (equalities too)
   void normal_into(const QpData& qp, Index id, Index k, Index slot);
   bool lu(Stage& st);
   void lu_solve(const Stage& st, double* v) const;
   void lu_solve(const Stage& st, Eigen::Ref<Matrix> v) const;  // every column
   Stage& stage_or_global(Index k) { return k < 0 ? global_ : stages_[uz(k)]; }
+  void touch(Index k) {  // stage k's working set changed: try its exact block again
+    stage_or_global(k).delta = 0.0;
+    mark(k);
+  }
   void factor_border(bool stages_changed);  // Y = T^{-1} G, the global Schur complement
   void mark(Index k) {
     if (k < 0) global_dirty_ = true;
@@ -83,7 +101,10 @@ class StagewiseKkt {
   // local row, local col).
   std::vector<Index> h_stage_, h_block_, h_r_, h_c_;
   Index dirty_ = -1;  // stages 0..dirty_ need a new factor
-  long factorizations_ = 0;
+  long factorizations_ = 0, regularised_ = 0;
+  std::vector<Index> hess_row_, hess_col_;  // lower triangle, global indices
+  const Vector* hess_values_ = nullptr;     // those loaded by load_hessian
+  Vector rx_, rw_, dx_, dy_;                // refinement workspace
 };
 
 class StagewiseStrategy final : public QpStrategy {

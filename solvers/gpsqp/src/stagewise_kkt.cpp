@@ -12,6 +12,14 @@
 // Global variables g: [T G; G' K_g] with T the tridiagonal part; Y = T^{-1} G (|g|
 // block solves), D_g = K_g - G' Y, then y_g = D_g^{-1} (r_g - G' T^{-1} r_T) and
 // y_T = T^{-1} r_T - Y y_g.
+//
+// A stage's block is singular when its working rows are dependent within the stage
+// although not globally: with x_{k-1} fixed the dynamics leave the stage only its inputs,
+// so a working state bound beyond them needs the previous stage. Such a block is factored
+// with -delta I on its working inequality slots (the penalty form of those rows, which
+// the earlier stages then see in their cost-to-go) and solve() refines against the exact
+// system; the refinement contracts by ~delta |a|^-2 per step, |a| the (global) coupling
+// of the dependent combination, and does not converge for a globally dependent set.
 #include <algorithm>
 #include <cmath>
 
@@ -93,6 +101,12 @@ void StagewiseKkt::setup(const nlp::StageStructure& st, const nlp::ProblemStruct
     g.yg.setZero(cap, ng);
   }
   const std::size_t nnz = hess_row.size();
+  hess_row_ = hess_row;
+  hess_col_ = hess_col;
+  rx_.setZero(n_);
+  dx_.setZero(n_);
+  rw_.setZero(n_ + m);
+  dy_.setZero(n_ + m);
   h_stage_.assign(nnz, 0);
   h_block_.assign(nnz, 0);
   h_r_.assign(nnz, 0);
@@ -116,6 +130,7 @@ Index StagewiseKkt::stage_of_id(Index id) const {
 }
 
 void StagewiseKkt::load_hessian(const Vector& values) {
+  hess_values_ = &values;
   for (Stage& g : stages_) {
     g.h.setZero();
     g.hx.setZero();
@@ -149,18 +164,21 @@ void StagewiseKkt::load_hessian(const Vector& values) {
 void StagewiseKkt::add(Index id) {
   const Index k = stage_of_id(id);
   stage_or_global(k).active.push_back(id);
-  mark(k);
+  touch(k);
 }
 
 void StagewiseKkt::remove(Index id) {
   const Index k = stage_of_id(id);
   auto& a = stage_or_global(k).active;
   a.erase(std::find(a.begin(), a.end(), id));
-  mark(k);
+  touch(k);
 }
 
 void StagewiseKkt::clear_working_set() {
-  for (Stage& g : stages_) g.active.clear();
+  for (Stage& g : stages_) {
+    g.active.clear();
+    g.delta = 0.0;
+  }
   global_.active.clear();
   dirty_ = num_stages() - 1;
   global_dirty_ = true;
@@ -205,6 +223,8 @@ void StagewiseKkt::assemble(Index k, const QpData& qp) {
     g.g.topRows(nv) = g.hg;
   }
   for (Index i = nv; i < b; ++i) normal_into(qp, slot_id(g, i - nv), k, i);
+  const Index first_inequality = nv + static_cast<Index>(g.eq_rows.size());
+  for (Index i = first_inequality; i < b && g.delta > 0.0; ++i) g.d(i, i) = -g.delta;
   if (k + 1 < num_stages()) {
     const Stage& next = stages_[uz(k) + 1];
     const Index bn = next.size();
@@ -286,22 +306,36 @@ void StagewiseKkt::lu_solve(const Stage& st, double* v) const {
   m.triangularView<Eigen::Upper>().solveInPlace(x);
 }
 
+bool StagewiseKkt::factor_stage(Index k, const QpData& qp) {
+  Stage& g = stages_[uz(k)];
+  assemble(k, qp);
+  if (!lu(g)) {
+    // Dependent within the stage: the penalty form of its inequality rows. delta against
+    // the stage's own Hessian (not the cost-to-go, which reaches 1e12 in the OCP), so the
+    // penalty 1/delta dominates it and the refinement contracts fast.
+    if (g.delta > 0.0 || g.active.empty()) return false;
+    g.delta = 1e-10 * (1.0 + g.h.cwiseAbs().maxCoeff());
+    assemble(k, qp);
+    if (!lu(g)) return false;
+  }
+  regularised_ += g.delta > 0.0 ? 1 : 0;
+  if (k > 0) {
+    const Index b = g.size();
+    auto x = g.x.topRows(b);
+    x = g.e.topRows(b);
+    for (Index j = 0; j < b; ++j) x.row(j).swap(x.row(g.perm[uz(j)]));
+    const auto m = g.d.topLeftCorner(b, b);
+    m.triangularView<Eigen::UnitLower>().solveInPlace(x);
+    m.triangularView<Eigen::Upper>().solveInPlace(x);
+  }
+  return true;
+}
+
 bool StagewiseKkt::factor(const QpData& qp) {
   const bool stages_changed = dirty_ >= 0;
   const bool changed = stages_changed || global_dirty_;
   for (Index k = dirty_; k >= 0; --k) {
-    Stage& g = stages_[uz(k)];
-    assemble(k, qp);
-    if (!lu(g)) return false;  // dirty_ stays: the next factor starts here again
-    if (k > 0) {
-      const Index b = g.size();
-      auto x = g.x.topRows(b);
-      x = g.e.topRows(b);
-      for (Index j = 0; j < b; ++j) x.row(j).swap(x.row(g.perm[uz(j)]));
-      const auto m = g.d.topLeftCorner(b, b);
-      m.triangularView<Eigen::UnitLower>().solveInPlace(x);
-      m.triangularView<Eigen::Upper>().solveInPlace(x);
-    }
+    if (!factor_stage(k, qp)) return false;  // dirty_ stays: the next factor starts here
     dirty_ = k - 1;
   }
   if (border_ && changed) {
@@ -313,17 +347,72 @@ bool StagewiseKkt::factor(const QpData& qp) {
   return true;
 }
 
-void StagewiseKkt::solve(const QpData& qp, const std::vector<int>& sigma, Vector& x, Vector& y) {
+template <class F>
+void StagewiseKkt::for_each_working(F&& f) const {
+  for (const Stage& g : stages_) {
+    for (const Index r : g.eq_rows) f(n_ + r);
+    for (const Index id : g.active) f(id);
+  }
+  for (const Index id : global_.active) f(id);
+}
+
+bool StagewiseKkt::solve(const QpData& qp, const std::vector<int>& sigma, Vector& x, Vector& y) {
+  bool regularised = false;
+  for (const Stage& g : stages_) regularised = regularised || g.delta > 0.0;
+  rx_ = -qp.c;
+  double scale = 1.0 + rx_.lpNorm<Eigen::Infinity>();
+  for_each_working([&](Index id) {
+    rw_[id] = sigma[uz(id)] == -1 ? qp.hi(id) : qp.lo(id);  // equalities: lo == hi
+    scale = std::max(scale, 1.0 + std::abs(rw_[id]));
+  });
+  sweep(rx_, rw_, x, y);
+  if (!regularised) return true;
+  // Iterative refinement on the exact KKT system (the factor is of the regularised one).
+  for (int step = 0; step < 8; ++step) {
+    if (residual(qp, sigma, x, y) <= 1e-13 * scale) return true;
+    sweep(rx_, rw_, dx_, dy_);
+    x += dx_;
+    y += dy_;
+  }
+  return residual(qp, sigma, x, y) <= 1e-9 * scale;
+}
+
+double StagewiseKkt::residual(const QpData& qp, const std::vector<int>& sigma, const Vector& x,
+                              const Vector& y) {
+  // rx = -c - H x + A_W' y (y: the multipliers, = -w), rw = b_W - A_W x.
+  rx_ = -qp.c;
+  const Vector& hv = *hess_values_;
+  for (std::size_t e = 0; e < hess_row_.size(); ++e) {
+    const Index r = hess_row_[e], c = hess_col_[e];
+    const double v = hv[static_cast<Index>(e)];
+    rx_[r] -= v * x[c];
+    if (r != c) rx_[c] -= v * x[r];
+  }
+  double worst = 0.0;
+  for_each_working([&](Index id) {
+    const double b = sigma[uz(id)] == -1 ? qp.hi(id) : qp.lo(id);
+    if (id < n_) {
+      rx_[id] += y[id];
+      rw_[id] = b - x[id];
+    } else {
+      const Index r = id - n_;
+      for (Index q = qp.a.ptr[uz(r)]; q < qp.a.ptr[uz(r) + 1]; ++q) {
+        rx_[qp.a.idx[uz(q)]] += qp.a.val[q] * y[id];
+      }
+      rw_[id] = b - qp.a.dot(r, x.data());
+    }
+    worst = std::max(worst, std::abs(rw_[id]));
+  });
+  return std::max(worst, rx_.lpNorm<Eigen::Infinity>());
+}
+
+void StagewiseKkt::sweep(const Vector& rx, const Vector& rw, Vector& x, Vector& y) {
   const Index ns = num_stages();
   for (Index k = ns - 1; k >= 0; --k) {
     Stage& g = stages_[uz(k)];
     const Index b = g.size(), nv = g.nv();
-    for (Index l = 0; l < nv; ++l) g.r[l] = -qp.c[g.vars[uz(l)]];
-    for (Index i = nv; i < b; ++i) {
-      const Index id = slot_id(g, i - nv);
-      const int sg = sigma[uz(id)];
-      g.r[i] = sg == -1 ? qp.hi(id) : qp.lo(id);  // equalities: lo == hi
-    }
+    for (Index l = 0; l < nv; ++l) g.r[l] = rx[g.vars[uz(l)]];
+    for (Index i = nv; i < b; ++i) g.r[i] = rw[slot_id(g, i - nv)];
     if (k + 1 < ns) {
       const Stage& next = stages_[uz(k) + 1];
       const Index bn = next.size();
@@ -340,11 +429,8 @@ void StagewiseKkt::solve(const QpData& qp, const std::vector<int>& sigma, Vector
   y.setZero();
   if (border_) {
     const Index ng = global_.nv(), bg = global_.size();
-    for (Index l = 0; l < ng; ++l) global_.z[l] = -qp.c[global_.vars[uz(l)]];
-    for (Index i = ng; i < bg; ++i) {
-      const Index id = global_.active[uz(i - ng)];
-      global_.z[i] = sigma[uz(id)] == -1 ? qp.hi(id) : qp.lo(id);
-    }
+    for (Index l = 0; l < ng; ++l) global_.z[l] = rx[global_.vars[uz(l)]];
+    for (Index i = ng; i < bg; ++i) global_.z[i] = rw[global_.active[uz(i - ng)]];
     for (const Stage& g : stages_) {
       global_.z.head(ng).noalias() -= g.g.topRows(g.size()).transpose() * g.z.head(g.size());
     }

@@ -107,22 +107,18 @@ QpStatus StagewiseStrategy::iterate(const QpData& qp, Vector& d, QpCounters& qc)
       return QpStatus::kTimeBudget;
     }
     if (!at_minimiser) {
-      if (!kkt_.factor(qp)) {
-        // A blocking constraint independent of the working set can still leave its
-        // stage's block singular (more working rows in one stage than the stage's
-        // freedom, e.g. all of a joint's q, q' and u bounds at one step: the dynamics
-        // would need the previous stage). Stop at the feasible d reached so far, a
-        // descent step, as at the iteration cap (docs/gpsqp.md section 15).
+      if (!kkt_.factor(qp) || !kkt_.solve(qp, sigma_, x_, y_)) {
+        // A blocking constraint dependent on the working set globally (a stage-wise
+        // dependence alone is regularised and refined by the factorisation): stop at the
+        // feasible d reached so far, a descent step, as at the iteration cap.
         if (last_added < 0) return QpStatus::kNumerical;
         sigma_[uz(last_added)] = 0;
         active_.pop_back();
         kkt_.remove(last_added);
-        if (!kkt_.factor(qp)) return QpStatus::kNumerical;
-        kkt_.solve(qp, sigma_, x_, y_);  // multipliers of the last regular working set
-        return QpStatus::kIterationLimit;
+        if (!kkt_.factor(qp) || !kkt_.solve(qp, sigma_, x_, y_)) return QpStatus::kNumerical;
+        return QpStatus::kIterationLimit;  // y_: the last regular working set's multipliers
       }
       last_added = -1;
-      kkt_.solve(qp, sigma_, x_, y_);
       p_ = x_ - d;
       at_minimiser = p_.lpNorm<Eigen::Infinity>() <= 1e-13 * (1.0 + d.lpNorm<Eigen::Infinity>());
     }
