@@ -1,5 +1,5 @@
-// OcpHorizon/<gpsqp-condensed|gpsqp-structured>/hp:<hp>/warm (horizon.hpp; condensed to hp
-// 64, structured to 128). The
+// OcpHorizon/<gpsqp-condensed|gpsqp-reduced|gpsqp-structured>/hp:<hp>/warm (horizon.hpp;
+// condensed and reduced to hp 64, structured to 128). The
 // scenario's OCP without the position slacks (a global block the structured path does not
 // take; with them inactive the optimum is the same), no reference (Ipopt at hp 128 would
 // dominate the run): t_median_ms, t_p99_ms, SQP and QP iterations per solve.
@@ -10,6 +10,7 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "ppfc/control/ocp_driver.hpp"
 #include "ppfc/nlp/solver.hpp"
@@ -31,10 +32,14 @@ double quantile_of(std::vector<double> v, double p) {
   return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
 }
 
-void BM_OcpHorizon(benchmark::State& state, bool structured, int hp) {
+// condensed: the condensed formulation, dense path; reduced: the sparse formulation on the
+// null-space reduction of the dynamics (auto without the structured path); structured.
+enum class Kind { kCondensed, kReduced, kStructured };
+
+void BM_OcpHorizon(benchmark::State& state, Kind kind, int hp) {
   const Trajectory& t = trajectory();
-  auto oo = ocp_options(
-      hp, structured ? problems::Formulation::kSparse : problems::Formulation::kCondensed);
+  auto oo = ocp_options(hp, kind == Kind::kCondensed ? problems::Formulation::kCondensed
+                                                     : problems::Formulation::kSparse);
   oo.position_slack_penalty = 0.0;
   std::unique_ptr<problems::PpfcOcp> owned;
   try {
@@ -46,7 +51,10 @@ void BM_OcpHorizon(benchmark::State& state, bool structured, int hp) {
   problems::PpfcOcp& ocp = *owned;
   nlp::SolverOptions so = sim::make_solver_options(t.scenario.solver);
   so.hessian = nlp::HessianChoice::kGaussNewton;
-  so.backend["linear_solver"] = std::string(structured ? "structured" : "dense");
+  so.backend["linear_solver"] = std::string(kind == Kind::kStructured ? "structured"
+                                            : kind == Kind::kReduced  ? "auto"
+                                                                      : "dense");
+  if (kind == Kind::kReduced) so.backend["structured_min_stages"] = 0;
   auto solver = nlp::make_solver("gpsqp", so);
   control::OcpDriver driver(ocp);
   control::OcpSolution sol;
@@ -99,21 +107,26 @@ void BM_OcpHorizon(benchmark::State& state, bool structured, int hp) {
 }  // namespace
 
 void register_horizon_benchmarks(std::vector<PlannedBenchmark>& plan) {
-  for (const bool structured : {false, true}) {
+  const std::pair<Kind, const char*> kinds[] = {{Kind::kCondensed, "gpsqp-condensed"},
+                                                {Kind::kReduced, "gpsqp-reduced"},
+                                                {Kind::kStructured, "gpsqp-structured"}};
+  for (const auto& [kind, label] : kinds) {
+    const bool structured = kind == Kind::kStructured;
     for (const int hp : {8, 16, 32, 64, 128}) {
-      // The condensed form at hp 128 needs ~2 GiB (ocp.memory_limit_mib refuses it).
+      // The condensed form at hp 128 needs ~2 GiB (ocp.memory_limit_mib refuses it); the
+      // reduction's dense null-space basis grows alike.
       if (!structured && hp > 64) continue;
-      const std::string kind = structured ? "gpsqp-structured" : "gpsqp-condensed";
-      const std::string name = "OcpHorizon/" + kind + "/hp:" + std::to_string(hp) + "/warm";
+      const std::string kind_name = std::string("OcpHorizon/") + label;
+      const std::string name = kind_name + "/hp:" + std::to_string(hp) + "/warm";
       // Solves per benchmark: fewer where a condensed solve takes 0.1-1 s.
       const int states = hp <= 16 ? 60 : hp <= 32 ? 30 : (structured ? 20 : hp <= 64 ? 8 : 3);
-      benchmark::RegisterBenchmark(name.c_str(), BM_OcpHorizon, structured, hp)
+      benchmark::RegisterBenchmark(name.c_str(), BM_OcpHorizon, kind, hp)
           ->UseManualTime()
           ->Iterations(states)
           ->Unit(benchmark::kMillisecond);
       const double x = hp / 16.0;
       const double ms = structured ? 1.0 * x : 0.5 * x * x * x;
-      plan.push_back({name, "OcpHorizon/" + kind, 0.4 + 1e-3 * (states + 1) * ms, 0});
+      plan.push_back({name, kind_name, 0.4 + 1e-3 * (states + 1) * ms, 0});
     }
   }
 }

@@ -8,6 +8,8 @@
 #include <cmath>
 #include <cstdlib>
 #include <random>
+#include <stdexcept>
+#include <string>
 
 #include "ppfc/control/ocp_driver.hpp"
 #include "ppfc/nlp/solver.hpp"
@@ -167,6 +169,32 @@ TEST(GpsqpOcp, StructuredPathMatchesIpoptAtSeveralHorizons) {
     EXPECT_GE(o.matched, 10) << "hp " << hp;
     EXPECT_EQ(o.capped, 0) << "hp " << hp;
   }
+}
+
+TEST(GpsqpOcp, StructuredPathSolvesBeyondTheCondensedReach) {
+  // hp 128 (2688 variables): the condensed form would need ~2 GiB and is refused with a
+  // message naming it (ocp.memory_limit_mib); the structured path solves it. Cold states
+  // along the raster against Ipopt; the long horizon reaches joint limits, so stages hold
+  // more working bounds than inputs (the regularised blocks).
+  problems::OcpOptions oo;
+  oo.formulation = problems::Formulation::kCondensed;
+  oo.hp = 128;
+  try {
+    problems::PpfcOcp too_big(ppfc::testing::printing_panda(), ppfc::testing::cylinder_raster(),
+                              oo);
+    ADD_FAILURE() << "the condensed form at hp 128 was not refused";
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("condensed"), std::string::npos) << what;
+    EXPECT_NE(what.find("128"), std::string::npos) << what;
+  }
+  const auto o = run(problems::Formulation::kSparse, "structured", 3, 1e-8, 128);
+  std::printf("hp 128: ");
+  report(o);
+  EXPECT_EQ(o.converged, 3);
+  EXPECT_EQ(o.capped, 0);
+  EXPECT_EQ(o.compared, o.matched);
+  EXPECT_GE(o.compared, 2);
 }
 
 // Receding horizon along the raster: 60 periods, the state follows u_1 through the

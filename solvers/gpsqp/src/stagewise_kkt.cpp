@@ -310,11 +310,12 @@ bool StagewiseKkt::factor_stage(Index k, const QpData& qp) {
   Stage& g = stages_[uz(k)];
   assemble(k, qp);
   if (!lu(g)) {
-    // Dependent within the stage: the penalty form of its inequality rows. delta against
-    // the stage's own Hessian (not the cost-to-go, which reaches 1e12 in the OCP), so the
-    // penalty 1/delta dominates it and the refinement contracts fast.
+    // Dependent within the stage: the penalty form of its inequality rows. delta absolute
+    // (the slots' columns are unit bounds and rows): above the pivot test's 1e-13 of a
+    // unit column, and small against the cross-stage coupling of the dependent
+    // combination, so that the refinement contracts by ~1e-3 per step (section 15).
     if (g.delta > 0.0 || g.active.empty()) return false;
-    g.delta = 1e-10 * (1.0 + g.h.cwiseAbs().maxCoeff());
+    g.delta = 1e-10;
     assemble(k, qp);
     if (!lu(g)) return false;
   }

@@ -59,9 +59,9 @@ struct GpsqpOptions {
   // "structured": the stage-wise KKT factorisation (docs/gpsqp.md section 15) for a
   // problem that declares its stages (nlp/stages.hpp), linearly constrained, with an
   // exact or Gauss-Newton Hessian; "auto" takes it for such a problem from this many
-  // stages (0, the default: never; the crossover is not measured yet and the path stops
-  // early on stages with more working constraints than freedom, docs/gpsqp.md 14).
-  int structured_min_stages = 0;
+  // stages (0: never). 16: the crossover against the null-space reduction measured on
+  // the OCP's sparse formulation (bench_solve OcpHorizon, docs/gpsqp.md 15).
+  int structured_min_stages = 16;
 
   // --- QP (active-set) --------------------------------------------------------------
   // When to take a projected-gradient (Cauchy) step before the active-set iterations:
