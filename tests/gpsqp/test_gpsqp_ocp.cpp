@@ -174,8 +174,8 @@ TEST(GpsqpOcp, StructuredPathMatchesIpoptAtSeveralHorizons) {
 TEST(GpsqpOcp, StructuredPathSolvesBeyondTheCondensedReach) {
   // hp 128 (2688 variables): the condensed form would need ~2 GiB and is refused with a
   // message naming it (ocp.memory_limit_mib); the structured path solves it. Cold states
-  // along the raster against Ipopt; the long horizon reaches joint limits, so stages hold
-  // more working bounds than inputs (the regularised blocks).
+  // along the raster against Ipopt (2: Ipopt takes ~2 s each); the long horizon reaches joint
+  // limits, so stages hold more working bounds than inputs (the regularised blocks).
   problems::OcpOptions oo;
   oo.formulation = problems::Formulation::kCondensed;
   oo.hp = 128;
@@ -188,13 +188,13 @@ TEST(GpsqpOcp, StructuredPathSolvesBeyondTheCondensedReach) {
     EXPECT_NE(what.find("condensed"), std::string::npos) << what;
     EXPECT_NE(what.find("128"), std::string::npos) << what;
   }
-  const auto o = run(problems::Formulation::kSparse, "structured", 3, 1e-8, 128);
+  const auto o = run(problems::Formulation::kSparse, "structured", 2, 1e-8, 128);
   std::printf("hp 128: ");
   report(o);
-  EXPECT_EQ(o.converged, 3);
+  EXPECT_EQ(o.converged, 2);
   EXPECT_EQ(o.capped, 0);
   EXPECT_EQ(o.compared, o.matched);
-  EXPECT_GE(o.compared, 2);
+  EXPECT_GE(o.compared, 1);
 }
 
 // Receding horizon along the raster: 60 periods, the state follows u_1 through the
