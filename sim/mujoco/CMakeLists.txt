@@ -17,6 +17,6 @@ if(NOT TARGET ppfc_dep::mujoco)
   target_link_libraries(ppfc_dep::mujoco INTERFACE ${PPFC_MUJOCO_LIBRARY})
 endif()
 ppfc_add_library(sim_mujoco
-  SOURCES src/mujoco_model.cpp src/mujoco_plant.cpp src/mujoco_factory.cpp
+  SOURCES src/mujoco_model.cpp src/mujoco_surface.cpp src/mujoco_plant.cpp src/mujoco_factory.cpp
   PUBLIC_DEPS ppfc::sim
   PRIVATE_DEPS ppfc_dep::mujoco)

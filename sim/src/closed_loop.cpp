@@ -213,6 +213,7 @@ ClosedLoop::RunState::RunState(const ClosedLoop& loop)
       max_periods(static_cast<long>(std::floor(loop.scenario_.simulation.duration / dt)) + 1),
       previous_cmd(robot->qd()),
       ramp(robot->qd()) {
+  sensor.set_ray_caster(robot->ray_caster());  // a physics plant's own geometry
   const Scenario& sc = loop.scenario_;
   sum.scenario = sc.name;
   sum.controller = to_string(kind);
@@ -364,7 +365,12 @@ control::Measurement ClosedLoop::measure(RunState& state, double t) const {
   m.process.reading = reading.value;
   m.process.reading_age = std::max(0.0, t - reading.time);
   if (state.force_sensor) {
-    state.contact = state.force_sensor->measure(t, position, axis);
+    if (state.robot->simulates_contact()) {
+      const PlantContact c = state.robot->contact();
+      state.contact = state.force_sensor->measure(c.contact, c.penetration, c.force);
+    } else {
+      state.contact = state.force_sensor->measure(t, position, axis);
+    }
     m.process.reading_valid = true;
     m.process.reading_stale = false;
     m.process.reading = state.contact.force;

@@ -75,7 +75,16 @@ SensorReading DistanceSensor::ideal(double time, const Eigen::Vector3d& tool_poi
   double t = 0.0;
   Eigen::Vector3d hit;
   Eigen::Vector3d normal;
-  if (surface_->signed_distance(tool_point) < 0.0) {
+  if (caster_ != nullptr) {
+    if (!caster_->cast(tool_point, n, t, hit)) {
+      r.status = ReadingStatus::kNoHit;
+      return r;
+    }
+    if (t < 0.0 && !options_.report_penetration) {
+      r.status = ReadingStatus::kInside;
+      return r;
+    }
+  } else if (surface_->signed_distance(tool_point) < 0.0) {
     // Inside the true surface: the entry point lies behind, along -n.
     if (!options_.report_penetration) {
       r.status = ReadingStatus::kInside;

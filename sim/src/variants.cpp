@@ -156,6 +156,17 @@ ContactReading ContactForceSensor::measure(double time, const Eigen::Vector3d& t
   return c;
 }
 
+ContactReading ContactForceSensor::measure(bool contact, double penetration, double force) {
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  const double noise = gauss(rng_);
+  ContactReading c;
+  c.contact = contact;
+  c.penetration = penetration;
+  c.force_true = force;
+  c.force = force + options_.noise_std * noise;
+  return c;
+}
+
 // --------------------------------------------------------------------- process metrics
 void ProcessMonitor::add(double dt, bool in_statistics, const Eigen::Vector3d& axis,
                          const Eigen::Vector3d& e, const Eigen::Vector3d& n_d, double lateral_error,

@@ -45,4 +45,6 @@ endif()
 if(TARGET ppfc_sim_mujoco)
   ppfc_add_test(ppfc_mujoco_plant_tests SOURCES test_mujoco_plant.cpp
     LIBS ppfc::sim_mujoco ppfc::sim ppfc::solvers ppfc_dep::mujoco)
+  ppfc_add_test(ppfc_mujoco_surface_tests SOURCES test_mujoco_surface.cpp
+    LIBS ppfc::sim_mujoco ppfc::sim ppfc_dep::mujoco)
 endif()

@@ -9,10 +9,23 @@ namespace ppfc::sim {
 
 namespace {
 
-MujocoPlantOptions plant_options(const Scenario& s, const kinematics::Chain& chain) {
+// The polishing tool's contact sphere [m] (the pad's front: its centre this far behind
+// the TCP).
+constexpr double kToolRadius = 0.005;
+
+MujocoPlantOptions plant_options(const Scenario& s, const World& world) {
+  const kinematics::Chain& chain = world.chain;
   const PlantConfig& p = s.plant;
   MujocoPlantOptions o;
   o.model.timestep = s.simulation.dt;
+  // The true surface as MuJoCo geometry: the distance sensor's mj_ray; under a
+  // contact_force external controller the tool touches it, with the scenario's contact
+  // stiffness (the spring model of the kinematic plant).
+  o.model.surface = world.true_surface.get();
+  if (s.external_controller.kind == ExternalControllerKind::kContactForce) {
+    o.model.tool_contact.radius = kToolRadius;
+    o.model.tool_contact.stiffness = s.external_controller.stiffness;
+  }
   o.model.tool_mass = p.tool_mass;
   o.model.payload_mass = p.payload_mass;
   o.stiffness = p.stiffness;
@@ -47,7 +60,7 @@ MujocoPlantOptions plant_options(const Scenario& s, const kinematics::Chain& cha
 PlantFactory mujoco_plant_factory() {
   return [](const Scenario& s, const World& world) -> std::unique_ptr<Plant> {
     try {
-      return std::make_unique<MujocoPlant>(world.chain, world.q0, plant_options(s, world.chain));
+      return std::make_unique<MujocoPlant>(world.chain, world.q0, plant_options(s, world));
     } catch (const std::invalid_argument& e) {
       throw ScenarioError(std::string("plant: ") + e.what());
     }

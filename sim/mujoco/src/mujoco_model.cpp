@@ -10,6 +10,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "ppfc/sim/mujoco_surface.hpp"
+
 namespace ppfc::sim {
 
 namespace {
@@ -66,10 +68,18 @@ std::string point_mass(const char* name, double m, const Eigen::Vector3d& p) {
 
 std::string mjcf_from_chain(const kinematics::Chain& chain, const MujocoModelOptions& options) {
   std::ostringstream x;
+  // The tool's parameters win the contact (priority); solref is set after compiling
+  // (MujocoModel::set_tool_contact: it needs the compiled inverse masses).
+  const ToolContactOptions& tc = options.tool_contact;
+  const double d = tc.impedance;
+  const std::string contact = "condim=\"1\" solimp=\"" + numbers({d, d, 0.001, 0.5, 2.0}) + "\"";
+  MujocoSurfaceXml surface;
+  if (options.surface != nullptr) (void)mjcf_surface(*options.surface, contact, surface);
   x << "<mujoco model=\"ppfc_" << chain.robot_name() << "\">\n"
     << "<compiler angle=\"radian\" inertiafromgeom=\"false\"/>\n"
-    << "<option timestep=\"" << numbers({options.timestep}) << "\" gravity=\"0 0 -9.81\"/>\n"
-    << "<worldbody>\n";
+    << "<option timestep=\"" << numbers({options.timestep}) << "\" gravity=\"0 0 -9.81\"/>\n";
+  if (!surface.assets.empty()) x << "<asset>\n" << surface.assets << "</asset>\n";
+  x << "<worldbody>\n" << surface.geoms;
   const auto& joints = chain.joints();
   for (const kinematics::Joint& j : joints) {
     x << "<body name=\"" << j.link << "\" " << pose(j.origin) << ">\n"
@@ -84,6 +94,10 @@ std::string mjcf_from_chain(const kinematics::Chain& chain, const MujocoModelOpt
   // The tool: its frame at the TCP, its mass half-way between the flange and the TCP.
   const Eigen::Isometry3d flange_to_tcp = chain.tip_offset() * chain.tool();
   x << "<body name=\"tool\" " << pose(flange_to_tcp) << "><site name=\"tcp\"/>";
+  if (tc.radius > 0.0) {
+    x << "<geom name=\"tool\" type=\"sphere\" size=\"" << numbers({tc.radius}) << "\" pos=\"0 0 "
+      << numbers({-tc.radius}) << "\" priority=\"1\" " << contact << "/>";
+  }
   if (options.payload_mass > 0.0) {
     x << point_mass("payload", options.payload_mass, Eigen::Vector3d::Zero());
   }
@@ -114,6 +128,17 @@ MujocoModel::MujocoModel(const kinematics::Chain& chain, const MujocoModelOption
   if (!model_) throw std::runtime_error(std::string("MuJoCo refused the model: ") + error.data());
   data_ = mj_makeData(model_);
   tcp_site_ = mj_name2id(model_, mjOBJ_SITE, "tcp");
+  tool_geom_ = mj_name2id(model_, mjOBJ_GEOM, "tool");
+  has_surface_ = mj_name2id(model_, mjOBJ_GEOM, "surface_0") >= 0;
+  if (tool_geom_ >= 0) set_tool_contact(options.tool_contact);
+}
+
+void MujocoModel::set_tool_contact(const ToolContactOptions& c) {
+  const double a = model_->body_invweight0[2 * model_->geom_bodyid[tool_geom_]];
+  const double scale = a * (1.0 - c.impedance);
+  model_->geom_solref[mjNREF * tool_geom_] = -c.stiffness * scale;
+  model_->geom_solref[mjNREF * tool_geom_ + 1] =
+      -2.0 * c.damping_ratio * std::sqrt(c.stiffness / a) * scale;
 }
 
 MujocoModel::~MujocoModel() {

@@ -8,6 +8,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "ppfc/sim/mujoco_surface.hpp"
+
 namespace ppfc::sim {
 
 using Eigen::VectorXd;
@@ -24,6 +26,8 @@ namespace {
 MujocoModelOptions controller_model(const MujocoModelOptions& plant) {
   MujocoModelOptions o = plant;
   o.payload_mass = 0.0;  // not in the joint controller's model
+  o.surface = nullptr;   // nor the world
+  o.tool_contact.radius = 0.0;
   return o;
 }
 
@@ -34,6 +38,12 @@ void check(const MujocoPlantOptions& o, Eigen::Index n) {
   if (!(o.torque_rate_limit > 0.0)) fail("torque_rate_limit must be > 0");
   if (!(o.latency >= 0.0) || !std::isfinite(o.latency)) fail("latency must be >= 0");
   if (!(o.noise_q >= 0.0) || !(o.noise_qd >= 0.0)) fail("noise must be >= 0");
+  const ToolContactOptions& c = o.model.tool_contact;
+  if (!(c.radius >= 0.0) || !std::isfinite(c.radius)) fail("tool contact radius must be >= 0");
+  if (!(c.stiffness > 0.0) || !std::isfinite(c.stiffness) || !(c.damping_ratio >= 0.0) ||
+      !(c.impedance > 0.0 && c.impedance < 1.0)) {
+    fail("tool contact: stiffness > 0, damping_ratio >= 0 and impedance in (0, 1) expected");
+  }
   if (o.torque_limits.size() != n) fail("expected " + std::to_string(n) + " torque limits");
   if (!o.friction.empty() &&
       (o.friction.phi1.size() != n || o.friction.phi2.size() != n || o.friction.phi3.size() != n)) {
@@ -42,6 +52,20 @@ void check(const MujocoPlantOptions& o, Eigen::Index n) {
 }
 
 }  // namespace
+
+bool MujocoRayCaster::cast(const Eigen::Vector3d& p, const Eigen::Vector3d& n, double& t,
+                           Eigen::Vector3d& hit) const {
+  mjtByte groups[mjNGROUP] = {};
+  groups[kSurfaceGeomGroup] = 1;
+  const Eigen::Vector3d start = p - kBackoff * n;
+  int geom = -1;
+  const double s =
+      mj_ray(model_->model(), model_->data(), start.data(), n.data(), groups, 1, -1, &geom);
+  if (s < 0.0) return false;
+  t = s - kBackoff;
+  hit = p + t * n;
+  return true;
+}
 
 MujocoPlant::MujocoPlant(const kinematics::Chain& chain, const VectorXd& q0,
                          const MujocoPlantOptions& options)
@@ -74,6 +98,7 @@ MujocoPlant::MujocoPlant(const kinematics::Chain& chain, const VectorXd& q0,
   control(std::numeric_limits<double>::infinity());
   figures_ = {};
   sense();
+  sense_contact();
 }
 
 void MujocoPlant::sense() {
@@ -94,6 +119,23 @@ void MujocoPlant::sense() {
     q_meas_ += h * queue_[(head_ + k) % queue_.size()];
   }
   qd_meas_ = queue_[(head_ + queue_.size() - 1) % queue_.size()];  // the newest
+}
+
+void MujocoPlant::sense_contact() {
+  const int tool = plant_.tool_geom();
+  if (tool < 0) return;
+  const mjModel* m = plant_.model();
+  const mjData* d = plant_.data();
+  contact_ = {};
+  for (int i = 0; i < d->ncon; ++i) {
+    const mjContact& c = d->contact[i];
+    if (c.geom1 != tool && c.geom2 != tool) continue;
+    mjtNum f[6];
+    mj_contactForce(m, d, i, f);
+    contact_.force += f[0];  // the normal force (contact frame x)
+    contact_.penetration = std::max(contact_.penetration, -c.dist);
+    contact_.contact = true;
+  }
 }
 
 // The impedance law on the controller's own model at the plant's state; `h`: the time
@@ -175,6 +217,7 @@ StepReport MujocoPlant::step(const VectorXd& qd_cmd, double dt_step) {
     mj_step(m, d);
     time_ += h;
     sense();
+    sense_contact();
     monitor_.sample(q_, qd_, h, rep);
   }
   return rep;

@@ -14,6 +14,7 @@
 #include <memory>
 
 #include "ppfc/kinematics/chain.hpp"
+#include "ppfc/sim/sensor.hpp"
 
 namespace ppfc::sim {
 
@@ -98,6 +99,14 @@ struct PlantFigures {
   long torque_rate_limited = 0;  // (sample, joint) pairs clipped by the torque-rate limit
 };
 
+// The contact of the tool with the true surface as a physics plant computes it (the
+// MuJoCo plant's contact of its tool geometry), after the last step.
+struct PlantContact {
+  bool contact = false;
+  double penetration = 0.0;  // [m] deepest
+  double force = 0.0;        // [N] total normal force on the tool
+};
+
 class Plant {
  public:
   virtual ~Plant() = default;
@@ -114,6 +123,13 @@ class Plant {
   [[nodiscard]] virtual double command_delay() const { return 0.0; }
   [[nodiscard]] virtual const JointLimitMonitor& limits() const = 0;
   [[nodiscard]] virtual PlantFigures figures() const { return {}; }
+  /// The plant's own ray cast onto the true surface, for the distance sensor (null: the
+  /// closed loop casts on ppfc's true surface; the kinematic plant).
+  [[nodiscard]] virtual const RayCaster* ray_caster() const { return nullptr; }
+  /// Whether contact() is the plant's (the closed loop's contact_force sensor reads it
+  /// instead of its spring model).
+  [[nodiscard]] virtual bool simulates_contact() const { return false; }
+  [[nodiscard]] virtual PlantContact contact() const { return {}; }
   /// Robot-side velocity command saturations: steps, and the worst ratio.
   [[nodiscard]] virtual long saturated_steps() const = 0;
 };

@@ -42,6 +42,17 @@ struct SensorOptions {
   void validate() const;
 };
 
+/// A physics plant's own ray cast onto its true-surface geometry (the MuJoCo plant's
+/// mj_ray, ppfc/sim/mujoco_plant.hpp): the signed distance t along the unit axis n from
+/// p to the surface (t < 0: p is inside, the entry point lies |t| behind along -n) and
+/// the hit point p + t n; false: no hit. Replaces ppfc's own cast on the true surface.
+class RayCaster {
+ public:
+  virtual ~RayCaster() = default;
+  [[nodiscard]] virtual bool cast(const Eigen::Vector3d& p, const Eigen::Vector3d& n, double& t,
+                                  Eigen::Vector3d& hit) const = 0;
+};
+
 enum class ReadingStatus { kOk, kNoHit, kOutOfRange, kInside, kDropout, kNone };
 const char* to_string(ReadingStatus status);
 
@@ -70,6 +81,10 @@ class DistanceSensor {
   [[nodiscard]] SensorReading ideal(double time, const Eigen::Vector3d& tool_point,
                                     const Eigen::Vector3d& tool_axis) const;
 
+  /// Casts the rays with `caster` (a physics plant's; it must outlive the sensor)
+  /// instead of on the true surface; null: the true surface again.
+  void set_ray_caster(const RayCaster* caster) { caster_ = caster; }
+
   [[nodiscard]] const SensorReading& last() const { return last_; }
   [[nodiscard]] long samples() const { return samples_; }
   [[nodiscard]] long calls() const { return calls_; }
@@ -79,6 +94,7 @@ class DistanceSensor {
 
  private:
   const Surface* surface_;
+  const RayCaster* caster_ = nullptr;
   SensorOptions options_;
   std::mt19937_64 rng_;
   SensorReading last_;

@@ -82,6 +82,9 @@ class ContactForceSensor {
   ContactForceSensor(const Surface& true_surface, const ContactForceOptions& options);
   ContactReading measure(double time, const Eigen::Vector3d& tool_point,
                          const Eigen::Vector3d& tool_axis);
+  /// The same noise on a contact a physics plant computed (its penetration [m] and
+  /// normal force [N]) instead of the spring's.
+  ContactReading measure(bool contact, double penetration, double force);
 
  private:
   const Surface* surface_;

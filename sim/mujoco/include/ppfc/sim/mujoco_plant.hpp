@@ -47,6 +47,20 @@ struct MujocoPlantOptions {
   Eigen::VectorXd jerk_limits;  // for the limit counters (empty: the chain's)
 };
 
+// The distance sensor's ray by mj_ray on the true-surface geom group only (the robot's
+// own geoms, the tool, are not seen). It starts kBackoff behind p along -n, so that a
+// tool point inside the surface reads its (negative) penetration: t = hit - kBackoff.
+class MujocoRayCaster final : public RayCaster {
+ public:
+  static constexpr double kBackoff = 0.05;  // [m] deepest penetration read
+  explicit MujocoRayCaster(const MujocoModel& model) : model_(&model) {}
+  [[nodiscard]] bool cast(const Eigen::Vector3d& p, const Eigen::Vector3d& n, double& t,
+                          Eigen::Vector3d& hit) const override;
+
+ private:
+  const MujocoModel* model_;
+};
+
 class MujocoPlant final : public Plant {
  public:
   /// Throws std::invalid_argument for a chain without inertial data (naming the link)
@@ -64,6 +78,16 @@ class MujocoPlant final : public Plant {
   [[nodiscard]] PlantFigures figures() const override { return figures_; }
   [[nodiscard]] long saturated_steps() const override { return saturated_steps_; }
 
+  /// mj_ray onto the true surface's geoms (null without them): see MujocoRayCaster.
+  [[nodiscard]] const RayCaster* ray_caster() const override {
+    return plant_.has_surface() ? &caster_ : nullptr;
+  }
+  [[nodiscard]] bool simulates_contact() const override {
+    return plant_.tool_geom() >= 0 && plant_.has_surface();
+  }
+  /// The tool geom's contacts of the last timestep (mj_contactForce's normal forces).
+  [[nodiscard]] PlantContact contact() const override { return contact_; }
+
   /// The torque applied in the last timestep [N m] (after the limits).
   [[nodiscard]] const Eigen::VectorXd& torque() const { return tau_; }
   [[nodiscard]] const MujocoModel& plant_model() const { return plant_; }
@@ -72,10 +96,13 @@ class MujocoPlant final : public Plant {
  private:
   void control(double h);  // one joint-controller period: tau_ from the reference
   void sense();            // q_, qd_ and the noisy measurement from the plant's data
+  void sense_contact();    // contact_ from the plant's contacts
 
   MujocoPlantOptions options_;
   MujocoModel plant_;  // the true arm (with the payload)
   MujocoModel model_;  // the joint controller's model of it (without)
+  MujocoRayCaster caster_{plant_};
+  PlantContact contact_;
   JointLimitMonitor monitor_;
   Eigen::VectorXd qd_max_;
   Eigen::VectorXd q_, qd_, q_meas_, qd_meas_;
