@@ -22,6 +22,7 @@
 #include "ppfc/sim/robot.hpp"
 #include "ppfc/sim/sensor.hpp"
 #include "ppfc/sim/variants.hpp"
+#include "shared_dir.hpp"
 
 namespace {
 
@@ -230,6 +231,36 @@ TEST(MujocoPlant, TheToolContactHasTheScenariosStiffnessAndItsForceIsMeasured) {
   free.step(Eigen::VectorXd::Zero(7), 0.01);
   EXPECT_FALSE(free.contact().contact);
   EXPECT_EQ(free.contact().force, 0.0);
+}
+
+}  // namespace
+
+namespace {
+
+TEST(MujocoClosedLoop, PolishingHoldsTenNewtonsByMujocosContact) {
+  // scenarios/polishing.json on the MuJoCo plant, the first 20 s (issue 18's acceptance
+  // on the whole path: force error RMS <= 1 N at 10 N, in contact >= 99 %; measured
+  // 0.062 N and 100 %, docs/simulation.md).
+  ppfc::sim::Scenario sc =
+      ppfc::sim::load_scenario(ppfc::testing::source_dir() / "scenarios" / "polishing.json");
+  sc.plant.kind = ppfc::sim::PlantKind::kMujoco;
+  sc.simulation.duration = 20.0;
+  ppfc::sim::RunOptions ro;
+  ro.plants[ppfc::sim::PlantKind::kMujoco] = ppfc::sim::mujoco_plant_factory();
+  ro.record_timing = false;
+  ppfc::sim::ClosedLoop loop(sc, ro);
+  const ppfc::sim::RunSummary s = loop.run();
+  EXPECT_EQ(s.plant, "mujoco");
+  EXPECT_LE(s.process_metrics.at("force_error_rms_N"), 1.0);
+  EXPECT_GE(s.process_metrics.at("contact_fraction"), 0.99);
+  EXPECT_LE(s.lateral_error_mm.rms, 0.01);
+  EXPECT_EQ(s.joint_limit_violations, 0);
+  EXPECT_EQ(s.plant_figures.torque_limit_violations, 0);
+  // MuJoCo's contact keeps the scenario's stiffness (5 N/mm) in the loop: the tool point
+  // sits F / k_c inside the true surface, as the plant's ray reads it (negative).
+  const ppfc::sim::PeriodRecord& last = loop.records().back();
+  EXPECT_NEAR(last.contact_force, 10.0, 1.0);
+  EXPECT_NEAR(-last.height_true, last.contact_force / 5000.0, 2e-4);
 }
 
 }  // namespace
