@@ -206,6 +206,23 @@ TEST(MujocoPlant, TheSensorReadsThePlantsRayLikePpfcsOnTheTrueSurface) {
   EXPECT_GT(ours.ideal(0.0, d.position, d.axis).value, 0.0045);  // tilted: longer than 4 mm
 }
 
+TEST(MujocoPlant, ThePlantsRayKeepsTheSensorsInsideAndNoHitStatuses) {
+  const PlaneUnderTool w(-0.003);  // the TCP 3 mm inside
+  ppfc::sim::MujocoPlant plant(w.chain, w.q0, w.options(0.0));
+  ppfc::sim::SensorOptions so;
+  so.noise_std = 0.0;
+  ppfc::sim::DistanceSensor sensor(*w.plane, so);
+  sensor.set_ray_caster(plant.ray_caster());
+  EXPECT_NEAR(sensor.ideal(0.0, w.tcp, w.axis).value, -0.003, 1e-9);
+  so.report_penetration = false;
+  ppfc::sim::DistanceSensor strict(*w.plane, so);
+  strict.set_ray_caster(plant.ray_caster());
+  EXPECT_EQ(strict.ideal(0.0, w.tcp, w.axis).status, ppfc::sim::ReadingStatus::kInside);
+  // Looking away from the plane (from outside): no hit.
+  EXPECT_EQ(sensor.ideal(0.0, w.tcp - 0.01 * w.axis, -w.axis).status,
+            ppfc::sim::ReadingStatus::kNoHit);
+}
+
 TEST(MujocoPlant, TheToolContactHasTheScenariosStiffnessAndItsForceIsMeasured) {
   // The plane 2 mm into the tool: the arm's impedance pushes back until it balances.
   const PlaneUnderTool w(-0.002);
