@@ -58,7 +58,7 @@ const vec = (flat, i) => new THREE.Vector3(flat[3 * i], flat[3 * i + 1], flat[3 
 
 // ---- scene, camera, controls
 const host = document.getElementById('scene');
-const renderer = new THREE.WebGLRenderer({ antialias: true });
+const renderer = new THREE.WebGLRenderer({ ...window.ppfcEarlyGl, antialias: true });
 renderer.setPixelRatio(window.devicePixelRatio);
 host.appendChild(renderer.domElement);
 performance.mark('ppfc-webgl-context');
@@ -98,8 +98,10 @@ function surfaceGeometry(grid) {
   g.computeVertexNormals();
   return g;
 }
+// Lambert (diffuse) shading throughout: the surfaces are matte, and its shaders compile
+// several times faster than the physically based ones in software WebGL.
 const trueSurface = new THREE.Mesh(surfaceGeometry(data.surfaces.true),
-  new THREE.MeshStandardMaterial({ color: 0xd9c7a3, roughness: 0.9, side: THREE.DoubleSide,
+  new THREE.MeshLambertMaterial({ color: 0xd9c7a3, side: THREE.DoubleSide,
     polygonOffset: true, polygonOffsetFactor: 1, polygonOffsetUnits: 1 }));
 const nominalSurface = new THREE.Mesh(surfaceGeometry(data.surfaces.nominal),
   new THREE.MeshBasicMaterial({ color: 0x5577aa, wireframe: true, transparent: true,
@@ -167,9 +169,9 @@ scene.add(glyphs);
 // ---- the robot: a cylinder between consecutive joint-frame origins, a sphere at each
 const robot = new THREE.Group();
 const perFrame = data.robot.points_per_frame;
-const linkMaterial = new THREE.MeshStandardMaterial({ color: 0x8a8f99, transparent: true,
+const linkMaterial = new THREE.MeshLambertMaterial({ color: 0x8a8f99, transparent: true,
   opacity: 0.45, depthWrite: false });
-const jointMaterial = new THREE.MeshStandardMaterial({ color: 0x3d4350, transparent: true,
+const jointMaterial = new THREE.MeshLambertMaterial({ color: 0x3d4350, transparent: true,
   opacity: 0.6, depthWrite: false });
 const unitCylinder = new THREE.CylinderGeometry(1, 1, 1, 20);  // along y, centred
 const links = [];
@@ -236,7 +238,9 @@ function format(x, digits = 3) {
 }
 
 function drawLegend(e) {
-  const ctx = legend.getContext('2d');
+  // Drawn by the CPU (willReadFrequently): an accelerated 2D canvas would add its own
+  // rasterization to the GPU's queue ahead of the scene's first drawing.
+  const ctx = legend.getContext('2d', { willReadFrequently: true });
   const w = legend.width;
   ctx.clearRect(0, 0, w, legend.height);
   for (let x = 0; x < w - 20; ++x) {
