@@ -11,6 +11,7 @@ const wallStart = Date.now();
 const phase = (what) => console.log(`     ${((Date.now() - wallStart) / 1000).toFixed(1)} s: ${what}`);
 import { spawn, spawnSync } from 'node:child_process';
 import fs from 'node:fs';
+import os from 'node:os';
 import { createRequire } from 'node:module';
 import path from 'node:path';
 import zlib from 'node:zlib';
@@ -308,6 +309,14 @@ check(changed > 0.1 * compared,
   `pixels around the tool changed between the screenshots: ${changed} of ${compared} (> 10 %)`);
 
 phase('checks done');
+// ---- the load time is reported: the page's own mark of its first drawing, relative to
+// navigation. Only a generous bound (a hung page, not a slow machine): the CI machine is
+// shared, and its load decides the wall time (docs/view.md, load time).
+const firstDrawingMs = marks['ppfc-first-drawing'];
+check(Number.isFinite(firstDrawingMs) && firstDrawingMs > 0 && firstDrawingMs < 45000,
+  `navigation to first drawing reported: ${firstDrawingMs} ms (page mark ppfc-first-drawing; ` +
+  'bound 45 s, not a speed test)');
+
 // ---- the console
 check(consoleErrors.length === 0, `console errors: ${consoleErrors.length}` +
   (consoleErrors.length ? `\n  ${consoleErrors.join('\n  ')}` : ''));
@@ -316,7 +325,8 @@ console.log(`view.html ${(pageBytes / 1e6).toFixed(2)} MB, ${count} frames; load
   `${loadMs} ms (navigation to first drawing, software WebGL), browser CPU ${loadCpu.toFixed(2)} s ` +
   'to then; page marks [ms]: ' +
   JSON.stringify(marks) + `; main-thread task time ${(1e3 * metrics.TaskDuration).toFixed(0)} ms ` +
-  `(script ${(1e3 * metrics.ScriptDuration).toFixed(0)} ms)`);
+  `(script ${(1e3 * metrics.ScriptDuration).toFixed(0)} ms); load average ` +
+  os.loadavg().map((x) => x.toFixed(2)).join(', '));
 clearTimeout(killer);
 socket.close();
 browser.kill();
