@@ -120,6 +120,23 @@ macro(ppfc_find_nanoflann)
   endif()
 endmacro()
 
+# MuJoCo (libmujoco-dev), the physics of ppfc::sim_mujoco. Debian's libmujoco-dev 2.2.2
+# ships a mujocoConfig.cmake whose target names a missing include folder
+# (/usr/include/libqhull_r/): CMake refuses it. The header and the library are found
+# directly instead.
+macro(ppfc_find_mujoco)
+  if(NOT TARGET ppfc_dep::mujoco)
+    find_path(PPFC_MUJOCO_INCLUDE_DIR mujoco/mujoco.h)
+    find_library(PPFC_MUJOCO_LIBRARY mujoco)
+    if(NOT PPFC_MUJOCO_INCLUDE_DIR OR NOT PPFC_MUJOCO_LIBRARY)
+      ppfc_dependency_missing("MuJoCo (mujoco/mujoco.h, libmujoco; Debian: libmujoco-dev)")
+    endif()
+    add_library(ppfc_dep::mujoco INTERFACE IMPORTED GLOBAL)
+    target_include_directories(ppfc_dep::mujoco SYSTEM INTERFACE ${PPFC_MUJOCO_INCLUDE_DIR})
+    target_link_libraries(ppfc_dep::mujoco INTERFACE ${PPFC_MUJOCO_LIBRARY})
+  endif()
+endmacro()
+
 # What each component needs of the outside world (the ppfc components it builds on are
 # listed in ppfcConfig.cmake.in).
 set(PPFC_COMPONENT_DEPENDENCIES_nlp eigen)
@@ -130,6 +147,7 @@ set(PPFC_COMPONENT_DEPENDENCIES_gpsqp eigen cholmod)
 set(PPFC_COMPONENT_DEPENDENCIES_solvers)
 set(PPFC_COMPONENT_DEPENDENCIES_control eigen)
 set(PPFC_COMPONENT_DEPENDENCIES_sim json embree nanoflann)
+set(PPFC_COMPONENT_DEPENDENCIES_sim_mujoco mujoco)
 
 macro(ppfc_find_all_dependencies)
   foreach(_dep eigen ipopt cholmod urdfdom tinyxml json embree nanoflann)

@@ -14,6 +14,7 @@
 #include "command.hpp"
 #include "ppfc/problems/variants.hpp"
 #include "ppfc/sim/campaign.hpp"
+#include "ppfc/sim/mujoco_plant.hpp"
 #include "simulate_flags.hpp"
 
 namespace {
@@ -42,6 +43,8 @@ CLI::Validator finite_range(double lo, double hi) {
 struct CampaignCliOptions {
   ppfc::sim::CampaignOptions campaign;
   std::string segment_switching;  // empty: the scenario's
+  std::string plant;              // overrides plant.kind (of --plant-from's or the default)
+  std::string plant_from;         // a scenario file whose plant section every run uses
   std::string out;
   std::string save_scenarios = "failed";  // which runs' scenarios go to --out: failed, all, none
   bool no_faults = false;
@@ -55,6 +58,14 @@ int run_campaign_command(CampaignCliOptions o) {
     o.campaign.segment_switching = ppfc::sim::parse_enum<ppfc::problems::SegmentSwitching>(
         o.segment_switching, "--segment-switching");
   }
+  if (!o.plant_from.empty()) {
+    o.campaign.plant =
+        ppfc::sim::load_scenario(o.plant_from, ppfc::problems::builtin_term_registry()).plant;
+  }
+  if (!o.plant.empty()) {
+    o.campaign.plant.kind = ppfc::sim::parse_enum<ppfc::sim::PlantKind>(o.plant, "--plant");
+  }
+  o.campaign.plants[ppfc::sim::PlantKind::kMujoco] = ppfc::sim::mujoco_plant_factory();
   if (o.robot.any()) {
     // Read and checked as a scenario would be (links, tool, start postures, limits).
     o.campaign.robot_from =
@@ -128,6 +139,14 @@ const ppfc::app::CommandRegistration kCampaign{ppfc::app::Command{
       sub.add_option("--segment-switching", o->segment_switching,
                      "Algorithm 1's switching rule (default: the scenario's)")
           ->check(CLI::IsMember({"end_plane", "bisector"}));
+      sub.add_option("--plant", o->plant,
+                     "What the commands drive: kinematic (default) or mujoco (the arm's "
+                     "dynamics behind its 1 kHz joint controller); overrides --plant-from's kind")
+          ->check(CLI::IsMember({"kinematic", "mujoco"}));
+      sub.add_option("--plant-from", o->plant_from,
+                     "Scenario file whose plant section (kind, payload, latency, friction, "
+                     "torque limits, noise) every run uses")
+          ->check(CLI::ExistingFile);
       ppfc::app::add_robot_flags(sub, o->robot);
       sub.add_option("--out", o->out, "Folder for campaign.csv and campaign.json");
       sub.add_option("--save-scenarios", o->save_scenarios,

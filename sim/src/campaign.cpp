@@ -154,6 +154,9 @@ Scenario random_scenario(const CampaignOptions& o, int index, CampaignRun& drawn
     s.simulation.duration = o.max_duration;
     s.simulation.settling_time = std::min(s.simulation.settling_time, 0.5 * o.max_duration);
   }
+  // Not drawn: the same plant for every run, its noise stream per run.
+  s.plant = o.plant;
+  if (s.plant.kind != PlantKind::kKinematic) s.plant.seed = run_seed(drawn.seed ^ o.plant.seed, 0);
   // Drawn last, so that the other draws of run i do not depend on the share.
   if (o.limit_binding_share > 0.0 && uniform(0.0, 1.0) < o.limit_binding_share) {
     const int j = pick(static_cast<int>(s.simulation.start.seed.size()));
@@ -169,6 +172,7 @@ CampaignRun run_campaign_run(const CampaignOptions& o, int index) {
   try {
     RunOptions ro;
     ro.keep_records = false;
+    ro.plants = o.plants;
     ClosedLoop loop(sc, ro);
     drawn.started = true;
     drawn.path_length_mm = 1e3 * loop.world().path.length();
@@ -223,6 +227,8 @@ CampaignSummary summarize(const std::vector<CampaignRun>& runs) {
     c.velocity_limit_violations += s.velocity_limit_violations;
     c.acceleration_limit_violations += s.acceleration_limit_violations;
     c.nonfinite_commands += s.nonfinite_commands;
+    c.torque_limit_violations += s.plant_figures.torque_limit_violations;
+    c.worst_torque_ratio = std::max(c.worst_torque_ratio, s.plant_figures.max_torque_ratio);
     c.worst_lateral_mm = std::max(c.worst_lateral_mm, s.lateral_error_mm.max_abs);
     c.worst_lateral_rms_mm = std::max(c.worst_lateral_rms_mm, s.lateral_error_mm.rms);
     c.worst_axis_deg = std::max(c.worst_axis_deg, s.axis_error_deg.max_abs);
@@ -255,7 +261,7 @@ std::string campaign_table(const CampaignSummary& c, const CampaignOptions& o) {
   std::ostringstream os;
   os << std::fixed;
   os << "campaign: " << c.runs << " runs, seed " << o.seed << ", solver " << o.solver
-     << (o.faults ? ", with injected faults" : "") << "\n";
+     << (o.faults ? ", with injected faults" : "") << ", plant " << to_string(o.plant.kind) << "\n";
   const RobotConfig robot = o.robot_from ? o.robot_from->robot : default_scenario().robot;
   os << "  robot                   " << robot.urdf << " (" << robot.base_link << " to "
      << robot.tip_link << ")\n";
@@ -269,6 +275,10 @@ std::string campaign_table(const CampaignSummary& c, const CampaignOptions& o) {
      << ")\n";
   os << "  worst joint-limit margin " << std::setprecision(4) << c.worst_joint_margin << " rad\n";
   os << "  non-finite commands     " << c.nonfinite_commands << "\n";
+  if (o.plant.kind != PlantKind::kKinematic) {
+    os << "  torque-limit clips      " << c.torque_limit_violations << " (worst |tau| / tau_max "
+       << std::setprecision(3) << c.worst_torque_ratio << std::setprecision(4) << ")\n";
+  }
   os << "  worst |lateral error|   " << c.worst_lateral_mm << " mm (worst RMS "
      << c.worst_lateral_rms_mm << " mm)\n";
   os << "  worst |axis error|      " << c.worst_axis_deg << " deg\n";
@@ -301,6 +311,7 @@ std::string campaign_json(const CampaignSummary& c, const CampaignOptions& o) {
   j["seed"] = o.seed;
   j["solver"] = o.solver;
   j["faults_injected"] = o.faults;
+  j["plant"] = to_string(o.plant.kind);
   j["robot"] = o.robot_from ? o.robot_from->robot.urdf : default_scenario().robot.urdf;
   j["started"] = c.started;
   j["completed"] = c.completed;
@@ -311,6 +322,10 @@ std::string campaign_json(const CampaignSummary& c, const CampaignOptions& o) {
   j["acceleration_limit_violations"] = c.acceleration_limit_violations;
   j["worst_joint_limit_margin_rad"] = c.worst_joint_margin;
   j["nonfinite_commands"] = c.nonfinite_commands;
+  if (o.plant.kind != PlantKind::kKinematic) {
+    j["torque_limit_violations"] = c.torque_limit_violations;
+    j["worst_torque_ratio"] = c.worst_torque_ratio;
+  }
   j["worst_lateral_error_mm"] = c.worst_lateral_mm;
   j["worst_lateral_rms_mm"] = c.worst_lateral_rms_mm;
   j["worst_axis_error_deg"] = c.worst_axis_deg;

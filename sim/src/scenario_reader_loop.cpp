@@ -125,6 +125,11 @@ void read_plant(Reader r, PlantConfig& c) {
   r.number("torque_rate_limit", c.torque_rate_limit, kPositive, "must be > 0");
   r.number("friction_scale", c.friction_scale, kNonNegative, "must be >= 0");
   r.boolean("friction_compensation", c.friction_compensation);
+  if (r.has("friction_model_scale")) {
+    double scale = 0.0;
+    r.number("friction_model_scale", scale, kNonNegative, "must be >= 0");
+    c.friction_model_scale = scale;
+  }
   r.number("latency_periods", c.latency_periods, kNonNegative, "must be >= 0");
   r.number("noise_q", c.noise_q, kNonNegative, "must be >= 0");
   r.number("noise_qd", c.noise_qd, kNonNegative, "must be >= 0");

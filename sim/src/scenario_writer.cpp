@@ -312,6 +312,7 @@ void write_loop_sections(const Scenario& s, ojson& j) {
                        {"noise_q", c.noise_q},
                        {"noise_qd", c.noise_qd},
                        {"seed", c.seed}};
+    if (c.friction_model_scale) j["plant"]["friction_model_scale"] = *c.friction_model_scale;
   }
   if (!s.faults.empty()) {
     ojson f = ojson::array();

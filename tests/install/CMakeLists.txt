@@ -16,5 +16,6 @@ add_test(NAME install.examples_build_against_installed_package
     -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
     "-DCXX_FLAGS=${_example_flags}"
     -DCHECK_HEADERS=$<IF:$<BOOL:${PPFC_SANITIZE}>,OFF,ON>
+    -DWITH_MUJOCO=$<IF:$<TARGET_EXISTS:ppfc_sim_mujoco>,ON,OFF>
     -P ${CMAKE_CURRENT_SOURCE_DIR}/install_and_build_examples.cmake)
 set_tests_properties(install.examples_build_against_installed_package PROPERTIES TIMEOUT 900)

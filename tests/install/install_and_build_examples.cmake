@@ -1,7 +1,8 @@
 # cmake -P script: install BUILD_DIR to WORK_DIR/prefix; configure and build against it
 # SOURCE_DIR/examples (running every example executable), the components check (a
-# consumer of nlp + gpsqp only, on a machine without the other dependencies) and the
-# header check (every public header compiles on its own), and the tutorial's plugin.
+# consumer of nlp + gpsqp only, on a machine without the other dependencies), the MuJoCo
+# component (WITH_MUJOCO), the header check (every public header compiles on its own)
+# and the tutorial's plugin.
 file(REMOVE_RECURSE ${WORK_DIR})
 set(prefix ${WORK_DIR}/prefix)
 execute_process(COMMAND ${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${prefix}
@@ -44,6 +45,15 @@ foreach(exe components_hs071 components_registry)
     message(FATAL_ERROR "${exe} failed (${rc})")
   endif()
 endforeach()
+# The MuJoCo plant as a component (find_package(ppfc COMPONENTS sim_mujoco)), where the
+# build has it (WITH_MUJOCO).
+if(WITH_MUJOCO)
+  build_against_package(mujoco ${tests_install}/mujoco ${WORK_DIR}/mujoco)
+  execute_process(COMMAND ${WORK_DIR}/mujoco/mujoco_component_hold RESULT_VARIABLE rc)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "mujoco_component_hold failed (${rc})")
+  endif()
+endif()
 # The tutorial's plugin, extracted verbatim from docs/tutorial-new-cost-term.md, built
 # against the package and run by the installed program: the scenario naming its term is
 # refused without --plugin and runs with it.

@@ -43,6 +43,17 @@ endif()
 
 # The MuJoCo plant (issue 18, docs/simulation.md "Plants").
 if(TARGET ppfc_sim_mujoco)
-  ppfc_add_test(ppfc_mujoco_plant_tests SOURCES test_mujoco_plant.cpp
-    LIBS ppfc::sim_mujoco ppfc::sim ppfc::solvers ppfc_dep::mujoco)
+  ppfc_add_test(ppfc_mujoco_plant_tests SOURCES test_mujoco_plant.cpp test_mujoco_campaign.cpp
+    test_mujoco_mismatch.cpp
+    LIBS ppfc::sim_mujoco ppfc::sim ppfc::solvers ppfc_dep::mujoco nlohmann_json::nlohmann_json)
+  if(TARGET ppfc_cli)
+    ppfc_add_test(ppfc_mujoco_cli_tests SOURCES test_mujoco_campaign_cli.cpp
+      LIBS nlohmann_json::nlohmann_json)
+    add_dependencies(ppfc_mujoco_cli_tests ppfc_cli)
+    target_compile_definitions(ppfc_mujoco_cli_tests PRIVATE PPFC_CLI="$<TARGET_FILE:ppfc_cli>")
+    # `ppfc campaign --plant mujoco`: no run crosses a limit, throws or commands non-finite.
+    add_test(NAME campaign.mujoco_campaign_is_safe
+      COMMAND ppfc_cli campaign --runs 2 --seed 11 --plant mujoco --quiet)
+    set_tests_properties(campaign.mujoco_campaign_is_safe PROPERTIES TIMEOUT 900)
+  endif()
 endif()

@@ -9,6 +9,17 @@ namespace ppfc::sim {
 
 namespace {
 
+// The identified Panda friction (Gaz et al. 2019), phi1 (the torque amplitude) x scale.
+JointFriction panda_friction(double scale) {
+  const auto& f = kinematics::kPandaFriction;
+  const Eigen::Index n = kinematics::kPandaJoints;
+  JointFriction out;
+  out.phi1 = scale * Eigen::Map<const Eigen::VectorXd>(f.phi1.data(), n);
+  out.phi2 = Eigen::Map<const Eigen::VectorXd>(f.phi2.data(), n);
+  out.phi3 = Eigen::Map<const Eigen::VectorXd>(f.phi3.data(), n);
+  return out;
+}
+
 MujocoPlantOptions plant_options(const Scenario& s, const kinematics::Chain& chain) {
   const PlantConfig& p = s.plant;
   MujocoPlantOptions o;
@@ -26,13 +37,16 @@ MujocoPlantOptions plant_options(const Scenario& s, const kinematics::Chain& cha
   }
   o.torque_rate_limit = p.torque_rate_limit;
   // The identified friction belongs to the embedded Panda; other arms have none.
-  if (s.robot.urdf == "embedded:panda" && n == kinematics::kPandaJoints && p.friction_scale > 0.0) {
-    const auto& f = kinematics::kPandaFriction;
-    o.friction.phi1 = p.friction_scale * Eigen::Map<const Eigen::VectorXd>(f.phi1.data(), n);
-    o.friction.phi2 = Eigen::Map<const Eigen::VectorXd>(f.phi2.data(), n);
-    o.friction.phi3 = Eigen::Map<const Eigen::VectorXd>(f.phi3.data(), n);
+  if (s.robot.urdf == "embedded:panda" && n == kinematics::kPandaJoints) {
+    if (p.friction_scale > 0.0) o.friction = panda_friction(p.friction_scale);
+    // A model scale of its own: the joint controller compensates another friction.
+    if (p.friction_model_scale) {
+      o.friction_model = panda_friction(*p.friction_model_scale);
+    }
   }
-  o.friction_compensation = p.friction_compensation;
+  // A model scale of 0 is no model (an empty one would read as "the plant's").
+  o.friction_compensation =
+      p.friction_compensation && !(p.friction_model_scale && *p.friction_model_scale == 0.0);
   o.latency = p.latency_periods * s.ocp.dt;
   o.noise_q = p.noise_q;
   o.noise_qd = p.noise_qd;

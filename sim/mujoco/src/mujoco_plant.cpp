@@ -35,9 +35,10 @@ void check(const MujocoPlantOptions& o, Eigen::Index n) {
   if (!(o.latency >= 0.0) || !std::isfinite(o.latency)) fail("latency must be >= 0");
   if (!(o.noise_q >= 0.0) || !(o.noise_qd >= 0.0)) fail("noise must be >= 0");
   if (o.torque_limits.size() != n) fail("expected " + std::to_string(n) + " torque limits");
-  if (!o.friction.empty() &&
-      (o.friction.phi1.size() != n || o.friction.phi2.size() != n || o.friction.phi3.size() != n)) {
-    fail("expected " + std::to_string(n) + " friction parameters per kind");
+  for (const JointFriction* f : {&o.friction, &o.friction_model}) {
+    if (!f->empty() && (f->phi1.size() != n || f->phi2.size() != n || f->phi3.size() != n)) {
+      fail("expected " + std::to_string(n) + " friction parameters per kind");
+    }
   }
 }
 
@@ -110,8 +111,10 @@ void MujocoPlant::control(double h) {
   }
   mj_forward(m, c);  // M(q) and b(q, q') of the controller's model
   mj_mulM(m, c, mtau_.data(), acc_.data());
-  if (!options_.friction.empty() && options_.friction_compensation) {
-    options_.friction.torque(qd_ref_, friction_);
+  const JointFriction& model =
+      options_.friction_model.empty() ? options_.friction : options_.friction_model;
+  if (!model.empty() && options_.friction_compensation) {
+    model.torque(qd_ref_, friction_);
   } else {
     friction_.setZero();
   }

@@ -42,6 +42,13 @@ struct CampaignOptions {
   // [s] > 0: each run's simulation.duration is at most this (its settling time at most
   // half of it): a short smoke campaign. The draws do not change. 0: the full 120 s.
   double max_duration = 0.0;
+  // The plant of every run (docs/simulation.md "Plants"; `ppfc campaign --plant`,
+  // `--plant-from`): not drawn, so the other draws of run i do not depend on it. A
+  // physics plant's noise seed is derived from run i's seed and plant.seed.
+  PlantConfig plant;
+  // The factories of the plants plant.kind may name besides "kinematic"
+  // (RunOptions::plants; the MuJoCo plant: ppfc::sim_mujoco's mujoco_plant_factory()).
+  std::map<PlantKind, PlantFactory> plants;
 };
 
 // What was drawn for one run, and how it went.
@@ -68,6 +75,10 @@ struct CampaignSummary {
   // reported per run only: it is counted, not enforced).
   long velocity_limit_violations = 0, acceleration_limit_violations = 0;
   long nonfinite_commands = 0;
+  // A physics plant's torque figures (PlantFigures; 0 on the kinematic plant): the
+  // (1 ms sample, joint) pairs clipped to the torque limit, the worst |tau| / tau_max.
+  long torque_limit_violations = 0;
+  double worst_torque_ratio = 0.0;
   double worst_lateral_mm = 0.0, worst_axis_deg = 0.0, worst_height_mm = 0.0;  // max |.|
   double worst_lateral_rms_mm = 0.0;
   // Largest |mean tool speed - v_d| / v_d over the completed runs with a speed window [%].

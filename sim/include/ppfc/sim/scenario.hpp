@@ -266,9 +266,12 @@ struct PlantConfig {
   double torque_rate_limit = 1000.0;  // [N m/s]
   double friction_scale = 1.0;        // x the identified Panda friction (0: none)
   bool friction_compensation = true;  // the joint controller compensates the friction model
-  double latency_periods = 1.0;       // command latency [control periods, ocp.dt]
-  double noise_q = 1e-6;              // [rad] standard deviation of the measured q
-  double noise_qd = 1e-4;             // [rad/s] of the measured q'
+  // x the identified friction in the joint controller's model (a friction mismatch
+  // study); unset: friction_scale (the controller knows the plant's friction).
+  std::optional<double> friction_model_scale;
+  double latency_periods = 1.0;  // command latency [control periods, ocp.dt]
+  double noise_q = 1e-6;         // [rad] standard deviation of the measured q
+  double noise_qd = 1e-4;        // [rad/s] of the measured q'
   std::uint64_t seed = 1;
 };
 

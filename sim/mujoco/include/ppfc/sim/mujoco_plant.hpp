@@ -37,7 +37,10 @@ struct MujocoPlantOptions {
   double torque_rate_limit = 1000.0;  // [N m/s]
   JointFriction friction;             // the plant's
   bool friction_compensation = true;  // the controller adds `friction`'s torque at q'_r
-  double latency = 0.01;              // [s] command latency (rounded to timesteps)
+  // The friction model the controller compensates with; empty: `friction` (it knows the
+  // plant's). Another one is a friction mismatch.
+  JointFriction friction_model;
+  double latency = 0.01;  // [s] command latency (rounded to timesteps)
   // The controller's predictor: the measured state is advanced over the latency by the
   // commands still in flight (the controller sent them, so it knows them).
   bool latency_compensation = true;
