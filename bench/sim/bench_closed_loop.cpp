@@ -58,8 +58,8 @@ void plant_period(benchmark::State& state, bool mujoco) {
   const sim::World world = sim::build_world(sc);
   std::unique_ptr<sim::Plant> plant =
       mujoco ? sim::mujoco_plant_factory()(sc, world) : sim::make_kinematic_plant(sc, world);
-  Eigen::VectorXd cmd = Eigen::VectorXd::Zero(world.chain.num_joints());
-  cmd[0] = 1e-3;  // slow enough to stay far from every limit for the whole benchmark
+  // Slow enough to stay far from every limit for the whole benchmark.
+  const Eigen::VectorXd cmd = Eigen::VectorXd::Constant(world.chain.num_joints(), 1e-4);
   for (auto _ : state) benchmark::DoNotOptimize(plant->step(cmd, sc.ocp.dt));
 }
 

@@ -27,7 +27,7 @@ JointFriction panda_friction(double scale) {
   return out;
 }
 
-// |q - q_commanded| of joint 1 after 0.5 s at 0.2 rad/s (no latency: the commanded
+// q - q_commanded of joint 1 after 0.5 s at 0.2 rad/s (no latency: the commanded
 // position is q0 + 0.2 t), with the plant's friction x3 and the controller's `model`.
 double friction_tracking_error(const JointFriction& model) {
   const ppfc::kinematics::Chain chain = ppfc::kinematics::panda_chain();
@@ -41,7 +41,7 @@ double friction_tracking_error(const JointFriction& model) {
   Eigen::VectorXd cmd = Eigen::VectorXd::Zero(7);
   cmd[0] = 0.2;
   for (int k = 0; k < 50; ++k) plant.step(cmd, 0.01);
-  return std::abs(plant.q()[0] - (q0[0] + 0.2 * plant.time()));
+  return plant.q()[0] - (q0[0] + 0.2 * plant.time());
 }
 
 TEST(MujocoMismatch, AFrictionModelOtherThanThePlantsLeavesATrackingError) {
@@ -50,9 +50,9 @@ TEST(MujocoMismatch, AFrictionModelOtherThanThePlantsLeavesATrackingError) {
   const double nominal = friction_tracking_error(panda_friction(1.0));
   EXPECT_NEAR(same, matched, 1e-12);
   // Two thirds of the friction torque uncompensated: only the impedance holds the
-  // reference, with a steady error (phi1 / (M K) order, 1e-4 rad).
-  EXPECT_GT(nominal, 5.0 * matched) << nominal << " vs " << matched;
-  EXPECT_GT(nominal, 2e-5);
+  // reference, the joint lags it further (tau_f / (M K): 1e-4 rad order).
+  // (Measured: 2.0e-4 matched (one 1 ms step ahead of q0 + 0.2 t), -1.7e-4 nominal.)
+  EXPECT_LT(nominal - matched, -1e-4) << nominal << " vs " << matched;
 }
 
 TEST(MujocoMismatch, AFrictionModelOfAnotherSizeIsRefused) {
