@@ -110,8 +110,9 @@ TEST(RealTimeIteration, IpoptRefusesRealTimeIterations) {
   ipopt->prepare(su.ocp->problem(), r, nlp::StartPoint::kPrimal);
   EXPECT_EQ(r.status, nlp::SolveStatus::kInvalidOption);
   EXPECT_NE(r.message.find("real-time"), std::string::npos) << r.message;
-  EXPECT_THROW(control::PpfcController(su.ocp, nlp::make_solver("ipopt"), nullptr,
-                                       control::ControllerOptions{control::SolveMode::kRealTime}),
+  control::ControllerOptions rti;
+  rti.solve_mode = control::SolveMode::kRealTime;
+  EXPECT_THROW(control::PpfcController(su.ocp, nlp::make_solver("ipopt"), nullptr, rti),
                std::invalid_argument);
 }
 
