@@ -78,17 +78,25 @@ endmacro()
 # TinyXML 2.6 (the parser urdfdom reads with, libtinyxml-dev): kinematics reads a URDF's
 # joint graph with it before urdfdom does (kinematics/src/urdf_precheck.cpp). No CMake
 # package; its pkg-config file adds nothing to a plain header and library search.
-macro(ppfc_find_tinyxml)
-  if(NOT TARGET ppfc_dep::tinyxml)
-    find_path(PPFC_TINYXML_INCLUDE_DIR tinyxml.h)
-    find_library(PPFC_TINYXML_LIBRARY tinyxml)
-    if(NOT PPFC_TINYXML_INCLUDE_DIR OR NOT PPFC_TINYXML_LIBRARY)
-      ppfc_dependency_missing("TinyXML (tinyxml.h, libtinyxml)")
+# A library found by its header and its file alone, as the imported target
+# ppfc_dep::<name> (PPFC_<NAME>_INCLUDE_DIR, PPFC_<NAME>_LIBRARY in the cache).
+macro(ppfc_find_header_and_library name header library what)
+  if(NOT TARGET ppfc_dep::${name})
+    string(TOUPPER ${name} _ppfc_upper)
+    find_path(PPFC_${_ppfc_upper}_INCLUDE_DIR ${header})
+    find_library(PPFC_${_ppfc_upper}_LIBRARY ${library})
+    if(NOT PPFC_${_ppfc_upper}_INCLUDE_DIR OR NOT PPFC_${_ppfc_upper}_LIBRARY)
+      ppfc_dependency_missing("${what}")
     endif()
-    add_library(ppfc_dep::tinyxml INTERFACE IMPORTED GLOBAL)
-    target_include_directories(ppfc_dep::tinyxml SYSTEM INTERFACE ${PPFC_TINYXML_INCLUDE_DIR})
-    target_link_libraries(ppfc_dep::tinyxml INTERFACE ${PPFC_TINYXML_LIBRARY})
+    add_library(ppfc_dep::${name} INTERFACE IMPORTED GLOBAL)
+    target_include_directories(ppfc_dep::${name} SYSTEM
+      INTERFACE ${PPFC_${_ppfc_upper}_INCLUDE_DIR})
+    target_link_libraries(ppfc_dep::${name} INTERFACE ${PPFC_${_ppfc_upper}_LIBRARY})
   endif()
+endmacro()
+
+macro(ppfc_find_tinyxml)
+  ppfc_find_header_and_library(tinyxml tinyxml.h tinyxml "TinyXML (tinyxml.h, libtinyxml)")
 endmacro()
 
 macro(ppfc_find_json)
@@ -125,16 +133,8 @@ endmacro()
 # (/usr/include/libqhull_r/): CMake refuses it. The header and the library are found
 # directly instead.
 macro(ppfc_find_mujoco)
-  if(NOT TARGET ppfc_dep::mujoco)
-    find_path(PPFC_MUJOCO_INCLUDE_DIR mujoco/mujoco.h)
-    find_library(PPFC_MUJOCO_LIBRARY mujoco)
-    if(NOT PPFC_MUJOCO_INCLUDE_DIR OR NOT PPFC_MUJOCO_LIBRARY)
-      ppfc_dependency_missing("MuJoCo (mujoco/mujoco.h, libmujoco; Debian: libmujoco-dev)")
-    endif()
-    add_library(ppfc_dep::mujoco INTERFACE IMPORTED GLOBAL)
-    target_include_directories(ppfc_dep::mujoco SYSTEM INTERFACE ${PPFC_MUJOCO_INCLUDE_DIR})
-    target_link_libraries(ppfc_dep::mujoco INTERFACE ${PPFC_MUJOCO_LIBRARY})
-  endif()
+  ppfc_find_header_and_library(mujoco mujoco/mujoco.h mujoco
+    "MuJoCo (mujoco/mujoco.h, libmujoco; Debian: libmujoco-dev)")
 endmacro()
 
 # What each component needs of the outside world (the ppfc components it builds on are
