@@ -194,6 +194,21 @@ await send('Log.enable');
 await send('Performance.enable');
 await send('Emulation.setDeviceMetricsOverride',
   { width: 900, height: 620, deviceScaleFactor: 1, mobile: false });
+// The browser's own start first: headless Chromium starts its GPU process and SwiftShader
+// at the first WebGL context of the session, about 1 s at idle whatever the page. A user
+// opens view.html in a browser that is already running, so an empty page creates one
+// WebGL context before the measured navigation (docs/view.md, load time).
+const warmed = Date.now();
+await send('Page.navigate', { url: 'data:text/html,<canvas id="c"></canvas>' });
+await waitFor('Page.loadEventFired');
+const firstContextMs = await evaluate(`(() => { const t = performance.now();
+  const gl = document.getElementById('c').getContext('webgl2');
+  gl.clearColor(1, 1, 1, 1); gl.clear(gl.COLOR_BUFFER_BIT); gl.finish();
+  return Math.round(performance.now() - t); })()`);
+const warmMs = Date.now() - warmed;
+events.length = 0;  // waitFor below must not see the empty page's load event
+phase(`browser warmed: first WebGL context ${firstContextMs} ms (GPU process start)`);
+
 const startTime = 1.0;
 const opened = Date.now();
 await send('Page.navigate', { url: `file://${path.resolve(page)}#t=${startTime}&error=axis` });
@@ -322,8 +337,8 @@ check(consoleErrors.length === 0, `console errors: ${consoleErrors.length}` +
   (consoleErrors.length ? `\n  ${consoleErrors.join('\n  ')}` : ''));
 
 console.log(`view.html ${(pageBytes / 1e6).toFixed(2)} MB, ${count} frames; loaded and drawn in ` +
-  `${loadMs} ms (navigation to first drawing, software WebGL), browser CPU ${loadCpu.toFixed(2)} s ` +
-  'to then; page marks [ms]: ' +
+  `${loadMs} ms (navigation to first drawing, software WebGL, browser warmed in ${warmMs} ms), ` +
+  `browser CPU ${loadCpu.toFixed(2)} s to then; page marks [ms]: ` +
   JSON.stringify(marks) + `; main-thread task time ${(1e3 * metrics.TaskDuration).toFixed(0)} ms ` +
   `(script ${(1e3 * metrics.ScriptDuration).toFixed(0)} ms); load average ` +
   os.loadavg().map((x) => x.toFixed(2)).join(', '));
