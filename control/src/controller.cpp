@@ -87,6 +87,14 @@ PpfcController::PpfcController(std::shared_ptr<problems::PpfcOcp> ocp,
   lower_.setZero(n_);
   upper_.setZero(n_);
   wanted_.setZero(n_);
+  jerk_ = options_.jerk_limits.size() == 0 ? chain_.jerk_limits() : options_.jerk_limits;
+  if (jerk_.size() != n_ || !(jerk_.array() > 0.0).all()) {
+    throw std::invalid_argument("PPFC controller: jerk_limits: expected " + std::to_string(n_) +
+                                " values > 0 (+inf: none)");
+  }
+  if (!(options_.interpolation_step > 0.0) || !std::isfinite(options_.interpolation_step)) {
+    throw std::invalid_argument("PPFC controller: interpolation_step must be finite and > 0");
+  }
   twist_.setZero(6);
   jn_.setZero(n_);
   if (!(options_.stall_time > 0.0) || !std::isfinite(options_.stall_time)) {
@@ -300,7 +308,13 @@ const VectorXd& PpfcController::update(const Measurement& m) {
   if (status_.mode == ControlMode::kStopped) qd_c_.setZero();
   wanted_ = qd_c_ + qd_dec_;
   // The limits, keeping the tool velocity along n (joint_limits.hpp).
-  status_.nonviable_joints = safe_command_bounds(chain_, m.q, m.qd, dt_, lower_, upper_);
+  status_.nonviable_joints = safe_command_bounds(chain_, m.q, m.qd, dt_, u_prev_, jerk_,
+                                                 options_.interpolation_step, lower_, upper_);
+  // Where the plan's acceleration change is beyond J h (the clamp then cuts it).
+  for (int a = 0; a < n_; ++a) {
+    const double change = (wanted_[a] - m.qd[a]) / dt_ - u_prev_[a];
+    if (std::abs(change) > jerk_[a] * options_.interpolation_step) ++status_.jerk_limited_joints;
+  }
   const CorrectionResult limited = limit_keeping_normal(lower_, upper_, wanted_, jn_, cmd_);
   // Once more on the sum, then the limits again: the clamp's interval always holds the
   // command actually sent, so a motion faster than the cap is braked as hard as the
@@ -320,7 +334,8 @@ const VectorXd& PpfcController::update(const Measurement& m) {
     if (!status_.message.empty()) status_.message += "; ";
     status_.message += why;
   }
-  // The input actually applied this period, for the input-rate term of the next solve.
+  // The input actually applied this period, for the input-rate term of the next solve and
+  // the next jerk bound (the acceleration of the ramp the robot interface makes of it).
   u_prev_ = (cmd_ - m.qd) / dt_;
   if (!u_prev_.allFinite()) u_prev_.setZero();
   if (options_.solve_mode == SolveMode::kRealTime) prepare_next(m);

@@ -57,31 +57,93 @@ double upper_command(double q, double v0, double q_max, double a_max, double dt,
   return lo;
 }
 
-}  // namespace
-
-double braking_distance(double v, double a_max, double dt) {
-  v = std::abs(v);
-  if (!std::isfinite(a_max)) return 0.5 * dt * v;
-  const double A = a_max * dt;
-  const double m = std::floor(v / A);
-  const double r = std::max(0.0, v - m * A);
-  return dt * (0.5 * m * m * A + m * r + 0.5 * r);
+// --- Jerk-limited braking (JerkBound) ------------------------------------------------
+// In velocity increments per period d (|d| <= A, |d_{i+1} - d_i| <= B), the increment can
+// only ramp by B per period. Two sums follow from it:
+//   ramp_out(x) = sum_{i>=1} max(0, x - i B): the velocity still gained (x > 0) while an
+//     increment x ramps down to 0 at the jerk limit; with m = ceil(x / B) - 1 terms,
+//     ramp_out(x) = m x - B m (m + 1) / 2.
+//   g(x) = x + ramp_out(x) is increasing and piecewise linear: on (m B, (m+1) B],
+//     g = (m + 1) x - B m (m + 1) / 2, with g((m + 1) B) = B (m + 1)(m + 2) / 2.
+// The velocity bound is viable for c_k when c_k + ramp_out(c_k - c_{k-1}) <= q'_max.
+// The largest x >= 0 with g(x) <= w (w > 0): the piece t = m + 1 is the smallest with
+// B t (t + 1) / 2 >= w, there x = (w + B m t / 2) / t.
+double ramp_out_inverse(double w, double B) {
+  if (!(w > 0.0)) return 0.0;
+  double t = std::max(1.0, std::ceil(0.5 * (std::sqrt(1.0 + 8.0 * w / B) - 1.0)));
+  while (t > 1.0 && 0.5 * B * (t - 1.0) * t >= w) t -= 1.0;  // rounding of the root
+  while (0.5 * B * t * (t + 1.0) < w) t += 1.0;
+  return (w + 0.5 * B * (t - 1.0) * t) / t;
 }
 
-CommandBounds safe_command_bounds(double q, double qd_now, double q_min, double q_max,
-                                  double qd_max, double qdd_max, double dt) {
-  bool up_ok = true, lo_ok = true;
-  const double pos_up = upper_command(q, qd_now, q_max, qdd_max, dt, up_ok);
-  // The lower limit is the upper one of the mirrored joint (q -> -q).
-  const double pos_lo = -upper_command(-q, -qd_now, -q_min, qdd_max, dt, lo_ok);
-  const double A = std::isfinite(qdd_max) ? qdd_max * dt : kInf;
-  // Acceleration is what the joint can do at all; velocity and position are what it must.
-  const double hard_lo = qd_now - A, hard_hi = qd_now + A;
-  const double soft_lo = std::max(-qd_max, pos_lo), soft_hi = std::min(qd_max, pos_up);
+// The stop toward the upper limit, one period: from velocity v and last increment d, the
+// hardest braking increment the bounds allow, but no harder than lets the increment ramp
+// back to 0 (by B a period) as the velocity reaches 0: v + d1 - ramp_out(-d1) >= 0, i.e.
+// -d1 <= g^-1(v). From there the next one is d1 + B (g^-1(ramp_out(x)) = x - B), so the
+// policy ends at rest with no acceleration, and it is a function of (v, d) alone: its stop
+// from the state it reaches is the rest of its stop from here (the clamp's viability
+// recursion: the policy's increment always stays inside the next period's bounds).
+double stop_increment(double v, double d, double A, double B) {
+  const double lo = std::max(d - B, -A);
+  const double hi = std::max(lo, std::min(d + B, A));
+  if (!(v > 0.0)) return lo;
+  return std::clamp(-ramp_out_inverse(v, B), lo, hi);
+}
+
+// The farthest point of a period whose velocity ramps linearly from v to v1, from its start:
+// the peak 0.5 dt v^2 / (v - v1) when it reverses (v > 0 > v1), else the larger end.
+double period_peak(double v, double v1, double dt) {
+  if (v > 0.0 && v1 < 0.0) return 0.5 * dt * v * v / (v - v1);
+  return std::max(0.0, 0.5 * dt * (v + v1));
+}
+
+constexpr int kMaxStopPeriods = 100000;
+
+// Largest command c with which a joint at q, moving at v0 with the last increment d_prev,
+// can still stop at or below q_max: the period's ramp v0 -> c, then the jerk-limited stop
+// from (c, c - v0); +inf when even the largest admissible c is safe. `reachable` is false
+// when even the hardest admissible braking is not.
+double upper_command_jerk(double q, double v0, double d_prev, double q_max, double A, double B,
+                          double dt, double h, bool& reachable) {
+  reachable = true;
+  if (!std::isfinite(q_max)) return kInf;
+  const double room = std::max(0.0, q_max - kPositionGuard - q);
+  const auto excess = [&](double c) {
+    const double reach =
+        std::max(period_peak(v0, c, dt),
+                 0.5 * dt * (v0 + c) + jerk_limited_stop_distance(c, c - v0, A, B, dt));
+    // The interface's samples v_s are integrated in steps of h (q += h v_s): a sample's
+    // position is the ramps' trapezoids plus h (v_s - q'_now) / 2 (the sum telescopes),
+    // so at the stop's end (v = 0) h q'_now / 2 less. A reversal within this period peaks
+    // at a sample with 0 < v_s <= min(q'_now, one sample's increment h (q'_now - c) / dt).
+    const double reversal = v0 > 0.0 && c < 0.0 ? std::min(v0, h / dt * (v0 - c)) : 0.0;
+    const double samples = 0.5 * h * (reversal - v0);
+    // Rounding of a joint at rest at its guard must not read as a crossing: 1e-12 rad,
+    // far inside the guard.
+    return reach + samples - room - 1e-12;
+  };
+  // The admissible commands (|d_prev| <= A, so the interval is not empty).
+  double lo = v0 + std::max(d_prev - B, -A), hi = v0 + std::min(d_prev + B, A);
+  if (excess(hi) <= 0.0) return kInf;
+  if (excess(lo) > 0.0) {
+    reachable = false;
+    return lo;
+  }
+  // More speed and more acceleration toward the limit only lengthen the stop: bisect.
+  for (int it = 0; it < 200 && hi - lo > 1e-15 * (1.0 + std::abs(hi)); ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (excess(mid) <= 0.0 ? lo : hi) = mid;
+  }
+  return lo;
+}
+
+// The command interval from the hard bounds (what the joint can do) and the soft ones
+// (what it must do); the hard ones win where they disagree.
+CommandBounds combine(double hard_lo, double hard_hi, double soft_lo, double soft_hi, bool ok) {
   CommandBounds b;
   b.lower = std::max(hard_lo, soft_lo);
   b.upper = std::min(hard_hi, soft_hi);
-  b.viable = up_ok && lo_ok && b.lower <= b.upper;
+  b.viable = ok && b.lower <= b.upper;
   if (b.lower > b.upper) {
     // No command keeps every limit: the one nearest to the required interval.
     double c = soft_hi < hard_lo   ? hard_lo
@@ -93,6 +155,66 @@ CommandBounds safe_command_bounds(double q, double qd_now, double q_min, double 
   return b;
 }
 
+// safe_command_bounds with a finite jerk limit.
+CommandBounds jerk_limited_bounds(double q, double qd_now, double q_min, double q_max,
+                                  double qd_max, double qdd_max, double dt, const JerkBound& jb) {
+  const double A = std::isfinite(qdd_max) ? qdd_max * dt : kInf;
+  const double B = jb.jerk * jb.h * dt;
+  const double d_prev = std::isfinite(jb.a_prev) ? std::clamp(jb.a_prev * dt, -A, A) : 0.0;
+  bool up_ok = true, lo_ok = true;
+  const double pos_up = upper_command_jerk(q, qd_now, d_prev, q_max, A, B, dt, jb.h, up_ok);
+  const double pos_lo = -upper_command_jerk(-q, -qd_now, -d_prev, -q_min, A, B, dt, jb.h, lo_ok);
+  // Velocity: c + ramp_out(c - q'_now) <= q'_max, i.e. c - q'_now <= g^-1(q'_max - q'_now)
+  // while q'_now is below the limit (mirrored for the lower one).
+  const double w_up = qd_max - qd_now, w_lo = qd_max + qd_now;
+  const double vel_up = w_up > 0.0 ? qd_now + ramp_out_inverse(w_up, B) : qd_max;
+  const double vel_lo = w_lo > 0.0 ? qd_now - ramp_out_inverse(w_lo, B) : -qd_max;
+  const double hard_lo = qd_now + std::max(d_prev - B, -A);
+  const double hard_hi = qd_now + std::min(d_prev + B, A);
+  return combine(hard_lo, hard_hi, std::max(vel_lo, pos_lo), std::min(vel_up, pos_up),
+                 up_ok && lo_ok);
+}
+
+}  // namespace
+
+double jerk_limited_stop_distance(double v, double d, double A, double B, double dt) {
+  double pos = 0.0, peak = 0.0;
+  int i = 0;
+  for (; i < kMaxStopPeriods && (v > 0.0 || d > 0.0); ++i) {
+    const double d1 = stop_increment(v, d, A, B);
+    peak = std::max(peak, pos + period_peak(v, v + d1, dt));
+    pos += dt * (v + 0.5 * d1);
+    v += d1;
+    d = d1;
+  }
+  // A stop that does not end (B far below the speed) counts as none.
+  return i < kMaxStopPeriods ? peak : kInf;
+}
+
+double braking_distance(double v, double a_max, double dt) {
+  v = std::abs(v);
+  if (!std::isfinite(a_max)) return 0.5 * dt * v;
+  const double A = a_max * dt;
+  const double m = std::floor(v / A);
+  const double r = std::max(0.0, v - m * A);
+  return dt * (0.5 * m * m * A + m * r + 0.5 * r);
+}
+
+CommandBounds safe_command_bounds(double q, double qd_now, double q_min, double q_max,
+                                  double qd_max, double qdd_max, double dt, const JerkBound& jerk) {
+  if (std::isfinite(jerk.jerk)) {
+    return jerk_limited_bounds(q, qd_now, q_min, q_max, qd_max, qdd_max, dt, jerk);
+  }
+  bool up_ok = true, lo_ok = true;
+  const double pos_up = upper_command(q, qd_now, q_max, qdd_max, dt, up_ok);
+  // The lower limit is the upper one of the mirrored joint (q -> -q).
+  const double pos_lo = -upper_command(-q, -qd_now, -q_min, qdd_max, dt, lo_ok);
+  const double A = std::isfinite(qdd_max) ? qdd_max * dt : kInf;
+  // Acceleration is what the joint can do at all; velocity and position are what it must.
+  return combine(qd_now - A, qd_now + A, std::max(-qd_max, pos_lo), std::min(qd_max, pos_up),
+                 up_ok && lo_ok);
+}
+
 int safe_command_bounds(const kinematics::Chain& chain, const Eigen::VectorXd& q,
                         const Eigen::VectorXd& qd_now, double dt, Eigen::VectorXd& lower,
                         Eigen::VectorXd& upper) {
@@ -101,6 +223,23 @@ int safe_command_bounds(const kinematics::Chain& chain, const Eigen::VectorXd& q
     const CommandBounds b =
         safe_command_bounds(q[a], qd_now[a], chain.position_lower()[a], chain.position_upper()[a],
                             chain.velocity_limits()[a], chain.acceleration_limits()[a], dt);
+    lower[a] = b.lower;
+    upper[a] = b.upper;
+    if (!b.viable) ++nonviable;
+  }
+  return nonviable;
+}
+
+int safe_command_bounds(const kinematics::Chain& chain, const Eigen::VectorXd& q,
+                        const Eigen::VectorXd& qd_now, double dt, const Eigen::VectorXd& a_prev,
+                        const Eigen::VectorXd& jerk_limits, double h, Eigen::VectorXd& lower,
+                        Eigen::VectorXd& upper) {
+  int nonviable = 0;
+  for (Eigen::Index a = 0; a < q.size(); ++a) {
+    const CommandBounds b =
+        safe_command_bounds(q[a], qd_now[a], chain.position_lower()[a], chain.position_upper()[a],
+                            chain.velocity_limits()[a], chain.acceleration_limits()[a], dt,
+                            JerkBound{a_prev[a], jerk_limits[a], h});
     lower[a] = b.lower;
     upper[a] = b.upper;
     if (!b.viable) ++nonviable;

@@ -32,7 +32,8 @@ void visit(sim::RunSummary& s, V& v) {
   v(s.solves_over_period), visit(s.tool_speed_mm_s, v), visit(s.tool_speed_error_mm_s, v);
   visit(s.arc_length_rate_mm_s, v), visit(s.iterations, v), visit(s.outer_iterations, v);
   v(s.solve_phase_ms), v(s.solver_counters), v(s.v_d_mm_s), v(s.desired_height_mm);
-  v(s.solver_failures), v(s.modes), v(s.limited_commands), v(s.min_joint_margin);
+  v(s.solver_failures), v(s.modes), v(s.limited_commands), v(s.jerk_limited_commands);
+  v(s.min_joint_margin);
   v(s.joint_limit_violations), v(s.velocity_limit_violations);
   v(s.acceleration_limit_violations), v(s.jerk_limit_violations), v(s.max_velocity_ratio);
   v(s.max_acceleration_ratio), v(s.max_jerk_ratio), v(s.undecoupled_periods);

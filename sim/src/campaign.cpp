@@ -183,6 +183,8 @@ CampaignRun run_campaign_run(const CampaignOptions& o, int index) {
       drawn.failure = "joint_limit_violation";
     } else if (s.velocity_limit_violations > 0 || s.acceleration_limit_violations > 0) {
       drawn.failure = "velocity_acceleration_violation";
+    } else if (s.jerk_limit_violations > 0) {
+      drawn.failure = "jerk_violation";
     } else if (s.nonfinite_commands > 0) {
       drawn.failure = "nonfinite_command";
     } else if (!s.completed) {
@@ -226,6 +228,11 @@ CampaignSummary summarize(const std::vector<CampaignRun>& runs) {
     c.joint_limit_violations += s.joint_limit_violations;
     c.velocity_limit_violations += s.velocity_limit_violations;
     c.acceleration_limit_violations += s.acceleration_limit_violations;
+    c.jerk_limit_violations += s.jerk_limit_violations;
+    c.max_velocity_ratio = std::max(c.max_velocity_ratio, s.max_velocity_ratio);
+    c.max_acceleration_ratio = std::max(c.max_acceleration_ratio, s.max_acceleration_ratio);
+    c.max_jerk_ratio = std::max(c.max_jerk_ratio, s.max_jerk_ratio);
+    c.jerk_limited_commands += s.jerk_limited_commands;
     c.nonfinite_commands += s.nonfinite_commands;
     c.torque_limit_violations += s.plant_figures.torque_limit_violations;
     c.worst_torque_ratio = std::max(c.worst_torque_ratio, s.plant_figures.max_torque_ratio);
@@ -272,7 +279,10 @@ std::string campaign_table(const CampaignSummary& c, const CampaignOptions& o) {
   os << "  control periods         " << c.periods << "\n";
   os << "  joint-limit violations  " << c.joint_limit_violations << " (velocity "
      << c.velocity_limit_violations << ", acceleration " << c.acceleration_limit_violations
-     << ")\n";
+     << ", jerk " << c.jerk_limit_violations << ")\n";
+  os << "  peak / limit            velocity " << std::setprecision(3) << c.max_velocity_ratio
+     << ", acceleration " << c.max_acceleration_ratio << ", jerk " << c.max_jerk_ratio
+     << " (the jerk bound cut the plan in " << c.jerk_limited_commands << " periods)\n";
   os << "  worst joint-limit margin " << std::setprecision(4) << c.worst_joint_margin << " rad\n";
   os << "  non-finite commands     " << c.nonfinite_commands << "\n";
   if (o.plant.kind != PlantKind::kKinematic) {
@@ -320,6 +330,11 @@ std::string campaign_json(const CampaignSummary& c, const CampaignOptions& o) {
   j["joint_limit_violations"] = c.joint_limit_violations;
   j["velocity_limit_violations"] = c.velocity_limit_violations;
   j["acceleration_limit_violations"] = c.acceleration_limit_violations;
+  j["jerk_limit_violations"] = c.jerk_limit_violations;
+  j["max_velocity_ratio"] = c.max_velocity_ratio;
+  j["max_acceleration_ratio"] = c.max_acceleration_ratio;
+  j["max_jerk_ratio"] = c.max_jerk_ratio;
+  j["jerk_limited_commands"] = c.jerk_limited_commands;
   j["worst_joint_limit_margin_rad"] = c.worst_joint_margin;
   j["nonfinite_commands"] = c.nonfinite_commands;
   if (o.plant.kind != PlantKind::kKinematic) {
@@ -351,7 +366,9 @@ std::string campaign_csv(const std::vector<CampaignRun>& runs) {
   os << std::setprecision(8);
   os << "index,seed,surface,translation_mm,rotation_deg,path_length_mm,faults,started,completed,"
         "periods,lateral_rms_mm,lateral_max_mm,axis_max_deg,height_max_mm,min_joint_margin_rad,"
-        "joint_limit_violations,solver_failures,desired_speed_mm_s,tool_speed_mean_mm_s,"
+        "joint_limit_violations,velocity_limit_violations,acceleration_limit_violations,"
+        "jerk_limit_violations,max_acceleration_ratio,max_jerk_ratio,solver_failures,desired_speed_"
+        "mm_s,tool_speed_mean_mm_s,"
         "tool_speed_error_rms_mm_s,axis_rms_deg,limit_binding,limit_active_periods,outcome,failure,"
         "message\n";
   for (const CampaignRun& r : runs) {
@@ -361,6 +378,8 @@ std::string campaign_csv(const std::vector<CampaignRun>& runs) {
        << s.completed << ',' << s.periods << ',' << s.lateral_error_mm.rms << ','
        << s.lateral_error_mm.max_abs << ',' << s.axis_error_deg.max_abs << ','
        << s.height_error_mm.max_abs << ',' << s.min_joint_margin << ',' << s.joint_limit_violations
+       << ',' << s.velocity_limit_violations << ',' << s.acceleration_limit_violations << ','
+       << s.jerk_limit_violations << ',' << s.max_acceleration_ratio << ',' << s.max_jerk_ratio
        << ',' << s.solver_failures << ',' << s.v_d_mm_s << ',' << s.tool_speed_mm_s.mean << ','
        << s.tool_speed_error_mm_s.rms << ',' << s.axis_error_deg.rms << ',' << r.limit_binding
        << ',' << s.limit_active_periods << ',' << s.outcome << ',' << r.failure << ','

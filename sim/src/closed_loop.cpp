@@ -135,6 +135,11 @@ control::ControllerOptions make_controller_options(const Scenario& sc) {
   co.solve_deadline = sc.controller.solve_deadline;
   co.projection = sc.controller.projection;
   co.solve_mode = sc.controller.mode;
+  // The jerk bound as the closed loop's robot interface interpolates (apply_command): the
+  // period in substeps of at most simulation.dt, with the robot's jerk limits.
+  co.interpolation_step = sc.ocp.dt / std::max(1.0, std::ceil(sc.ocp.dt / sc.simulation.dt - 1e-9));
+  co.jerk_limits = Eigen::Map<const Eigen::VectorXd>(
+      sc.robot.jerk_limits.data(), static_cast<Eigen::Index>(sc.robot.jerk_limits.size()));
   return co;
 }
 
@@ -435,6 +440,7 @@ void ClosedLoop::accumulate(RunState& state, double t) const {
   if (st.solve_failed) ++sum.solver_failures;
   if (st.solve_late) ++sum.late_solves;
   if (st.limited_joints > 0) ++sum.limited_commands;
+  if (st.jerk_limited_joints > 0) ++sum.jerk_limited_commands;
   if (st.limited_joints > 0 && !st.decoupled) ++sum.undecoupled_periods;
   if (st.nonviable_joints > 0) ++sum.nonviable_periods;
   if (st.speed_capped) ++sum.speed_capped_periods;

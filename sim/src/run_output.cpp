@@ -129,6 +129,7 @@ std::string summary_json(const RunSummary& s) {
   j["solver_failures"] = s.solver_failures;
   j["modes"] = s.modes;
   j["limited_commands"] = s.limited_commands;
+  j["jerk_limited_commands"] = s.jerk_limited_commands;
   j["min_joint_limit_margin_rad"] = s.min_joint_margin;
   j["joint_limit_violations"] = s.joint_limit_violations;
   j["velocity_limit_violations"] = s.velocity_limit_violations;
@@ -233,7 +234,8 @@ std::string summary_table(const RunSummary& s) {
   for (const auto& [k, v] : s.modes) os << " " << k << " " << v;
   os << "\nminimum joint-limit margin " << std::setprecision(4) << s.min_joint_margin
      << " rad, joint-limit violations " << s.joint_limit_violations
-     << ", commands limited for safety " << s.limited_commands << "\n";
+     << ", commands limited for safety " << s.limited_commands << " (by the jerk bound "
+     << s.jerk_limited_commands << ")\n";
   os << "limit violations (1 ms samples): position " << s.joint_limit_violations << ", velocity "
      << s.velocity_limit_violations << ", acceleration " << s.acceleration_limit_violations
      << ", jerk " << s.jerk_limit_violations << "; peak / limit: velocity " << std::setprecision(3)

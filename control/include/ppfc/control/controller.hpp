@@ -10,8 +10,9 @@
 //       along n from the PPFC
 //   (d) q'_dec = J^+ [p'_dec n; 0] from the external controller (damped pseudo-inverse)
 //   command q'_cmd = q'_c + q'_dec, then limited (joint_limits.hpp) so that no joint
-//   position, velocity or acceleration limit is exceeded and every joint can still stop
-//   inside its range.
+//   position, velocity, acceleration or jerk limit is exceeded and every joint can still
+//   stop inside its range (the jerk as the robot interface's interpolation makes it:
+//   ControllerOptions::interpolation_step).
 // On a failed or unusable solve it degrades in steps: reuse the shifted previous
 // solution (up to hp - 1 periods), then decelerate to rest; it says so in the status.
 // At the end of the path it ramps the speed down, stops, and reports finished().
@@ -67,6 +68,7 @@ struct ControlStatus {
   double normal_velocity = 0.0;     // external controller output [m/s]
   std::string_view external_event;  // the external controller's event (empty: none)
   int limited_joints = 0;           // joints whose command was limited for safety
+  int jerk_limited_joints = 0;      // of which the plan wanted more than the jerk bound allows
   // False: a joint at its limit left no free joint to keep the tool velocity along n
   // (the decoupling) while keeping the limits.
   bool decoupled = true;
@@ -123,6 +125,14 @@ struct ControllerOptions {
   // to act, so it is discarded like a failed one (reuse / decelerate). <= 0: no
   // deadline (the default: a simulation then does not depend on the machine's speed).
   double solve_deadline = 0.0;
+  // The robot interface's interpolation step [s] (the Panda's 1 kHz loop): it ramps the
+  // velocity linearly from one command to the next in steps of h, so a period's
+  // acceleration a_k = (c_k - c_{k-1}) / dt jumps within one step at its start and the
+  // jerk the robot sees is (a_k - a_{k-1}) / h: the clamp keeps |a_k - a_{k-1}| <= J h.
+  double interpolation_step = 1e-3;
+  // [rad/s^3] per joint; empty: the chain's (URDF extension limits; +infinity: none,
+  // the clamp is then the acceleration-limited one).
+  Eigen::VectorXd jerk_limits;
 };
 
 class Controller {
@@ -190,6 +200,7 @@ class PpfcController final : public Controller {
   bool have_solution_ = false;
   Eigen::VectorXd u_prev_, u1_, mu_guess_, qd_ppfc_, qd_c_, qd_dec_, cmd_, twist_;
   Eigen::VectorXd lower_, upper_, wanted_;  // the safety limits of the command
+  Eigen::VectorXd jerk_;  // the jerk limits (u_prev_: the last period's acceleration)
   Eigen::RowVectorXd jn_;
   ControlStatus status_;
   bool end_reached_ = false;

@@ -13,7 +13,17 @@
 // satisfies the bound, so the clamp never removes the braking a moving joint needs.
 // When the state is not viable (already past a limit, or too fast to stop in time),
 // the acceleration bound wins: the command brakes as hard as the joint can.
+//
+// Jerk (JerkBound): the robot interface interpolates the commands linearly in steps of
+// h (the Panda's 1 kHz loop), so the acceleration a_k = (c_k - c_{k-1}) / dt is constant
+// within a period and jumps at its start within one step: the jerk is (a_k - a_{k-1}) / h.
+// With d = c_k - c_{k-1} the period's velocity increment, A = q''_max dt and
+// B = J h dt, a command keeps |d| <= A and |d - d_prev| <= B. Braking then takes a ramp
+// of the increment, so the viability above counts the jerk-limited stop (see
+// joint_limits.cpp: the velocity still gained while d ramps down, and the stop policy).
 #include <Eigen/Core>
+
+#include <limits>
 
 #include "ppfc/kinematics/chain.hpp"
 
@@ -31,8 +41,22 @@ struct CommandBounds {
   double lower = 0.0, upper = 0.0;
   bool viable = true;  // false: no command keeps every limit; the interval is one point
 };
+// The robot interface's interpolation for one joint: the acceleration of the previous
+// period's ramp a_prev [rad/s^2], the jerk limit J [rad/s^3] (+inf: none) and the
+// interface's step h [s].
+struct JerkBound {
+  double a_prev = 0.0;
+  double jerk = std::numeric_limits<double>::infinity();
+  double h = 1e-3;
+};
 CommandBounds safe_command_bounds(double q, double qd_now, double q_min, double q_max,
-                                  double qd_max, double qdd_max, double dt);
+                                  double qd_max, double qdd_max, double dt,
+                                  const JerkBound& jerk = {});
+
+// The distance [rad] a joint moving at v > 0 whose last velocity increment per period was
+// d covers until its farthest point under the jerk-limited stop (joint_limits.cpp), with
+// A = q''_max dt and B = J h dt (finite). 0 when it is not moving toward the limit.
+double jerk_limited_stop_distance(double v, double d, double A, double B, double dt);
 
 // Clamps every joint of qd_cmd into its safe_command_bounds (non-finite entries count
 // as 0 first). Returns the number of joints changed.
@@ -44,6 +68,12 @@ int limit_to_joint_limits(const kinematics::Chain& chain, const Eigen::VectorXd&
 // number of joints whose state is not viable (CommandBounds::viable false).
 int safe_command_bounds(const kinematics::Chain& chain, const Eigen::VectorXd& q,
                         const Eigen::VectorXd& qd_now, double dt, Eigen::VectorXd& lower,
+                        Eigen::VectorXd& upper);
+// The same with the jerk limits (size n, +inf: none) of an interface of step h, from the
+// previous period's accelerations a_prev.
+int safe_command_bounds(const kinematics::Chain& chain, const Eigen::VectorXd& q,
+                        const Eigen::VectorXd& qd_now, double dt, const Eigen::VectorXd& a_prev,
+                        const Eigen::VectorXd& jerk_limits, double h, Eigen::VectorXd& lower,
                         Eigen::VectorXd& upper);
 
 // Blocks (c) and (d) make the command's tool velocity along n, j_n q'_cmd (j_n = n^T J_p),

@@ -71,9 +71,12 @@ struct CampaignSummary {
   long periods = 0;
   double worst_joint_margin = 0.0;  // [rad], over all runs (negative: a violation)
   long joint_limit_violations = 0;
-  // Velocity and acceleration limit violations, from the robot's samples (jerk is
-  // reported per run only: it is counted, not enforced).
+  // Velocity, acceleration and jerk limit violations, from the robot's samples, and the
+  // peaks over all runs (peak / limit).
   long velocity_limit_violations = 0, acceleration_limit_violations = 0;
+  long jerk_limit_violations = 0;
+  double max_velocity_ratio = 0.0, max_acceleration_ratio = 0.0, max_jerk_ratio = 0.0;
+  long jerk_limited_commands = 0;  // periods the jerk bound cut the plan (RunSummary)
   long nonfinite_commands = 0;
   // A physics plant's torque figures (PlantFigures; 0 on the kinematic plant): the
   // (1 ms sample, joint) pairs clipped to the torque limit, the worst |tau| / tau_max.

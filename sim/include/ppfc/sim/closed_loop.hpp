@@ -100,6 +100,7 @@ struct RunSummary {
   long solver_failures = 0;           // periods whose solve was not usable
   std::map<std::string, long> modes;  // periods per control mode
   long limited_commands = 0;          // periods with a command limited for safety
+  long jerk_limited_commands = 0;     // of which the plan's acceleration change beyond J h
   double min_joint_margin = 0.0;      // [rad], smallest distance to a position limit
   long joint_limit_violations = 0;    // position: (1 ms sample, joint) pairs past a limit
   // Measured from the robot's state at 1 ms (sim/robot.hpp), not from the commands.
