@@ -84,8 +84,7 @@ PpfcController::PpfcController(std::shared_ptr<problems::PpfcOcp> ocp,
   qd_c_.setZero(n_);
   qd_dec_.setZero(n_);
   cmd_.setZero(n_);
-  lower_.setZero(n_);
-  upper_.setZero(n_);
+  bounds_.resize(n_);
   wanted_.setZero(n_);
   jerk_ = options_.jerk_limits.size() == 0 ? chain_.jerk_limits() : options_.jerk_limits;
   if (jerk_.size() != n_ || !(jerk_.array() > 0.0).all()) {
@@ -95,6 +94,12 @@ PpfcController::PpfcController(std::shared_ptr<problems::PpfcOcp> ocp,
   if (!(options_.interpolation_step > 0.0) || !std::isfinite(options_.interpolation_step)) {
     throw std::invalid_argument("PPFC controller: interpolation_step must be finite and > 0");
   }
+  // Without an acceleration limit the jerk bound alone sets the ramp: never a hold.
+  jerk_delay_ =
+      (2.0 * chain_.acceleration_limits().array() / (jerk_.array() * options_.interpolation_step))
+          .ceil()
+          .matrix();
+  jerk_cuts_.assign(static_cast<std::size_t>(n_), 0);
   twist_.setZero(6);
   jn_.setZero(n_);
   if (!(options_.stall_time > 0.0) || !std::isfinite(options_.stall_time)) {
@@ -123,7 +128,24 @@ void PpfcController::decelerate(const Measurement& m, VectorXd& u) const {
   u = (keep - 1.0) / dt_ * m.qd;
 }
 
-void PpfcController::watch_for_safe_stop(const CorrectionResult& limited) {
+// A joint cut only by the jerk bound is on its way, a few interface steps late (the
+// welding start, issue 14): not held, unless the cut lasts longer than a full reversal of
+// its acceleration takes (the plan then keeps asking for what the joint cannot do: the
+// chatter at a singular edge, workspace_edge.json).
+int PpfcController::held_joint(const CorrectionResult& limited) {
+  int held = -1;
+  for (int a = 0; a < n_; ++a) {
+    const auto i = static_cast<std::size_t>(a);
+    const bool at_edge = ((limited.held >> a) & 1U) != 0U;
+    const bool by_jerk = at_edge && held_kind(bounds_, cmd_, a) == LimitKind::kJerk;
+    jerk_cuts_[i] = by_jerk ? jerk_cuts_[i] + 1 : 0;
+    const bool holds = at_edge && (!by_jerk || static_cast<double>(jerk_cuts_[i]) > jerk_delay_[a]);
+    if (holds && held < 0) held = a;
+  }
+  return held;
+}
+
+void PpfcController::watch_for_safe_stop(int held) {
   if (!stop_code_.empty()) return;
   char why[224];
   const auto& path = ocp_->path();
@@ -156,9 +178,9 @@ void PpfcController::watch_for_safe_stop(const CorrectionResult& limited) {
   window_expected_[slot] = std::min(ocp_->options().v_d, remaining / options_.stop_time) * dt_;
   expected_in_window_ += window_expected_[slot];
   window_arcs_[slot] = status_.tracked.arc_length;
-  window_held_[slot] = limited.binding >= 0 ? 1 : 0;
+  window_held_[slot] = held >= 0 ? 1 : 0;
   held_in_window_ += window_held_[slot];
-  if (limited.binding >= 0) last_held_ = limited.binding;
+  if (held >= 0) last_held_ = held;
   ++window_filled_;
   if (window_filled_ < window) return;
   // The oldest entry: stall_time ago.
@@ -309,26 +331,35 @@ const VectorXd& PpfcController::update(const Measurement& m) {
   wanted_ = qd_c_ + qd_dec_;
   // The limits, keeping the tool velocity along n (joint_limits.hpp).
   status_.nonviable_joints = safe_command_bounds(chain_, m.q, m.qd, dt_, u_prev_, jerk_,
-                                                 options_.interpolation_step, lower_, upper_);
+                                                 options_.interpolation_step, bounds_);
   // Where the plan's acceleration change is beyond J h (the clamp then cuts it).
   for (int a = 0; a < n_; ++a) {
     const double change = (wanted_[a] - m.qd[a]) / dt_ - u_prev_[a];
     if (std::abs(change) > jerk_[a] * options_.interpolation_step) ++status_.jerk_limited_joints;
   }
-  const CorrectionResult limited = limit_keeping_normal(lower_, upper_, wanted_, jn_, cmd_);
+  const CorrectionResult limited =
+      limit_keeping_normal(bounds_.lower, bounds_.upper, wanted_, jn_, cmd_);
+  const int held = held_joint(limited);
+  const char* held_by = held >= 0 ? to_string(held_kind(bounds_, cmd_, held)) : "";
   // Once more on the sum, then the limits again: the clamp's interval always holds the
   // command actually sent, so a motion faster than the cap is braked as hard as the
   // acceleration limits allow.
   if (cap_tool_speed(cmd_)) {
-    cmd_ = cmd_.cwiseMax(lower_).cwiseMin(upper_);
+    cmd_ = cmd_.cwiseMax(bounds_.lower).cwiseMin(bounds_.upper);
     status_.speed_capped = true;
   }
   status_.limited_joints = limited.limited;
   status_.decoupled = limited.decoupled;
-  watch_for_safe_stop(limited);
+  watch_for_safe_stop(held);
   if (limited.binding >= 0) {
-    char why[128];
-    std::snprintf(why, sizeof why, "joint %d held at its limit%s", limited.binding + 1,
+    char why[160];
+    char what[48];
+    if (held >= 0) {
+      std::snprintf(what, sizeof what, "held at its limit (%s)", held_by);
+    } else {
+      std::snprintf(what, sizeof what, "limited by the jerk bound");
+    }
+    std::snprintf(why, sizeof why, "joint %d %s%s", (held >= 0 ? held : limited.binding) + 1, what,
                   limited.decoupled ? ", the others keep the normal velocity"
                                     : ": normal velocity not kept (no free joint moves along n)");
     if (!status_.message.empty()) status_.message += "; ";

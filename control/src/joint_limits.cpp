@@ -139,18 +139,38 @@ double upper_command_jerk(double q, double v0, double d_prev, double q_max, doub
 
 // The command interval from the hard bounds (what the joint can do) and the soft ones
 // (what it must do); the hard ones win where they disagree.
-CommandBounds combine(double hard_lo, double hard_hi, double soft_lo, double soft_hi, bool ok) {
+// A hard edge is the jerk bound (kJerk) or the acceleration bound; a soft one the position or
+// the velocity limit, whichever is tighter (ties: the position limit).
+struct Edge {
+  double value;
+  LimitKind kind;
+};
+Edge tighter_upper(Edge a, Edge b) {
+  return b.value <= a.value ? b : a;
+}
+Edge tighter_lower(Edge a, Edge b) {
+  return b.value >= a.value ? b : a;
+}
+
+CommandBounds combine(Edge hard_lo, Edge hard_hi, Edge soft_lo, Edge soft_hi, bool ok) {
   CommandBounds b;
-  b.lower = std::max(hard_lo, soft_lo);
-  b.upper = std::min(hard_hi, soft_hi);
+  // Ties go to the soft edge: a joint at its position or velocity limit is held by it.
+  const Edge lo = tighter_lower(hard_lo, soft_lo), hi = tighter_upper(hard_hi, soft_hi);
+  b.lower = lo.value;
+  b.upper = hi.value;
+  b.lower_kind = lo.kind;
+  b.upper_kind = hi.kind;
   b.viable = ok && b.lower <= b.upper;
   if (b.lower > b.upper) {
-    // No command keeps every limit: the one nearest to the required interval.
-    double c = soft_hi < hard_lo   ? hard_lo
-               : soft_lo > hard_hi ? hard_hi
-                                   : 0.5 * (soft_lo + soft_hi);
-    c = std::clamp(c, hard_lo, hard_hi);
+    // No command keeps every limit: the one nearest to the required interval. The joint
+    // is then held by the soft limits it cannot keep.
+    double c = soft_hi.value < hard_lo.value   ? hard_lo.value
+               : soft_lo.value > hard_hi.value ? hard_hi.value
+                                               : 0.5 * (soft_lo.value + soft_hi.value);
+    c = std::clamp(c, hard_lo.value, hard_hi.value);
     b.lower = b.upper = c;
+    b.lower_kind = soft_lo.kind;
+    b.upper_kind = soft_hi.kind;
   }
   return b;
 }
@@ -169,13 +189,31 @@ CommandBounds jerk_limited_bounds(double q, double qd_now, double q_min, double 
   const double w_up = qd_max - qd_now, w_lo = qd_max + qd_now;
   const double vel_up = w_up > 0.0 ? qd_now + ramp_out_inverse(w_up, B) : qd_max;
   const double vel_lo = w_lo > 0.0 ? qd_now - ramp_out_inverse(w_lo, B) : -qd_max;
-  const double hard_lo = qd_now + std::max(d_prev - B, -A);
-  const double hard_hi = qd_now + std::min(d_prev + B, A);
-  return combine(hard_lo, hard_hi, std::max(vel_lo, pos_lo), std::min(vel_up, pos_up),
+  const Edge hard_lo{qd_now + std::max(d_prev - B, -A),
+                     d_prev - B > -A ? LimitKind::kJerk : LimitKind::kAcceleration};
+  const Edge hard_hi{qd_now + std::min(d_prev + B, A),
+                     d_prev + B < A ? LimitKind::kJerk : LimitKind::kAcceleration};
+  return combine(hard_lo, hard_hi,
+                 tighter_lower({vel_lo, LimitKind::kVelocity}, {pos_lo, LimitKind::kPosition}),
+                 tighter_upper({vel_up, LimitKind::kVelocity}, {pos_up, LimitKind::kPosition}),
                  up_ok && lo_ok);
 }
 
 }  // namespace
+
+const char* to_string(LimitKind kind) {
+  switch (kind) {
+    case LimitKind::kPosition:
+      return "position";
+    case LimitKind::kVelocity:
+      return "velocity";
+    case LimitKind::kAcceleration:
+      return "acceleration";
+    case LimitKind::kJerk:
+      return "jerk";
+  }
+  return "?";
+}
 
 double jerk_limited_stop_distance(double v, double d, double A, double B, double dt) {
   double pos = 0.0, peak = 0.0;
@@ -211,7 +249,9 @@ CommandBounds safe_command_bounds(double q, double qd_now, double q_min, double 
   const double pos_lo = -upper_command(-q, -qd_now, -q_min, qdd_max, dt, lo_ok);
   const double A = std::isfinite(qdd_max) ? qdd_max * dt : kInf;
   // Acceleration is what the joint can do at all; velocity and position are what it must.
-  return combine(qd_now - A, qd_now + A, std::max(-qd_max, pos_lo), std::min(qd_max, pos_up),
+  return combine({qd_now - A, LimitKind::kAcceleration}, {qd_now + A, LimitKind::kAcceleration},
+                 tighter_lower({-qd_max, LimitKind::kVelocity}, {pos_lo, LimitKind::kPosition}),
+                 tighter_upper({qd_max, LimitKind::kVelocity}, {pos_up, LimitKind::kPosition}),
                  up_ok && lo_ok);
 }
 
@@ -230,21 +270,37 @@ int safe_command_bounds(const kinematics::Chain& chain, const Eigen::VectorXd& q
   return nonviable;
 }
 
+void SafeIntervals::resize(Eigen::Index n) {
+  lower.setZero(n);
+  upper.setZero(n);
+  lower_kind.assign(static_cast<std::size_t>(n), LimitKind::kAcceleration);
+  upper_kind.assign(static_cast<std::size_t>(n), LimitKind::kAcceleration);
+}
+
 int safe_command_bounds(const kinematics::Chain& chain, const Eigen::VectorXd& q,
                         const Eigen::VectorXd& qd_now, double dt, const Eigen::VectorXd& a_prev,
-                        const Eigen::VectorXd& jerk_limits, double h, Eigen::VectorXd& lower,
-                        Eigen::VectorXd& upper) {
+                        const Eigen::VectorXd& jerk_limits, double h, SafeIntervals& out) {
   int nonviable = 0;
   for (Eigen::Index a = 0; a < q.size(); ++a) {
     const CommandBounds b =
         safe_command_bounds(q[a], qd_now[a], chain.position_lower()[a], chain.position_upper()[a],
                             chain.velocity_limits()[a], chain.acceleration_limits()[a], dt,
                             JerkBound{a_prev[a], jerk_limits[a], h});
-    lower[a] = b.lower;
-    upper[a] = b.upper;
+    const auto i = static_cast<std::size_t>(a);
+    out.lower[a] = b.lower;
+    out.upper[a] = b.upper;
+    out.lower_kind[i] = b.lower_kind;
+    out.upper_kind[i] = b.upper_kind;
     if (!b.viable) ++nonviable;
   }
   return nonviable;
+}
+
+LimitKind held_kind(const SafeIntervals& bounds, const Eigen::VectorXd& cmd, Eigen::Index a) {
+  // A held joint sits at one edge (clamped into the interval): the nearer one.
+  const auto i = static_cast<std::size_t>(a);
+  const bool at_upper = std::abs(cmd[a] - bounds.upper[a]) <= std::abs(cmd[a] - bounds.lower[a]);
+  return at_upper ? bounds.upper_kind[i] : bounds.lower_kind[i];
 }
 
 CorrectionResult limit_keeping_normal(const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
@@ -283,6 +339,7 @@ CorrectionResult limit_keeping_normal(const Eigen::VectorXd& lower, const Eigen:
     cmd[a] = std::clamp(cmd[a], lower[a], upper[a]);
     if (cmd[a] != wanted[a]) ++r.limited;
   }
+  r.held = held;
   r.normal_error = jn.dot(cmd) - target;
   r.decoupled = std::abs(r.normal_error) <= 1e-9 * (1.0 + std::abs(target));
   return r;

@@ -143,6 +143,70 @@ TEST(JerkLimitedClamp, TheJerkBoundBindsAroundThePreviousAcceleration) {
   EXPECT_NEAR(none.upper - none.lower, 2 * kAmax * kDt, 1e-12);
 }
 
+// Which limit sets each edge, the stall detector's input (a joint cut only by the jerk
+// bound is late, not held): from moving states at both limits, with and without jerk.
+TEST(JerkLimitedClamp, EachEdgeNamesTheLimitThatSetsIt) {
+  using control::LimitKind;
+  const double q = 0.5 * (kMin + kMax);
+  for (int sign : {+1, -1}) {
+    // Far from the limits, accelerating toward +-sign: the jerk band on both sides.
+    const auto free = control::safe_command_bounds(q, sign * 0.3, kMin, kMax, kVmax, kAmax, kDt,
+                                                   control::JerkBound{sign * 4.0, 6250.0, kH});
+    EXPECT_EQ(free.lower_kind, LimitKind::kJerk) << sign;
+    EXPECT_EQ(free.upper_kind, LimitKind::kJerk) << sign;
+    // At full acceleration toward +-sign: that side is the acceleration limit.
+    const auto full = control::safe_command_bounds(q, sign * 0.3, kMin, kMax, kVmax, kAmax, kDt,
+                                                   control::JerkBound{sign * kAmax, 6250.0, kH});
+    EXPECT_EQ(sign > 0 ? full.upper_kind : full.lower_kind, LimitKind::kAcceleration) << sign;
+    EXPECT_EQ(sign > 0 ? full.lower_kind : full.upper_kind, LimitKind::kJerk) << sign;
+    // At full speed toward +-sign without acceleration: the velocity limit (cmd = q').
+    const auto fast = control::safe_command_bounds(q, sign * kVmax, kMin, kMax, kVmax, kAmax, kDt,
+                                                   control::JerkBound{0.0, 6250.0, kH});
+    EXPECT_EQ(sign > 0 ? fast.upper_kind : fast.lower_kind, LimitKind::kVelocity) << sign;
+    EXPECT_NEAR(sign > 0 ? fast.upper : fast.lower, sign * kVmax, 1e-12) << sign;
+    // Moving toward the limit at its viability edge: the position limit, jerk or not.
+    for (double jerk : {6250.0, HUGE_VAL}) {
+      const double v0 = sign * 1.0;
+      const double edge = viability_edge(v0, 0.0, sign, jerk);
+      const double qe = sign > 0 ? kMax - 1.001 * edge : kMin + 1.001 * edge;
+      const auto near = control::safe_command_bounds(qe, v0, kMin, kMax, kVmax, kAmax, kDt,
+                                                     control::JerkBound{0.0, jerk, kH});
+      EXPECT_TRUE(near.viable) << sign << " " << jerk;
+      EXPECT_EQ(sign > 0 ? near.upper_kind : near.lower_kind, LimitKind::kPosition)
+          << sign << " " << jerk;
+    }
+    // Without jerk limits the hard edges are the acceleration limit's.
+    const auto plain = control::safe_command_bounds(q, sign * 0.3, kMin, kMax, kVmax, kAmax, kDt);
+    EXPECT_EQ(plain.lower_kind, LimitKind::kAcceleration);
+    EXPECT_EQ(plain.upper_kind, LimitKind::kAcceleration);
+  }
+  // Past the limit (not viable): held by the position limit whichever edge is hit.
+  const auto past = control::safe_command_bounds(kMax + 0.01, 1.0, kMin, kMax, kVmax, kAmax, kDt,
+                                                 control::JerkBound{kAmax, 6250.0, kH});
+  EXPECT_FALSE(past.viable);
+  EXPECT_EQ(past.upper_kind, LimitKind::kPosition);
+}
+
+// limit_keeping_normal's held joints and the kind of the edge each sits at (held_kind).
+TEST(JerkLimitedClamp, HeldJointsNameTheirEdge) {
+  using control::LimitKind;
+  control::SafeIntervals b;
+  b.resize(3);
+  b.lower << -1.0, -1.0, -1.0;
+  b.upper << 0.1, 1.0, 1.0;
+  b.upper_kind[0] = LimitKind::kJerk;
+  b.lower_kind[2] = LimitKind::kPosition;
+  Eigen::RowVectorXd jn(3);
+  jn << 0.0, 0.0, 0.0;  // no decoupling to keep: a plain clamp
+  Eigen::VectorXd wanted(3), cmd(3);
+  wanted << 0.5, 0.2, -2.0;
+  const auto r = control::limit_keeping_normal(b.lower, b.upper, wanted, jn, cmd);
+  EXPECT_EQ(r.held, 0b101U);
+  EXPECT_EQ(r.binding, 0);
+  EXPECT_EQ(control::held_kind(b, cmd, 0), LimitKind::kJerk);
+  EXPECT_EQ(control::held_kind(b, cmd, 2), LimitKind::kPosition);
+}
+
 // Without a jerk limit (infinite J) the bounds are the acceleration-limited clamp's.
 TEST(JerkLimitedClamp, InfiniteJerkIsTheAccelerationLimitedClamp) {
   for (double q : {kMax - 0.01, kMax - 0.3, kMin + 0.05}) {

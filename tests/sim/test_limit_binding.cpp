@@ -99,6 +99,37 @@ TEST(LimitBinding, RedundantJointsHeldAtTheirLimitsStillComplete) {
   }
 }
 
+// A start the jerk bound slows down is not a stall: with jerk limits of 0.2 rad/s^3 the
+// default scenario's start takes the jerk bound in every period (a joint at its edge)
+// and advances less than a quarter of v_d over the first stall_time, yet no position,
+// velocity or acceleration limit stops it (a full reversal of the acceleration would take
+// 2 q''_max / (J h) = 150,000 periods): it must not end stalled_at_limit (it did, issue 14).
+TEST(LimitBinding, AJerkLimitedStartIsNotAStall) {
+  auto sc = sim::load_scenario(std::string(PPFC_SOURCE_DIR) + "/scenarios/bioprinting.json");
+  sc.robot.jerk_limits.assign(7, 0.2);
+  sc.simulation.duration = 1.2;
+  sc.simulation.settling_time = 0.5;
+  sim::RunOptions o;
+  sim::ClosedLoop loop(sc, o);
+  const auto s = loop.run();
+  EXPECT_EQ(s.outcome, "timeout") << s.outcome_detail;
+  EXPECT_GE(s.jerk_limited_commands, s.periods - 1);  // the bound cut the plan throughout
+  EXPECT_EQ(s.jerk_limit_violations, 0);
+  EXPECT_EQ(s.acceleration_limit_violations, 0);
+  for (const auto& r : loop.records()) {
+    ASSERT_NE(r.mode, control::ControlMode::kSafeStop) << "at t = " << r.time << ": " << r.event;
+  }
+  // Slow, but on its way: at 0.5 s less than a quarter of v_d 0.5 s, at the end more.
+  const auto at = [&](double t) {
+    for (const auto& r : loop.records()) {
+      if (r.time >= t - 1e-9) return r.arc_length;
+    }
+    return loop.records().back().arc_length;
+  };
+  EXPECT_LT(at(0.5), 0.25 * sc.ocp.v_d * 0.5);
+  EXPECT_GT(at(1.2), 2.0 * at(0.5));
+}
+
 // The far lines are out of reach: the run ends in a named safe stop, at rest, within 1 s
 // of the first limit, without crossing one.
 TEST(LimitBinding, WorkspaceEdgeEndsInANamedSafeStop) {

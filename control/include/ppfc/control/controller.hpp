@@ -169,10 +169,12 @@ class PpfcController final : public Controller {
 
  private:
   void decelerate(const Measurement& m, Eigen::VectorXd& u) const;
-  void watch_for_safe_stop(const CorrectionResult& limited);
+  // The first joint held at a limit that stops it (-1: none); counts the jerk cuts.
+  int held_joint(const CorrectionResult& limited);
+  // held: held_joint()'s.
+  void watch_for_safe_stop(int held);
   // Scales qd so that the tool's speed is at most the cap of the mode; true if it did.
   bool cap_tool_speed(Eigen::VectorXd& qd) const;
-  void limit_command(const Measurement& m);
   // Block (a): fills solution_ from the OCP at the measured state (set before).
   void solve_ocp();
   // RTI: after the command, the preparation of the next period at its predicted state.
@@ -199,8 +201,13 @@ class PpfcController final : public Controller {
   int reuse_ = 0;            // periods served from mu_prev_
   bool have_solution_ = false;
   Eigen::VectorXd u_prev_, u1_, mu_guess_, qd_ppfc_, qd_c_, qd_dec_, cmd_, twist_;
-  Eigen::VectorXd lower_, upper_, wanted_;  // the safety limits of the command
-  Eigen::VectorXd jerk_;  // the jerk limits (u_prev_: the last period's acceleration)
+  SafeIntervals bounds_;    // the safety limits of the command
+  Eigen::VectorXd wanted_;  // the command before them
+  Eigen::VectorXd jerk_;    // the jerk limits (u_prev_: the last period's acceleration)
+  // Per joint: the longest the jerk bound can delay a change of acceleration (a full
+  // reversal, 2 q''_max / (J h) periods) and how many periods in a row it has cut it.
+  Eigen::VectorXd jerk_delay_;
+  std::vector<long> jerk_cuts_;
   Eigen::RowVectorXd jn_;
   ControlStatus status_;
   bool end_reached_ = false;

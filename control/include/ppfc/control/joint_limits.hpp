@@ -23,7 +23,9 @@
 // joint_limits.cpp: the velocity still gained while d ramps down, and the stop policy).
 #include <Eigen/Core>
 
+#include <cstdint>
 #include <limits>
+#include <vector>
 
 #include "ppfc/kinematics/chain.hpp"
 
@@ -36,10 +38,17 @@ namespace ppfc::control {
 // For an infinite a_max the one ramp period to rest: dt |v| / 2 (the limit of the above).
 double braking_distance(double v, double a_max, double dt);
 
+// Which limit sets an edge of a joint's interval. The jerk bound only delays a change of
+// the acceleration by a few interface steps; the others can stop the joint (and, with
+// it, the tool's progress): the stall detector counts only those (PpfcController).
+enum class LimitKind : std::uint8_t { kPosition, kVelocity, kAcceleration, kJerk };
+const char* to_string(LimitKind kind);
+
 // The interval of safe commands for one joint (see the file comment).
 struct CommandBounds {
   double lower = 0.0, upper = 0.0;
   bool viable = true;  // false: no command keeps every limit; the interval is one point
+  LimitKind lower_kind = LimitKind::kAcceleration, upper_kind = LimitKind::kAcceleration;
 };
 // The robot interface's interpolation for one joint: the acceleration of the previous
 // period's ramp a_prev [rad/s^2], the jerk limit J [rad/s^3] (+inf: none) and the
@@ -69,12 +78,17 @@ int limit_to_joint_limits(const kinematics::Chain& chain, const Eigen::VectorXd&
 int safe_command_bounds(const kinematics::Chain& chain, const Eigen::VectorXd& q,
                         const Eigen::VectorXd& qd_now, double dt, Eigen::VectorXd& lower,
                         Eigen::VectorXd& upper);
+// The safe intervals of a chain and the limit that sets each edge (sized by resize(n)).
+struct SafeIntervals {
+  Eigen::VectorXd lower, upper;
+  std::vector<LimitKind> lower_kind, upper_kind;
+  void resize(Eigen::Index n);
+};
 // The same with the jerk limits (size n, +inf: none) of an interface of step h, from the
 // previous period's accelerations a_prev.
 int safe_command_bounds(const kinematics::Chain& chain, const Eigen::VectorXd& q,
                         const Eigen::VectorXd& qd_now, double dt, const Eigen::VectorXd& a_prev,
-                        const Eigen::VectorXd& jerk_limits, double h, Eigen::VectorXd& lower,
-                        Eigen::VectorXd& upper);
+                        const Eigen::VectorXd& jerk_limits, double h, SafeIntervals& out);
 
 // Blocks (c) and (d) make the command's tool velocity along n, j_n q'_cmd (j_n = n^T J_p),
 // the external controller's (the decoupling). Clamping joint by joint would put the
@@ -87,12 +101,17 @@ int safe_command_bounds(const kinematics::Chain& chain, const Eigen::VectorXd& q
 // clamped and the result says so.
 struct CorrectionResult {
   int limited = 0;          // joints whose command differs from the wanted one
-  int binding = -1;         // the first joint held at its limit (-1: none)
+  int binding = -1;         // the first joint held at an edge of its interval (-1: none)
+  std::uint64_t held = 0;   // bit a: joint a held at an edge (chains of <= 64 joints)
   bool decoupled = true;    // j_n q'_cmd equals j_n q'_wanted
   double normal_error = 0;  // j_n (q'_cmd - q'_wanted) [m/s]
 };
 CorrectionResult limit_keeping_normal(const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
                                       const Eigen::VectorXd& wanted, const Eigen::RowVectorXd& jn,
                                       Eigen::VectorXd& cmd);
+
+// The limit that sets the edge joint a of cmd (limit_keeping_normal's result) is held at
+// (the nearer edge).
+LimitKind held_kind(const SafeIntervals& bounds, const Eigen::VectorXd& cmd, Eigen::Index a);
 
 }  // namespace ppfc::control

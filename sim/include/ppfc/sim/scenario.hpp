@@ -60,8 +60,8 @@ struct RobotConfig {
   ToolOffset tool;
   /// [rad/s^2] one per joint; empty: the embedded Panda's (or +inf for other URDFs).
   std::vector<double> acceleration_limits;
-  /// [rad/s^3] one per joint, checked (counted) by the simulated robot; empty: the
-  /// embedded Panda's (none for other URDFs).
+  /// [rad/s^3] one per joint, kept by the safety clamp and counted by the simulated
+  /// robot; empty: the embedded Panda's (none for other URDFs).
   std::vector<double> jerk_limits;
   /// [rad] narrower position limits than the URDF's, one per joint; empty: the URDF's.
   std::vector<double> position_lower, position_upper;
