@@ -12,6 +12,23 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kPositionGuard = 1e-9;  // [rad]
 
+// The largest command in [lo, hi] whose excess (overshoot of the limit, increasing in the
+// command) is <= 0: +inf when hi is safe; lo with `reachable` false when even lo is not.
+template <class Excess>
+double largest_safe_command(double lo, double hi, const Excess& excess, bool& reachable) {
+  if (excess(hi) <= 0.0) return kInf;
+  if (excess(lo) > 0.0) {
+    reachable = false;
+    return lo;
+  }
+  // Bisect, keeping the safe end.
+  for (int it = 0; it < 200 && hi - lo > 1e-15 * (1.0 + std::abs(hi)); ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (excess(mid) <= 0.0 ? lo : hi) = mid;
+  }
+  return lo;
+}
+
 // Largest command c with which a joint at q, moving at v0, can still stop at or below
 // q_max (one period ramped or held, then braking); +inf when even c = v0 + A is safe.
 // `reachable` is false when even the hardest braking c = v0 - A is not.
@@ -43,18 +60,8 @@ double upper_command(double q, double v0, double q_max, double a_max, double dt,
     const double travel = std::max(ramp, dt * c);
     return travel + braking_distance(std::max(c, 0.0), a_max, dt) - room;
   };
-  double lo = v0 - A, hi = v0 + A;
-  if (excess(hi) <= 0.0) return kInf;
-  if (excess(lo) > 0.0) {
-    reachable = false;
-    return lo;
-  }
-  // excess() is increasing in c: bisect, keeping the safe end.
-  for (int it = 0; it < 200 && hi - lo > 1e-15 * (1.0 + std::abs(hi)); ++it) {
-    const double mid = 0.5 * (lo + hi);
-    (excess(mid) <= 0.0 ? lo : hi) = mid;
-  }
-  return lo;
+  // excess() is increasing in c.
+  return largest_safe_command(v0 - A, v0 + A, excess, reachable);
 }
 
 // --- Jerk-limited braking (JerkBound) ------------------------------------------------
@@ -123,18 +130,9 @@ double upper_command_jerk(double q, double v0, double d_prev, double q_max, doub
     return reach + samples - room - 1e-12;
   };
   // The admissible commands (|d_prev| <= A, so the interval is not empty).
-  double lo = v0 + std::max(d_prev - B, -A), hi = v0 + std::min(d_prev + B, A);
-  if (excess(hi) <= 0.0) return kInf;
-  if (excess(lo) > 0.0) {
-    reachable = false;
-    return lo;
-  }
-  // More speed and more acceleration toward the limit only lengthen the stop: bisect.
-  for (int it = 0; it < 200 && hi - lo > 1e-15 * (1.0 + std::abs(hi)); ++it) {
-    const double mid = 0.5 * (lo + hi);
-    (excess(mid) <= 0.0 ? lo : hi) = mid;
-  }
-  return lo;
+  // More speed and more acceleration toward the limit only lengthen the stop.
+  return largest_safe_command(v0 + std::max(d_prev - B, -A), v0 + std::min(d_prev + B, A), excess,
+                              reachable);
 }
 
 // The command interval from the hard bounds (what the joint can do) and the soft ones
