@@ -11,6 +11,7 @@
 
 #include "kinematics_test_util.hpp"
 #include "ppfc/kinematics/kinematics.hpp"
+#include "scratch_dir.hpp"
 
 namespace ppfc::kinematics {
 namespace {
@@ -38,8 +39,8 @@ CliRun run_ppfc(const std::string& args, bool merge_stderr) {
 }
 
 std::filesystem::path temp_file(const std::string& name, const std::string& text) {
-  const auto path = std::filesystem::temp_directory_path() /
-                    ("ppfc_kin_cli_" + std::to_string(::getpid()) + "_" + name);
+  const auto path =
+      ::ppfc::testing::scratch_dir() / ("ppfc_kin_cli_" + std::to_string(::getpid()) + "_" + name);
   std::ofstream(path) << text;
   return path;
 }

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "ppfc/problems/path.hpp"
+#include "scratch_dir.hpp"
 
 namespace {
 
@@ -25,8 +26,7 @@ using ppfc::problems::write_path_csv;
 
 std::filesystem::path temp_file(const std::string& name) {
   std::random_device rd;
-  return std::filesystem::temp_directory_path() /
-         ("ppfc_test_path_" + std::to_string(rd()) + "_" + name);
+  return ::ppfc::testing::scratch_dir() / ("ppfc_test_path_" + std::to_string(rd()) + "_" + name);
 }
 
 // Expects parse_path_csv(text, "t.csv") to throw a PathError whose message contains

@@ -13,6 +13,7 @@
 #include "ppfc/sim/mesh_shapes.hpp"
 #include "ppfc/sim/mesh_surface.hpp"
 #include "ppfc/sim/surface.hpp"
+#include "scratch_dir.hpp"
 
 namespace {
 
@@ -23,7 +24,7 @@ constexpr double kR = 0.04;
 const Vector3d kAxisPoint(0.45, 0.0, 0.36);
 
 std::filesystem::path temp(const std::string& name) {
-  return std::filesystem::temp_directory_path() / ("ppfc_mesh_test_" + name);
+  return ::ppfc::testing::scratch_dir() / ("ppfc_mesh_test_" + name);
 }
 
 // Points near the top of the cylinder, 0-3 mm off it, and directions for rays.

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "cli_run.hpp"
+#include "scratch_dir.hpp"
 
 namespace {
 
@@ -32,7 +33,7 @@ int column(const std::vector<std::string>& header, const std::string& name) {
 }
 
 TEST(MujocoCampaignCli, TheSavedScenarioNamesThePlantAndReplaysToItsRow) {
-  const auto dir = std::filesystem::temp_directory_path() / "ppfc_mujoco_campaign_cli";
+  const auto dir = ::ppfc::testing::scratch_dir() / "ppfc_mujoco_campaign_cli";
   std::filesystem::remove_all(dir);
   const std::string payload =
       std::string(PPFC_SOURCE_DIR) + "/scenarios/mujoco_mismatch/payload.json";
@@ -65,7 +66,7 @@ TEST(MujocoCampaignCli, TheSavedScenarioNamesThePlantAndReplaysToItsRow) {
 }
 
 TEST(MujocoCampaignCli, ABadPlantFileIsRefusedNamingTheKey) {
-  const auto file = std::filesystem::temp_directory_path() / "ppfc_bad_plant.json";
+  const auto file = ::ppfc::testing::scratch_dir() / "ppfc_bad_plant.json";
   std::ofstream(file) << R"({"plant": {"kind": "mujoco", "latency_periods": -1}})";
   const auto c = ppfc_test::run_cli("campaign --runs 1 --quiet --plant-from " + file.string());
   EXPECT_EQ(c.status, 1) << c.output;

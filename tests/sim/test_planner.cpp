@@ -11,6 +11,7 @@
 #include "ppfc/sim/mesh_shapes.hpp"
 #include "ppfc/sim/planner.hpp"
 #include "ppfc/sim/raster.hpp"
+#include "scratch_dir.hpp"
 
 namespace {
 
@@ -116,7 +117,7 @@ TEST(Planner, SpiralAndContourLieOnTheSurfaceAndLoadAsPaths) {
     // The spiral ends on the inscribed circle, the contour starts on the boundary.
     const Eigen::Vector2d uv = p == PlanPattern::kSpiral ? r.uv.back() : r.uv.front();
     EXPECT_NEAR(p == PlanPattern::kSpiral ? uv.norm() : uv.cwiseAbs().maxCoeff(), 0.014, 1e-9);
-    const auto file = std::filesystem::temp_directory_path() / "ppfc_planner_path.csv";
+    const auto file = ::ppfc::testing::scratch_dir() / "ppfc_planner_path.csv";
     ppfc::problems::write_path_csv(plan_path(mesh, o), file);
     EXPECT_EQ(ppfc::problems::load_path_csv(file).num_points(), r.points.size());
   }

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "cli_run.hpp"
+#include "scratch_dir.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -30,9 +31,9 @@ CliRun run(const std::string& args) {
 // The inputs, in a folder of each test's own (ctest runs the cases in parallel, each in
 // its own process).
 fs::path inputs() {
-  const fs::path d =
-      fs::temp_directory_path() / (std::string("ppfc_scan_closed_loop_") +
-                                   ::testing::UnitTest::GetInstance()->current_test_info()->name());
+  const fs::path d = ::ppfc::testing::scratch_dir() /
+                     (std::string("ppfc_scan_closed_loop_") +
+                      ::testing::UnitTest::GetInstance()->current_test_info()->name());
   fs::remove_all(d);
   const CliRun r = run("make-forearm --out " + d.string());
   EXPECT_EQ(r.status, 0) << r.output;

@@ -7,6 +7,7 @@
 #include "ppfc/sim/mesh_shapes.hpp"
 #include "ppfc/sim/scenario.hpp"
 #include "ppfc/sim/world.hpp"
+#include "scratch_dir.hpp"
 
 namespace {
 
@@ -15,7 +16,7 @@ namespace fs = std::filesystem;
 
 fs::path folder() {
   static const fs::path d = [] {
-    const fs::path p = fs::temp_directory_path() / "ppfc_scan_scenario_test";
+    const fs::path p = ::ppfc::testing::scratch_dir() / "ppfc_scan_scenario_test";
     fs::create_directories(p);
     write_ply(p / "arm.ply", make_cylinder_mesh(0.04, Eigen::Vector3d(0.45, 0, 0.36),
                                                 Eigen::Vector3d::UnitY(), 0.1, 360, 40));

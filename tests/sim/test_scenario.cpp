@@ -11,6 +11,7 @@
 
 #include "ppfc/sim/scenario.hpp"
 #include "ppfc/sim/world.hpp"
+#include "scratch_dir.hpp"
 #include "shared_dir.hpp"
 
 namespace {
@@ -132,7 +133,7 @@ TEST(Scenario, ErrorsNameSourcePathAndProblem) {
 }
 
 TEST(Scenario, LoadErrorsNameTheFile) {
-  const auto dir = std::filesystem::temp_directory_path() / "ppfc_sim_scenario_test";
+  const auto dir = ::ppfc::testing::scratch_dir() / "ppfc_sim_scenario_test";
   std::filesystem::create_directories(dir);
   const auto file = dir / "bad.json";
   std::ofstream(file) << R"({"ocp": {"hp": 0}})";
@@ -148,7 +149,7 @@ TEST(Scenario, LoadErrorsNameTheFile) {
 }
 
 TEST(Scenario, CsvPathRelativeToTheScenarioFile) {
-  const auto dir = std::filesystem::temp_directory_path() / "ppfc_sim_scenario_csv";
+  const auto dir = ::ppfc::testing::scratch_dir() / "ppfc_sim_scenario_csv";
   std::filesystem::create_directories(dir);
   const auto d = ppfc::sim::default_scenario();
   const auto path = ppfc::sim::make_path(d);

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include "cli_run.hpp"
+#include "scratch_dir.hpp"
 
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
@@ -24,7 +25,7 @@ Run run(const std::string& args) {
 }
 
 TEST(SimulateCli, WritesLogSummaryScenarioPathAndPlots) {
-  const auto dir = std::filesystem::temp_directory_path() / "ppfc_simulate_cli_test";
+  const auto dir = ::ppfc::testing::scratch_dir() / "ppfc_simulate_cli_test";
   std::filesystem::remove_all(dir);
   const auto r = run("simulate --duration 1.5 --quiet --out " + dir.string());
   // A 1.5 s run does not complete the path: exit status 3, but every file is written.
@@ -48,7 +49,7 @@ TEST(SimulateCli, WritesLogSummaryScenarioPathAndPlots) {
 
 // A run that ends short of the path end says how and exits with status 3.
 TEST(SimulateCli, SafeStopIsNamedAndNotASuccess) {
-  const auto dir = std::filesystem::temp_directory_path() / "ppfc_simulate_cli_safe_stop";
+  const auto dir = ::ppfc::testing::scratch_dir() / "ppfc_simulate_cli_safe_stop";
   const auto r = run("simulate --quiet --no-timing --scenario " + std::string(PPFC_SOURCE_DIR) +
                      "/scenarios/limit_binding.json --out " + dir.string());
   EXPECT_EQ(r.status, 3) << r.output;
@@ -62,7 +63,7 @@ TEST(SimulateCli, SafeStopIsNamedAndNotASuccess) {
 }
 
 TEST(SimulateCli, BadScenarioFileIsAClearError) {
-  const auto file = std::filesystem::temp_directory_path() / "ppfc_bad_scenario.json";
+  const auto file = ::ppfc::testing::scratch_dir() / "ppfc_bad_scenario.json";
   {
     std::ofstream out(file);
     out << R"({"ocp": {"hp": -3}})";
@@ -77,7 +78,7 @@ TEST(SimulateCli, BadScenarioFileIsAClearError) {
 // A first run with no JSON (issue 16): another arm, its links and tool, and a CSV
 // circle; the surface is the plane fitted to the path, checked here from the CSV itself.
 TEST(SimulateCli, RobotToolAndPathFromFlagsAlone) {
-  const auto dir = std::filesystem::temp_directory_path() / "ppfc_simulate_flags_test";
+  const auto dir = ::ppfc::testing::scratch_dir() / "ppfc_simulate_flags_test";
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   const auto csv = dir / "circle.csv";
@@ -148,7 +149,7 @@ TEST(OcpEvalCli, DerivativeCheckPassesOnTheExample) {
 }
 
 TEST(OcpEvalCli, WrongStateSizeNamesTheKey) {
-  const auto file = std::filesystem::temp_directory_path() / "ppfc_bad_ocp_problem.json";
+  const auto file = ::ppfc::testing::scratch_dir() / "ppfc_bad_ocp_problem.json";
   {
     std::ofstream out(file);
     out << R"({"state": {"q": [0, 0, 0]}})";
@@ -165,7 +166,7 @@ TEST(OcpEvalCli, WrongStateSizeNamesTheKey) {
 // file with `simulate` gives the campaign's own row (periods, lateral maximum): run i
 // depends only on the seed and i. Faults on, so the replay includes their windows.
 TEST(CampaignCli, EverySavedScenarioReplaysToItsCampaignRow) {
-  const auto dir = std::filesystem::temp_directory_path() / "ppfc_campaign_cli_saved";
+  const auto dir = ::ppfc::testing::scratch_dir() / "ppfc_campaign_cli_saved";
   std::filesystem::remove_all(dir);
   const auto c =
       run("campaign --runs 2 --seed 7 --quiet --save-scenarios all --out " + dir.string());

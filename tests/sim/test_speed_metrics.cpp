@@ -14,6 +14,7 @@
 
 #include "ppfc/kinematics/evaluate.hpp"
 #include "ppfc/sim/closed_loop.hpp"
+#include "scratch_dir.hpp"
 
 namespace {
 
@@ -33,7 +34,7 @@ TEST(SpeedMetrics, SummaryToolSpeedIsRecomputedFromTheLog) {
   o.solver = "gpsqp";
   sim::ClosedLoop loop(sc, o);
   const auto s = loop.run();
-  const auto dir = std::filesystem::temp_directory_path() / "ppfc_speed_metrics_test";
+  const auto dir = ::ppfc::testing::scratch_dir() / "ppfc_speed_metrics_test";
   std::filesystem::create_directories(dir);
   sim::write_records_csv(loop.records(), dir / "log.csv");
 

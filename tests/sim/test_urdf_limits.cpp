@@ -12,6 +12,7 @@
 #include "ppfc/sim/robot.hpp"
 #include "ppfc/sim/scenario.hpp"
 #include "ppfc/sim/world.hpp"
+#include "scratch_dir.hpp"
 
 namespace {
 
@@ -34,7 +35,7 @@ std::filesystem::path urdf_with_extension_limits() {
   // One file per test: ctest runs the cases of this file in parallel processes, and one
   // case's remove() raced the other's read (seen once in the ASan tree).
   const auto file =
-      std::filesystem::temp_directory_path() /
+      ::ppfc::testing::scratch_dir() /
       ("ppfc_test_urdf_limits_" +
        std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + ".urdf");
   std::ofstream(file) << xml;

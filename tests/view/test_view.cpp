@@ -16,6 +16,7 @@
 #include "ppfc/sim/scenario.hpp"
 #include "ppfc/sim/world.hpp"
 #include "ppfc/view/view.hpp"
+#include "scratch_dir.hpp"
 
 namespace {
 
@@ -45,7 +46,7 @@ json page_data(const fs::path& page) {
 
 // A folder of this process's own: ctest runs the cases as parallel processes.
 fs::path scratch(const std::string& name) {
-  return fs::temp_directory_path() /
+  return ::ppfc::testing::scratch_dir() /
          ("ppfc_view_test_" + std::to_string(static_cast<long>(getpid())) + "_" + name);
 }
 
