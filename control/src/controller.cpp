@@ -113,6 +113,10 @@ PpfcController::PpfcController(std::shared_ptr<problems::PpfcOcp> ocp,
   window_arcs_.assign(window, 0.0);
   window_held_.assign(window, 0);
   window_expected_.assign(window, 0.0);
+  window_lateral_.assign(window, 0.0);
+  if (!(options_.held_drift > 0.0)) {
+    throw std::invalid_argument("PPFC controller: held_drift must be > 0");
+  }
 }
 
 // Braking to rest with every joint's velocity scaled by one common factor: the tool
@@ -163,9 +167,11 @@ void PpfcController::watch_for_safe_stop(int held) {
     expected_in_window_ = 0.0;
     return;
   }
-  // The window: the arc lengths and holds of the last stall_time of moving periods. A
-  // stall is no progress over it with a joint held in at least half of its periods (the
-  // held joint may change, and a period may pass without one, while the arm is stuck).
+  // The window: the arc lengths, lateral errors and holds of the last stall_time of
+  // moving periods. A stall is no progress over it, or a drift off the path, with a joint
+  // held in at least half of its periods (the held joint may change, and a period may pass
+  // without one, while the arm is stuck). The drift: a tool capped at v_d while held
+  // still advances, sideways (campaign seed 7 run 14, issue 14).
   const auto window = static_cast<long>(window_arcs_.size());
   const auto slot = static_cast<std::size_t>(window_filled_ % window);
   if (window_filled_ >= window) {
@@ -178,32 +184,39 @@ void PpfcController::watch_for_safe_stop(int held) {
   window_expected_[slot] = std::min(ocp_->options().v_d, remaining / options_.stop_time) * dt_;
   expected_in_window_ += window_expected_[slot];
   window_arcs_[slot] = status_.tracked.arc_length;
+  window_lateral_[slot] = std::abs(lateral);
   window_held_[slot] = held >= 0 ? 1 : 0;
   held_in_window_ += window_held_[slot];
   if (held >= 0) last_held_ = held;
   ++window_filled_;
-  if (window_filled_ < window) return;
+  if (window_filled_ < window || 2 * held_in_window_ < window) return;
   // The oldest entry: stall_time ago.
-  const double advanced =
-      status_.tracked.arc_length - window_arcs_[static_cast<std::size_t>(window_filled_ % window)];
-  if (2 * held_in_window_ >= window && advanced < 0.25 * expected_in_window_) {
-    std::snprintf(why, sizeof why,
-                  "stalled_at_limit: joint %d held at its limit in %ld of the last %ld periods, "
-                  "the tool advanced %.3g mm in %.3g s: stopping",
-                  last_held_ + 1, held_in_window_, window, 1e3 * advanced, options_.stall_time);
-    stop_code_ = "stalled_at_limit";
-    stop_message_ = why;
-  }
+  const auto oldest = static_cast<std::size_t>(window_filled_ % window);
+  const double advanced = status_.tracked.arc_length - window_arcs_[oldest];
+  const double drift = std::abs(lateral) - window_lateral_[oldest];
+  const bool no_progress = advanced < 0.25 * expected_in_window_;
+  if (!no_progress && !(drift > options_.held_drift)) return;
+  std::snprintf(why, sizeof why,
+                "stalled_at_limit: joint %d held at its limit in %ld of the last %ld periods, "
+                "the tool %s %.3g mm in %.3g s: stopping",
+                last_held_ + 1, held_in_window_, window,
+                no_progress ? "advanced" : "drifted off the path by",
+                1e3 * (no_progress ? advanced : drift), options_.stall_time);
+  stop_code_ = "stalled_at_limit";
+  stop_message_ = why;
 }
 
-bool PpfcController::cap_tool_speed(VectorXd& qd) const {
+bool PpfcController::cap_tool_speed(VectorXd& qd, bool held) const {
   // Without a fresh plan (reuse, braking, safe stop, finishing) the tool moves no faster
   // than v_d (issue 14): a plan reused open loop or a brake from a fast state must not
-  // carry the tool away from the path. With one, no faster than max_tool_speed_factor
-  // v_d (near a singular edge the limit-keeping corrections can ask for far more).
+  // carry the tool away from the path. Nor while a joint is held at its limit: a safe
+  // stop may follow, and it brakes from the speed it is given (workspace_edge chattered
+  // across the path at 4 v_d before its stop). Otherwise no faster than
+  // max_tool_speed_factor v_d (near a singular edge the limit-keeping corrections can
+  // ask for far more).
+  const bool fresh = status_.mode == ControlMode::kNormal && !held;
+  const double cap = ocp_->options().v_d * (fresh ? options_.max_tool_speed_factor : 1.0);
   const double v = (kin_.jacobian.topRows<3>() * qd).norm();
-  const double cap = ocp_->options().v_d *
-                     (status_.mode == ControlMode::kNormal ? options_.max_tool_speed_factor : 1.0);
   if (!(v > cap)) return false;
   qd *= cap / v;
   return true;
@@ -315,7 +328,7 @@ const VectorXd& PpfcController::update(const Measurement& m) {
     projection_.solve(kin_.jacobian, twist_, qd_dec_);
     qd_c_ -= qd_dec_;
   }
-  cap_tool_speed(qd_c_);
+  cap_tool_speed(qd_c_, false);
   // (d) the external controller on the decoupled DoF: translation along n only.
   ExternalInput in = m.process;
   in.time = m.time;
@@ -344,7 +357,7 @@ const VectorXd& PpfcController::update(const Measurement& m) {
   // Once more on the sum, then the limits again: the clamp's interval always holds the
   // command actually sent, so a motion faster than the cap is braked as hard as the
   // acceleration limits allow.
-  if (cap_tool_speed(cmd_)) {
+  if (cap_tool_speed(cmd_, held >= 0)) {
     cmd_ = cmd_.cwiseMax(bounds_.lower).cwiseMin(bounds_.upper);
     status_.speed_capped = true;
   }

@@ -130,6 +130,7 @@ control::ControllerOptions make_controller_options(const Scenario& sc) {
   co.brake_fraction = sc.controller.brake_fraction;
   co.stop_time = sc.controller.stop_time;
   co.stall_time = sc.controller.stall_time;
+  co.held_drift = sc.controller.held_drift;
   co.max_tool_speed_factor = sc.controller.max_tool_speed_factor;
   co.max_lateral_error = sc.controller.max_lateral_error;
   co.solve_deadline = sc.controller.solve_deadline;

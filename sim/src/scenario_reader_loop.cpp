@@ -63,6 +63,7 @@ void read_controller(Reader r, ControllerConfig& c) {
       "must be in (0, 1]");
   r.number("stop_time", c.stop_time, kPositive, "must be > 0");
   r.number("stall_time", c.stall_time, kPositive, "must be > 0");
+  r.number("held_drift", c.held_drift, kPositive, "must be > 0");
   r.number(
       "max_tool_speed_factor", c.max_tool_speed_factor, [](double x) { return x >= 1.0; },
       "must be >= 1 (a multiple of v_d)");

@@ -261,6 +261,7 @@ void write_loop_sections(const Scenario& s, ojson& j) {
                             {"brake_fraction", c.brake_fraction},
                             {"stop_time", c.stop_time},
                             {"stall_time", c.stall_time},
+                            {"held_drift", c.held_drift},
                             {"max_tool_speed_factor", c.max_tool_speed_factor},
                             {"max_lateral_error", c.max_lateral_error},
                             {"position_gain", c.position_gain},

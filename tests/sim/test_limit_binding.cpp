@@ -4,8 +4,11 @@
 // reaching the limit (docs/simulation.md "When a limit binds").
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <string>
 
+#include "ppfc/sim/campaign.hpp"
 #include "ppfc/sim/closed_loop.hpp"
 #include "ppfc/sim/scenario.hpp"
 
@@ -158,7 +161,64 @@ TEST(LimitBinding, WorkspaceEdgeEndsInANamedSafeStop) {
     ASSERT_GE(t_stop, 0.0) << solver;
     EXPECT_LE(t_stop - t_limit, 1.0) << solver;
     EXPECT_LT(loop.records().back().qd.lpNorm<Eigen::Infinity>(), 1e-3) << solver;
+    // The stop moves the tool no faster than v_d, and away from the path no faster than
+    // that, from its first period on (issue 14): the tool chattered across the path at
+    // 4 v_d before the stop while a joint was held, and the brake started from there.
+    const auto& rec = loop.records();
+    double fastest = 0.0;
+    double away = 0.0;
+    for (std::size_t i = 1; i < rec.size(); ++i) {
+      if (rec[i].mode != control::ControlMode::kSafeStop) continue;
+      const double dt = rec[i].time - rec[i - 1].time;
+      fastest = std::max(fastest, (rec[i].position - rec[i - 1].position).norm() / dt);
+      away = std::max(away,
+                      (std::abs(rec[i].lateral_error) - std::abs(rec[i - 1].lateral_error)) / dt);
+    }
+    EXPECT_LE(fastest, 1.001 * sc.ocp.v_d) << solver;
+    EXPECT_LE(away, sc.ocp.v_d) << solver;
   }
+}
+
+}  // namespace
+
+namespace {
+
+// A held joint that lets the tool advance, but sideways, is a stall too (held_drift):
+// campaign seed 7, run 14 (joint 6 pinned at its start, limit-binding draws) advanced
+// at about half of v_d with joint 6 held and drifted 4.35 mm off the path before the
+// progress rule stopped it at 3.9 s (issue 14). Without the drift rule the same run
+// must drift past 1 mm, or the case no longer exercises it.
+double lateral_max_after(const sim::ClosedLoop& loop, double t0) {
+  double worst = 0.0;
+  for (const auto& r : loop.records()) {
+    if (r.time >= t0) worst = std::max(worst, std::abs(r.lateral_error));
+  }
+  return worst;
+}
+
+TEST(LimitBinding, AHeldJointDriftingOffThePathIsAStall) {
+  sim::CampaignOptions co;
+  co.seed = 7;
+  co.limit_binding_share = 1.0;
+  sim::CampaignRun drawn;
+  auto sc = sim::random_scenario(co, 14, drawn);
+  ASSERT_FALSE(drawn.limit_binding.empty());
+  sim::RunOptions o;
+  {
+    sim::ClosedLoop loop(sc, o);
+    const auto s = loop.run();
+    EXPECT_EQ(s.outcome, "stalled_at_limit") << s.outcome_detail;
+    EXPECT_NE(s.outcome_detail.find("drifted off the path"), std::string::npos) << s.outcome_detail;
+    EXPECT_EQ(s.joint_limit_violations + s.velocity_limit_violations +
+                  s.acceleration_limit_violations + s.jerk_limit_violations,
+              0);
+    // The start offset (2.5 mm) is gone by 0.2 s.
+    EXPECT_LE(lateral_max_after(loop, 0.2), 1e-3);
+  }
+  sc.controller.held_drift = 1.0;
+  sim::ClosedLoop loop(sc, o);
+  loop.run();
+  EXPECT_GT(lateral_max_after(loop, 0.2), 1e-3) << "the case no longer drifts";
 }
 
 }  // namespace

@@ -113,12 +113,17 @@ struct ControllerOptions {
   double end_tolerance = 1e-6;
   // Safe stops (docs/simulation.md "When a limit binds"): a joint held at its limit for
   // stall_time [s] while the tool advanced less than a quarter of v_d stall_time is a
-  // stall ("stalled_at_limit"); a lateral error beyond max_lateral_error [m] is
-  // "left_path". Either brakes to rest and ends the run short of the path end.
+  // stall ("stalled_at_limit"), and so is a lateral error that grew by more than
+  // held_drift [m] over that window with a joint held (the tool still advances, but the
+  // held joint no longer lets it keep the path); a lateral error beyond
+  // max_lateral_error [m] is "left_path". Each brakes to rest and ends the run short of
+  // the path end.
   double stall_time = 0.5;
+  double held_drift = 5e-4;
   // The command's tool speed is capped at max_tool_speed_factor v_d with a fresh plan and
-  // at v_d without one (reuse, braking, safe stop, finishing): near a singular edge the
-  // plan's joint motion can carry the tool at hundreds of mm/s (scenarios/workspace_edge).
+  // no joint held, and at v_d otherwise (a joint held at its limit, reuse, braking, safe
+  // stop, finishing): near a singular edge the plan's joint motion can carry the tool at
+  // hundreds of mm/s (scenarios/workspace_edge).
   double max_tool_speed_factor = 4.0;
   double max_lateral_error = 0.005;
   // [s] a solution whose solve took longer is late: a real-time loop has already had
@@ -174,7 +179,7 @@ class PpfcController final : public Controller {
   // held: held_joint()'s.
   void watch_for_safe_stop(int held);
   // Scales qd so that the tool's speed is at most the cap of the mode; true if it did.
-  bool cap_tool_speed(Eigen::VectorXd& qd) const;
+  bool cap_tool_speed(Eigen::VectorXd& qd, bool held) const;
   // Block (a): fills solution_ from the OCP at the measured state (set before).
   void solve_ocp();
   // RTI: after the command, the preparation of the next period at its predicted state.
@@ -212,13 +217,13 @@ class PpfcController final : public Controller {
   ControlStatus status_;
   bool end_reached_ = false;
   // Safe stop: its code ("stalled_at_limit", "left_path"; empty: none) and message; the
-  // stall window, a ring over the last stall_time of moving periods: arc length and
-  // whether a joint was held, how many of them were, the last held joint.
+  // stall window, a ring over the last stall_time of moving periods: arc length, |lateral
+  // error| and whether a joint was held, how many of them were, the last held joint.
   std::string stop_code_, stop_message_;
   long window_filled_ = 0, held_in_window_ = 0;
   int last_held_ = -1;
   double expected_in_window_ = 0.0;  // the progress the desired speeds asked for [m]
-  std::vector<double> window_arcs_, window_expected_;
+  std::vector<double> window_arcs_, window_expected_, window_lateral_;
   std::vector<int> window_held_;
   bool at_rest_stop_ = false;
 };

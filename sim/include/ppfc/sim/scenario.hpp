@@ -227,6 +227,7 @@ struct ControllerConfig {
   double brake_fraction = 0.5;         // braking acceleration / acceleration limit
   double stop_time = 0.5;              // [s] speed ramp before the path end
   double stall_time = 0.5;             // [s] held at a limit without progress: safe stop
+  double held_drift = 5e-4;            // [m] lateral growth over stall_time while held: stall
   double max_tool_speed_factor = 4.0;  // tool speed cap with a fresh plan [v_d]
   double max_lateral_error = 0.005;    // [m] beyond: safe stop ("left_path")
   double position_gain = 20.0;         // [1/s] tracking baseline
