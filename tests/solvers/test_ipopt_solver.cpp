@@ -106,6 +106,32 @@ TEST(IpoptSolver, BadOptionIsReportedNotIgnored) {
   EXPECT_EQ(nlp::make_solver("ipopt", good)->option_problems(), "");
 }
 
+// The text Ipopt prints for one solve of hs071 with options `o` (print_level > 0).
+std::string log_of_solve(nlp::SolverOptions o) {
+  std::string text;
+  o.log = [&](std::string_view t) { text += t; };
+  auto p = hs071();
+  const auto r = solvers::IpoptSolver(o).solve(*p);
+  EXPECT_TRUE(nlp::succeeded(r.status)) << r.message;
+  return text;
+}
+
+TEST(IpoptSolver, MumpsSettingsForRepeatedSmallSolvesReachIpopt) {
+  nlp::SolverOptions o;
+  o.print_level = 1;
+  o.backend["print_user_options"] = std::string("yes");  // Ipopt lists what it was given
+  const std::string text = log_of_solve(o);
+  // Ipopt's own defaults would be 1000, 7 and 1 (and absent from the user-set list).
+  EXPECT_NE(text.find("mumps_mem_percent = 20"), std::string::npos) << text;
+  EXPECT_NE(text.find("mumps_permuting_scaling = 0"), std::string::npos) << text;
+  EXPECT_NE(text.find("min_refinement_steps = 0"), std::string::npos) << text;
+  // A scenario's backend options still override them.
+  o.backend["mumps_mem_percent"] = 1000;
+  const std::string overridden = log_of_solve(o);
+  EXPECT_NE(overridden.find("mumps_mem_percent = 1000"), std::string::npos) << overridden;
+  EXPECT_EQ(overridden.find("mumps_mem_percent = 20"), std::string::npos) << overridden;
+}
+
 TEST(IpoptSolver, UnavailableLinearSolverIsRefusedBeforeIpoptSeesIt) {
   nlp::SolverOptions o;
   o.backend["linear_solver"] = std::string("ma97");  // would exit(1) inside Ipopt

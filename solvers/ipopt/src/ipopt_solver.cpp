@@ -348,6 +348,9 @@ IpoptSolver::IpoptSolver(const SolverOptions& options, const IpoptExtraOptions& 
   set_str("mu_strategy", extra.mu_strategy);
   set_int("limited_memory_max_history", extra.limited_memory_max_history);
   set_str("linear_solver", "mumps");  // the only one in Debian's build
+  set_int("mumps_mem_percent", extra.mumps_mem_percent);
+  set_int("mumps_permuting_scaling", extra.mumps_permuting_scaling);
+  set_int("min_refinement_steps", extra.min_refinement_steps);
   for (const auto& [key, value] : options.backend) {
     if (key == "linear_solver" && std::holds_alternative<std::string>(value) &&
         std::get<std::string>(value) != "mumps") {

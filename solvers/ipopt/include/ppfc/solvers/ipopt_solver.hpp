@@ -31,6 +31,18 @@ struct IpoptExtraOptions {
   double warm_start_push = 1e-6;  // warm_start_{bound,slack_bound,mult_bound}_push/_frac
   double warm_start_mu_init = 1e-6;
   double acceptable_tol = 1e-6;
+  // MUMPS, tuned for small, repeatedly solved KKT systems (an MPC's: ~300 rows, one
+  // analysis, ~2 factorisations and ~2-4 back-solves per period; measured in
+  // docs/simulation.md "Speed on the MuJoCo plant"). Ipopt's default of 1000 % extra
+  // workspace is allocated, touched and returned to the kernel at every factorisation;
+  // 20 % suffices, and Ipopt doubles it by itself if MUMPS reports too little memory.
+  int mumps_mem_percent = 20;
+  // No maximum-transversal permutation/scaling in the analysis (what Ipopt's MUMPS
+  // interface once hard-coded): it was two thirds of every analysis here.
+  int mumps_permuting_scaling = 0;
+  // Iterative refinement only when the residual asks for it (residual_ratio_max), not a
+  // forced step per iteration: one back-solve less per iteration.
+  int min_refinement_steps = 0;
 };
 
 class IpoptSolver final : public Solver {
