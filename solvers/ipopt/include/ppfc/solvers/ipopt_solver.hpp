@@ -38,7 +38,7 @@ struct IpoptExtraOptions {
   // 20 % suffices, and Ipopt doubles it by itself if MUMPS reports too little memory.
   int mumps_mem_percent = 20;
   // No maximum-transversal permutation/scaling in the analysis (what Ipopt's MUMPS
-  // interface once hard-coded): it was two thirds of every analysis here.
+  // interface once hard-coded): more than half of every analysis here.
   int mumps_permuting_scaling = 0;
   // Iterative refinement only when the residual asks for it (residual_ratio_max), not a
   // forced step per iteration: one back-solve less per iteration.
