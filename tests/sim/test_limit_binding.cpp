@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "ppfc/sim/campaign.hpp"
@@ -186,14 +187,24 @@ namespace {
 // A held joint that lets the tool advance, but sideways, is a stall too (held_drift):
 // campaign seed 7, run 14 (joint 6 pinned at its start, limit-binding draws) advanced
 // at about half of v_d with joint 6 held and drifted 4.35 mm off the path before the
-// progress rule stopped it at 3.9 s (issue 14). Without the drift rule the same run
-// must drift past 1 mm, or the case no longer exercises it.
+// progress rule stopped it at 3.9 s (issue 14). That later drift is chaotic (a joint
+// chattering at its limit: the clang build of this test drifted 0.65 mm instead), so
+// the rule-off run is checked only for what the rule decides: it goes on past the
+// rule's stop (the runs are the same until then), and reports no drift stop.
 double lateral_max_after(const sim::ClosedLoop& loop, double t0) {
   double worst = 0.0;
   for (const auto& r : loop.records()) {
     if (r.time >= t0) worst = std::max(worst, std::abs(r.lateral_error));
   }
   return worst;
+}
+
+// When the safe stop began; +infinity: never.
+double stop_time(const sim::ClosedLoop& loop) {
+  for (const auto& r : loop.records()) {
+    if (r.mode == control::ControlMode::kSafeStop) return r.time;
+  }
+  return std::numeric_limits<double>::infinity();
 }
 
 TEST(LimitBinding, AHeldJointDriftingOffThePathIsAStall) {
@@ -204,6 +215,7 @@ TEST(LimitBinding, AHeldJointDriftingOffThePathIsAStall) {
   auto sc = sim::random_scenario(co, 14, drawn);
   ASSERT_FALSE(drawn.limit_binding.empty());
   sim::RunOptions o;
+  double t_stop = 0.0;
   {
     sim::ClosedLoop loop(sc, o);
     const auto s = loop.run();
@@ -214,11 +226,13 @@ TEST(LimitBinding, AHeldJointDriftingOffThePathIsAStall) {
               0);
     // The start offset (2.5 mm) is gone by 0.2 s.
     EXPECT_LE(lateral_max_after(loop, 0.2), 1e-3);
+    t_stop = stop_time(loop);
   }
   sc.controller.held_drift = 1.0;
-  sim::ClosedLoop loop(sc, o);
-  loop.run();
-  EXPECT_GT(lateral_max_after(loop, 0.2), 1e-3) << "the case no longer drifts";
+  sim::ClosedLoop off(sc, o);
+  const auto s = off.run();
+  EXPECT_EQ(s.outcome_detail.find("drifted"), std::string::npos) << s.outcome_detail;
+  EXPECT_GT(stop_time(off), t_stop) << "the drift rule did not set the stop";
 }
 
 }  // namespace
