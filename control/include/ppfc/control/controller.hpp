@@ -178,7 +178,8 @@ class PpfcController final : public Controller {
   int held_joint(const CorrectionResult& limited);
   // held: held_joint()'s.
   void watch_for_safe_stop(int held);
-  // Scales qd so that the tool's speed is at most the cap of the mode; true if it did.
+  // Scales qd so that the tool's speed is at most the cap (v_d without a fresh plan or
+  // with a joint held, max_tool_speed_factor v_d otherwise); true if it did.
   bool cap_tool_speed(Eigen::VectorXd& qd, bool held) const;
   // Block (a): fills solution_ from the OCP at the measured state (set before).
   void solve_ocp();
