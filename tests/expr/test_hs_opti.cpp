@@ -34,15 +34,9 @@ struct KnownMiss {
 constexpr KnownMiss kKnownMisses[] = {
     {"HS2", "ipopt", "Newton steps reach the other local minimizer, f = 4.94123"},
     {"HS2", "gpsqp", "as Ipopt: the local minimizer f = 4.94123"},
-    {"HS33", "gpsqp", "x2 = 0 is kept by symmetry: KKT point f = -4"},
     {"HS44", "ipopt", "the local minimizer at the vertex (3, 0, 4, 0), f = -13"},
     {"HS108", "ipopt", "a local solution of the hexagon problem, f = -0.67498"},
     {"HS116", "gpsqp", "500-iteration cap, as the hand-written problem"},
-    {"HS108", "gpsqp",
-     "the QP breaks down on a dependent working set at iteration 12 (f = -0.866644): the "
-     "hexagon's optimum has dependent active rows, and gpsqp's working set there is decided "
-     "by rounding: a^2 + b^2 <= 1 fails, the same rows written a^2 + b^2 - 1 <= 0 (the "
-     "hand-written form, identical Jacobian) converge in 14; a gpsqp degeneracy weakness"},
 };
 
 const KnownMiss* known_miss(const std::string& problem, const std::string& solver) {

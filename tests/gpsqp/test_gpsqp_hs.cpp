@@ -27,14 +27,12 @@ constexpr hs::KnownException kKnownExceptions[] = {
      "Rosenbrock's function on the bound x2 = 1.5, x = (-1.2210263, 1.5), f = 4.94123; the "
      "published x* = (1.2243707, 1.5), f* = 0.0504262, is the global one. BFGS, whose first "
      "step is a scaled gradient step, reaches the global one."},
-    {"HS33", HessianChoice::kExact, -4.0,
+    {"HS33", HessianChoice::kQuasiNewton, -4.0,
      "x0 = (0, 0, 3) has x2 = 0, and the problem is symmetric in x2 -> -x2, so every SQP "
      "iterate keeps x2 = 0 and the run ends at the KKT point (0, 0, 2), f = -4, a saddle "
-     "along x2; Ipopt's interior start moves x2 off its bound and reaches x* = (0, 1.414, "
-     "1.414)."},
-    {"HS33", HessianChoice::kQuasiNewton, -4.0,
-     "as with the exact Hessian: x2 stays 0 by symmetry, the run ends at the KKT point "
-     "(0, 0, 2), f = -4."},
+     "along x2 with a zero multiplier on x2 >= 0. The exact-Hessian run leaves it along the "
+     "Lagrangian's negative curvature (saddle_escapes, docs/gpsqp.md section 16); BFGS "
+     "matrices are positive definite and show none."},
 };
 
 // Runs that do not reach f* (counted against the 95 % of the acceptance, docs/gpsqp.md):
@@ -48,9 +46,6 @@ constexpr KnownFailure kUnsolved[] = {
     {"HS116", HessianChoice::kExact,
      "full steps, but the objective creeps from 130.4 to 129.8 in 500 iterations (the shifted "
      "Hessian of 13 variables from 1e-4 to 1e3)"},
-    {"HS108", HessianChoice::kQuasiNewton,
-     "the QP breaks down on a dependent working set after 10 iterations (13 rows in 9 "
-     "variables, several degenerate at the hexagon)"},
     {"HS116", HessianChoice::kQuasiNewton, "iteration cap, as with the exact Hessian"},
 };
 
@@ -153,7 +148,8 @@ TEST(HsGpsqpFeasiblePath, EveryIterateOfALinearlyConstrainedProblemIsFeasible) {
 }
 
 // The sparse (CHOLMOD) path, forced, on every problem with the exact Hessian: the same
-// optima (and the same documented exception).
+// optima (and the same documented exceptions). HS108 ended on a dependent working set here
+// before the primal QP skipped dependent blockers (qp.cpp).
 TEST(HsGpsqpSparse, EveryProblemOnTheCholmodPath) {
   for (const auto& info : hs::hs_problems()) {
     auto problem = info.build();
@@ -163,8 +159,7 @@ TEST(HsGpsqpSparse, EveryProblemOnTheCholmodPath) {
     o.backend["linear_solver"] = std::string("sparse");
     const auto r = solvers::make_gpsqp_solver(o)->solve(*problem);
     EXPECT_EQ(r.counters.sparse_linear_algebra, 1.0);
-    // HS108 also ends on a dependent working set here (as with BFGS on the dense path).
-    if (unsolved(info.name, HessianChoice::kExact) || info.name == "HS108") continue;
+    if (unsolved(info.name, HessianChoice::kExact)) continue;
     const auto* e = hs::find_exception(kKnownExceptions, info.name, HessianChoice::kExact);
     const double target = e != nullptr ? e->reached : info.f_star;
     EXPECT_TRUE(nlp::succeeded(r.status)) << info.name << ": " << r.message;

@@ -96,14 +96,32 @@ bool QpModel::convexify(const ActiveGuess& guess, nlp::SolveCounters& counters) 
 }
 
 double regularize(SpdFactor& f, double last_shift, const GpsqpOptions& o, const char* failure,
-                  nlp::SolveCounters& counters) {
+                  nlp::SolveCounters& counters, bool refine) {
   const double scale = std::max(1.0, f.max_abs_diagonal());
   double shift = std::max(o.regularization_min * scale, last_shift / 4.0);
+  double failed = 0.0;
   while (!f.factor(shift)) {
+    failed = shift;
     shift *= 10.0;
     if (shift > o.regularization_max * scale) {
       throw Failure{SolveStatus::kNumericalFailure, failure};
     }
+  }
+  // Indefinite (exact) Hessians: the factor-of-ten bracket [failed, shift] is narrowed to
+  // a factor of 1.33 (four geometric bisections). Along the most negative curvature the
+  // model's curvature is shift - |lambda_min|: overshooting by up to ten damped exactly
+  // the steps that leave a saddle (HS33 after its escape, HS116: 500 iterations at
+  // |d| = 1e-6).
+  if (refine && failed > 0.0 && failed > o.regularization_min * scale) {
+    for (int i = 0; i < 4; ++i) {
+      const double mid = std::sqrt(failed * shift);
+      if (f.factor(mid)) {
+        shift = mid;
+      } else {
+        failed = mid;
+      }
+    }
+    if (!f.factor(shift)) throw Failure{SolveStatus::kNumericalFailure, failure};
   }
   counters.regularizations += 1;
   return shift;

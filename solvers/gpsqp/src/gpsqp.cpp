@@ -46,7 +46,8 @@ struct GpsqpSolver::Impl final : CorrectionQp {
   ActiveGuess reduced_guess;   // the same in the reduced QP's ids
   Vector step, zero, stationarity_work;
   double last_shift = 0.0;
-  bool reducing = false;  // this solve runs the QPs on the reduced space
+  bool reducing = false;          // this solve runs the QPs on the reduced space
+  bool indefinite_model = false;  // the last H needed a shift or convexification
   bool structured = false;
 
   // --- per solve ---------------------------------------------------------------------------
@@ -228,10 +229,12 @@ bool GpsqpSolver::Impl::factor_model(bool allow_convexification) {
   if (structured) return false;  // factored stage by stage inside the QP
   Timer t(timers, &nlp::SolveTimers::factorization);
   SpdFactor& f = reducing ? reduction.factor : model.factor;
+  indefinite_model = false;
   if (f.factor(0.0)) {
     last_shift = 0.0;
     return false;
   }
+  indefinite_model = true;
   // H_GN + S is not positive definite: forget S and use the Gauss-Newton matrix.
   if (hessian_update.drop_secant(f.dense()) && f.factor(0.0)) {
     last_shift = 0.0;
@@ -243,10 +246,11 @@ bool GpsqpSolver::Impl::factor_model(bool allow_convexification) {
     last_shift = 0.0;
     return true;
   }
-  last_shift = regularize(f, last_shift, *o,
-                          reducing ? "the reduced QP Hessian could not be made positive definite"
-                                   : "the QP Hessian could not be made positive definite",
-                          counters);
+  last_shift =
+      regularize(f, last_shift, *o,
+                 reducing ? "the reduced QP Hessian could not be made positive definite"
+                          : "the QP Hessian could not be made positive definite",
+                 counters, model.mode() == nlp::HessianMode::kExact && !model.quasi_newton());
   return false;
 }
 
@@ -369,6 +373,7 @@ void GpsqpSolver::Impl::iterate(const nlp::ProblemStructure& s, SolveResult& res
   const bool feasible_path = model.all_linear();
   globalization.start(feasible_path, *o);
   convergence.start();
+  int escapes = 0;
   for (int iter = 0; iter < so->max_iterations; ++iter) {
     if (so->time_budget > 0.0 && clock.seconds() > so->time_budget) {
       status = SolveStatus::kTimeBudget;
@@ -432,7 +437,18 @@ void GpsqpSolver::Impl::iterate(const nlp::ProblemStructure& s, SolveResult& res
                          1e-15 * (1.0 + current.x.lpNorm<Eigen::Infinity>());
     if (convergence.decide(s, model, current, k, elastic, stalled, *o, so->tolerance, status,
                            message)) {
-      return;
+      // Only where the last model was indefinite (a positive definite H has no negative
+      // curvature to leave along), and small enough for the dense eigenproblem.
+      if (status != SolveStatus::kConverged || escapes >= o->saddle_escapes || structured ||
+          !indefinite_model || model.mode() != nlp::HessianMode::kExact || model.quasi_newton() ||
+          model.num_variables() > 500 ||
+          !escape_saddle(*eval, s, model, current, multipliers, trial.x)) {
+        return;
+      }
+      ++escapes;  // a saddle: on from the lower point (section 16)
+      evaluate_all(trial, trial);
+      current.swap(trial);
+      globalization.start(feasible_path, *o);
     }
   }
 }

@@ -212,7 +212,12 @@ class QpSolver {
 
  private:
   double tol(const QpData& qp, Index id, double bound) const;
+  void clear_dependent();
   Vector g_, p_, nu_, ad_, ap_, y_, n_, hd_, w_, yw_;
+  // primal(): constraints that blocked a step but depend on the working set (their slope
+  // along p is rounding), skipped by the ratio test until the next drop.
+  std::vector<char> dependent_;
+  std::vector<Index> dependent_ids_;
   double ftol_ = 1e-9;
 };
 

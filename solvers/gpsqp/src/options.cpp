@@ -104,6 +104,8 @@ GpsqpOptions parse_gpsqp_options(const SolverOptions& options) {
       o.penalty_initial = as_double(name, v);
     } else if (name == "relative_shift") {
       o.relative_shift = as_bool(name, v);
+    } else if (name == "saddle_escapes") {
+      o.saddle_escapes = as_int(name, v);
     } else if (name == "row_penalties") {
       o.row_penalties = as_bool(name, v);
     } else if (name == "elastic_penalty") {
@@ -151,6 +153,7 @@ void check_options(const SolverOptions& so, const GpsqpOptions& o) {
     throw std::invalid_argument("gpsqp option 'sparse_max_density' must be in [0, 1]");
   }
   if (o.max_qp_iterations < 0) throw std::invalid_argument("gpsqp option 'max_qp_iterations' < 0");
+  if (o.saddle_escapes < 0) throw std::invalid_argument("gpsqp option 'saddle_escapes' < 0");
   if (o.bland_after < 0) throw std::invalid_argument("gpsqp option 'bland_after' < 0");
   positive("feasibility_tolerance", o.feasibility_tolerance);
   positive("dependency_tolerance", o.dependency_tolerance);

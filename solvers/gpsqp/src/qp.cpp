@@ -157,6 +157,14 @@ void QpSolver::setup(Index dim, Index rows) {
   ad_.setZero(rows);
   ap_.setZero(rows);
   y_.setZero(dim + rows);
+  dependent_.assign(uz(dim + rows), 0);
+  dependent_ids_.assign(uz(dim + rows), 0);
+  dependent_ids_.clear();
+}
+
+void QpSolver::clear_dependent() {
+  for (Index id : dependent_ids_) dependent_[uz(id)] = 0;
+  dependent_ids_.clear();
 }
 
 double QpSolver::tol(const QpData&, Index, double bound) const {
@@ -181,6 +189,7 @@ QpStatus QpSolver::primal(const QpData& qp, Vector& d, WorkingSet& ws, const QpS
   for (Index r = 0; r < nr; ++r) ad_[r] = qp.a.dot(r, d.data());
   const double cscale = std::max(1.0, qp.c.lpNorm<Eigen::Infinity>());
   const double mtol = s.multiplier_tolerance * cscale;
+  clear_dependent();
   int degenerate = 0;
   bool have_nu = false;
   // w = L^{-1} P (H d + c), updated along the steps and recomputed now and then.
@@ -234,6 +243,7 @@ QpStatus QpSolver::primal(const QpData& qp, Vector& d, WorkingSet& ws, const QpS
         return QpStatus::kOptimal;
       }
       ws.drop(drop);
+      clear_dependent();
       ++counters.changes;
       continue;
     }
@@ -243,7 +253,7 @@ QpStatus QpSolver::primal(const QpData& qp, Vector& d, WorkingSet& ws, const QpS
     int bsig = 0;
     const double eps = 1e-12 * pmax;
     for (Index j = 0; j < dim; ++j) {
-      if (ws.state(j) != 0) continue;
+      if (ws.state(j) != 0 || dependent_[uz(j)] != 0) continue;
       const double sj = p_[j];
       if (sj < -eps && finite(qp.var_lo[j])) {
         const double a = std::max(0.0, d[j] - qp.var_lo[j]) / -sj;
@@ -263,7 +273,7 @@ QpStatus QpSolver::primal(const QpData& qp, Vector& d, WorkingSet& ws, const QpS
     }
     for (Index r = 0; r < nr; ++r) {
       ap_[r] = qp.a.dot(r, p_.data());
-      if (ws.state(dim + r) != 0) continue;
+      if (ws.state(dim + r) != 0 || dependent_[uz(dim + r)] != 0) continue;
       const double sr = ap_[r];
       const double e = eps * std::sqrt(qp.a.row_norm2(r));
       if (sr < -e && finite(qp.row_lo[r])) {
@@ -288,8 +298,18 @@ QpStatus QpSolver::primal(const QpData& qp, Vector& d, WorkingSet& ws, const QpS
     degenerate = alpha > 0.0 ? 0 : degenerate + 1;
     if (block >= 0) {
       if (!ws.add(qp, block, bsig, s.dependency_tolerance)) {
-        refresh_nu();
-        return QpStatus::kNumerical;
+        // The blocker's normal lies in the span of the working set's (to
+        // dependency_tolerance in the metric), so p, in their null space, moves along it:
+        // its slope here is rounding, at most dependency_tolerance relative. Adding it
+        // would make the set singular; it is skipped until a drop changes the set (at a
+        // degenerate vertex, such as HS108's hexagon, several active rows are dependent).
+        if (ws.state(block) != 0 || dependent_[uz(block)] != 0) {
+          refresh_nu();
+          return QpStatus::kNumerical;
+        }
+        dependent_[uz(block)] = 1;
+        dependent_ids_.push_back(block);
+        continue;
       }
       ++counters.changes;
     } else {

@@ -195,9 +195,10 @@ class QpModel {
 };
 
 // Factors f + shift I with the smallest shift from max(min * scale, last / 4) upwards
-// by factors of 10 (scale: max |H_jj|, at least 1); returns the shift. Throws Failure.
+// by factors of 10 (scale: max |H_jj|, at least 1); `refine` (indefinite exact Hessians)
+// then narrows the last bracket to a factor of 1.33. Returns the shift. Throws Failure.
 double regularize(SpdFactor& f, double last_shift, const GpsqpOptions& o, const char* failure,
-                  nlp::SolveCounters& counters);
+                  nlp::SolveCounters& counters, bool refine = false);
 
 // --- null-space elimination of the linear equalities --------------------------------------
 
@@ -463,5 +464,12 @@ class ConvergenceTest {
   int infeasible_count_ = 0;  // consecutive elastic iterations without progress
   double best_violation_ = 0.0;
 };
+
+// At a converged, degenerate KKT point (an active constraint with a zero multiplier): a
+// point along a direction of negative curvature of the Lagrangian on the tangent space of
+// the strongly active constraints, brought back onto them, with a lower f and no new
+// violation (saddle_escape.cpp). False when there is none. Exact Hessians; allocates.
+bool escape_saddle(Evaluator& eval, const nlp::ProblemStructure& s, QpModel& model,
+                   const Iterate& at, const Multipliers& mult, Vector& x_out);
 
 }  // namespace ppfc::solvers::gpsqp

@@ -90,6 +90,11 @@ struct GpsqpOptions {
   // Exact Hessians: the diagonal shift is relative to the start point's magnitudes,
   // H + delta diag(1 / max(1, x0_j^2)), instead of H + delta I.
   bool relative_shift = true;
+  // Exact Hessians, dense path: at a converged KKT point with a zero multiplier on an
+  // active constraint, step along negative curvature of the Lagrangian if there is one
+  // (a saddle that the multipliers' signs cannot reveal: HS33), at most this many times
+  // per solve; 0: never (docs/gpsqp.md section 16).
+  int saddle_escapes = 2;
   double elastic_penalty = 1e4;          // elastic QP: rho = max(elastic_penalty, 10 |lambda|)
   double elastic_regularization = 1e-6;  // eps/2 |s|^2 on the elastic slacks
   bool second_order_correction = true;   // one SOC trial when a full step is rejected
