@@ -43,11 +43,13 @@ Fixture& fixture() {
 }
 
 std::unique_ptr<nlp::Solver> make(const char* name, const char* linear_solver = "auto",
-                                  const char* cauchy = "auto") {
+                                  const char* cauchy = "auto",
+                                  const char* qp_method = "active_set") {
   nlp::SolverOptions o;
   if (std::string(name) == "gpsqp") {
     o.backend["linear_solver"] = std::string(linear_solver);
     o.backend["cauchy_step"] = std::string(cauchy);
+    o.backend["qp_method"] = std::string(qp_method);
   }
   return nlp::make_solver(name, o);
 }
@@ -67,8 +69,9 @@ double run_once(nlp::Solver& solver, nlp::SolveResult& r, bool warm, std::size_t
 }
 
 void bench(benchmark::State& state, const char* name, bool warm, const char* ls = "auto",
-           const char* cauchy = "auto", bool new_hessian = false) {
-  auto solver = make(name, ls, cauchy);
+           const char* cauchy = "auto", bool new_hessian = false,
+           const char* qp_method = "active_set") {
+  auto solver = make(name, ls, cauchy, qp_method);
   nlp::SolveResult r;
   run_once(*solver, r, false, 0);  // sizes the workspaces
   std::size_t k = 0;
@@ -101,6 +104,13 @@ BENCHMARK_CAPTURE(bench, gpsqp_cold_no_cauchy, "gpsqp", false, "dense", "never")
 BENCHMARK_CAPTURE(bench, gpsqp_cold_sparse, "gpsqp", false, "sparse")
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(bench, gpsqp_warm_sparse, "gpsqp", true, "sparse")->Unit(benchmark::kMicrosecond);
+// The letter's QP method (docs/gpsqp.md section 17): cold, it ignores the warm working set.
+BENCHMARK_CAPTURE(bench, gpsqp_cold_gradient_projection, "gpsqp", false, "auto", "auto", false,
+                  "gradient_projection")
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(bench, gpsqp_warm_gradient_projection, "gpsqp", true, "auto", "auto", false,
+                  "gradient_projection")
+    ->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(bench, ipopt_cold, "ipopt", false)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(bench, ipopt_warm, "ipopt", true)->Unit(benchmark::kMicrosecond);
 

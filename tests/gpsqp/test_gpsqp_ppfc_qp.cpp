@@ -76,6 +76,27 @@ TEST(GpsqpPpfcQp, MatchesIpoptWithActiveLimits) {
   }
 }
 
+// The letter's method (qp_method gradient_projection): its projections decouple into the
+// seven joints' blocks; the same optimum, in one SQP iteration.
+TEST(GpsqpPpfcQp, GradientProjectionMatchesIpoptWithActiveLimits) {
+  auto qp = ppfc::testing::ppfc_qp();
+  for (const char* la : {"dense", "sparse"}) {
+    nlp::SolverOptions o;
+    o.backend["qp_method"] = std::string("gradient_projection");
+    o.backend["linear_solver"] = std::string(la);
+    auto r = nlp::make_solver("gpsqp", o)->solve(qp);
+    ASSERT_EQ(r.status, SolveStatus::kConverged) << r.message;
+    auto ri = reference_ipopt()->solve(qp);
+    ASSERT_TRUE(nlp::succeeded(ri.status)) << ri.message;
+    EXPECT_NEAR(r.objective, ri.objective, 1e-6 * std::max(1.0, std::abs(ri.objective))) << la;
+    EXPECT_LT(r.constraint_violation, 1e-9);
+    EXPECT_LT(r.kkt_residual, 1e-8);
+    EXPECT_GT(r.counters.cauchy_steps, 0);
+    EXPECT_EQ(r.counters.constraint_blocks, 7);
+    EXPECT_EQ(r.iterations, 1);
+  }
+}
+
 TEST(GpsqpPpfcQp, WarmStartFromPerturbedSolution) {
   auto qp = ppfc::testing::ppfc_qp();
   solvers::GpsqpSolver solver;

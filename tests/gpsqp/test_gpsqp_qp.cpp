@@ -8,6 +8,8 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <string>
+#include <vector>
 
 #include "ppfc/nlp/solver.hpp"
 #include "ppfc/solvers/gpsqp.hpp"
@@ -404,3 +406,66 @@ TEST(GpsqpQp, BlockDetection) {
 }
 
 }  // namespace
+
+// The letter's QP method (qp_method gradient_projection, N&W 16.7 / 18.6) on the random
+// QPs, bound-only, equality-only and degenerate ones: the same optimum as the active-set
+// method and Ipopt, and KKT with its own multipliers.
+TEST(GpsqpQp, GradientProjectionMatchesTheActiveSetMethodAndIpopt) {
+  const auto gp = with_backend("qp_method", "gradient_projection");
+  std::vector<ppfc::testing::QpProblem> qps;
+  for (unsigned seed = 1; seed <= 20; ++seed) {
+    RandomQpSpec spec;
+    spec.seed = seed;
+    spec.n = 6 + static_cast<int>(seed % 7);
+    spec.m_ineq = 3 + static_cast<int>(seed % 9);
+    spec.m_eq = static_cast<int>(seed % 3);
+    spec.density = seed % 2 == 0 ? 1.0 : 0.5;
+    qps.push_back(random_qp(spec));
+  }
+  RandomQpSpec bounds_only;
+  bounds_only.m_ineq = 0;
+  bounds_only.m_eq = 0;
+  bounds_only.n = 15;
+  qps.push_back(random_qp(bounds_only));
+  RandomQpSpec equalities_only;
+  equalities_only.m_ineq = 0;
+  equalities_only.m_eq = 4;
+  equalities_only.bounds = false;
+  qps.push_back(random_qp(equalities_only));
+  int moved = 0;
+  for (std::size_t i = 0; i < qps.size(); ++i) {
+    auto& qp = qps[i];
+    const auto r = solvers::make_gpsqp_solver(gp)->solve(qp);
+    ASSERT_EQ(r.status, SolveStatus::kConverged) << "qp " << i << ": " << r.message;
+    expect_kkt(qp, r);
+    const auto ra = solvers::make_gpsqp_solver()->solve(qp);
+    const auto ri = nlp::make_solver("ipopt")->solve(qp);
+    EXPECT_NEAR(r.objective, ra.objective, 1e-8 * std::max(1.0, std::abs(ra.objective))) << i;
+    EXPECT_NEAR(r.objective, ri.objective, 1e-6 * std::max(1.0, std::abs(ri.objective))) << i;
+    EXPECT_LT((r.x - ra.x).lpNorm<Eigen::Infinity>(), 1e-6) << "qp " << i;
+    moved += r.counters.cauchy_steps > 0 ? 1 : 0;
+  }
+  // The method, not a fallback: Cauchy points were taken on most of them.
+  EXPECT_GE(moved, static_cast<int>(qps.size()) / 2);
+}
+
+TEST(GpsqpQp, GradientProjectionOnDegenerateConstraints) {
+  Matrix p = 2.0 * Matrix::Identity(2, 2);
+  Vector q(2);
+  q << -4.0, -4.0;
+  Matrix a(5, 2);
+  a << 1, 1, 1, 1, 2, 2, 1, 0, 0, 1;
+  Vector gl = Vector::Constant(5, -kInf);
+  Vector gu(5);
+  gu << 2, 2, 4, 1, 1;
+  ppfc::testing::QpProblem qp(p, q, a, gl, gu, Vector::Zero(2), Vector::Constant(2, kInf),
+                              Vector::Zero(2));
+  auto r = solvers::make_gpsqp_solver(with_backend("qp_method", "gradient_projection"))->solve(qp);
+  ASSERT_EQ(r.status, SolveStatus::kConverged) << r.message;
+  EXPECT_NEAR(r.x[0], 1.0, 1e-10);
+  EXPECT_NEAR(r.x[1], 1.0, 1e-10);
+  expect_kkt(qp, r);
+  auto bad = solvers::make_gpsqp_solver(with_backend("qp_method", "projected"))->solve(qp);
+  EXPECT_EQ(bad.status, SolveStatus::kInvalidOption);
+  EXPECT_NE(bad.message.find("qp_method"), std::string::npos) << bad.message;
+}

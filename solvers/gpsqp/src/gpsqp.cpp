@@ -32,6 +32,12 @@ struct GpsqpSolver::Impl final : CorrectionQp {
   QpModel model;
   EqualityReduction reduction;
   ActiveSetStrategy full_strategy, reduced_strategy;
+  GradientProjectionStrategy full_gp, reduced_gp;  // qp_method gradient_projection
+  QpStrategy& full_qp() { return gp() ? static_cast<QpStrategy&>(full_gp) : full_strategy; }
+  QpStrategy& reduced_qp() {
+    return gp() ? static_cast<QpStrategy&>(reduced_gp) : reduced_strategy;
+  }
+  bool gp() const { return o->qp_method == GpsqpOptions::QpMethod::kGradientProjection; }
   StagewiseStrategy stagewise;  // the structured path (stagewise.hpp) replaces full_strategy
   ElasticQp elastic_qp;
   Globalization globalization;
@@ -108,6 +114,7 @@ void GpsqpSolver::Impl::setup(const nlp::ProblemStructure& s, const nlp::StageSt
       o->gauss_newton_secant && !quasi_newton && mode == nlp::HessianMode::kGaussNewton;
   hessian_update.setup(n, quasi_newton, secant, model.factor.is_sparse());
   full_strategy.setup(model.qp);
+  full_gp.setup(model.qp);
   if (structured) stagewise.setup_stages(*stages, s, model);
   if (structured) stagewise.setup(model.qp);
   elastic_qp.setup(model, *o);
@@ -130,6 +137,8 @@ void GpsqpSolver::Impl::configure(Index n, Index m) {
   projection_settings.deadline = 0.0;
   full_strategy.configure(qp_settings, projection_settings, o->cauchy_step);
   reduced_strategy.configure(qp_settings, projection_settings, o->cauchy_step);
+  full_gp.configure(qp_settings, projection_settings, o->cauchy_step);
+  reduced_gp.configure(qp_settings, projection_settings, o->cauchy_step);
   stagewise.configure(qp_settings, projection_settings, o->cauchy_step);
   hessian_update.set_damping(o->bfgs_damping);
 }
@@ -191,7 +200,10 @@ bool GpsqpSolver::Impl::project_start(const nlp::ProblemStructure& s) {
 void GpsqpSolver::Impl::start_reduction(const nlp::ProblemStructure& s) {
   Timer t(timers, &nlp::SolveTimers::assembly);
   reducing = !structured && reduction.update(s, model, current.jac, *o);
-  if (reduction.rebuilt()) reduced_strategy.setup(reduction.qp);
+  if (reduction.rebuilt()) {
+    reduced_strategy.setup(reduction.qp);
+    reduced_gp.setup(reduction.qp);
+  }
   counters.eliminated_equalities = reducing ? static_cast<int>(reduction.eliminated()) : 0;
   const Index n = model.num_variables();
   hessian_update.restart_secant(reducing ? reduction.reduced_dim()
@@ -258,7 +270,7 @@ QpStatus GpsqpSolver::Impl::solve_qp(bool allow_cauchy) {
   Timer t(timers, &nlp::SolveTimers::qp);
   const QpStart start{reducing ? reduced_guess : guess, guess.size > 0, allow_cauchy};
   if (!reducing) {
-    QpStrategy& full = structured ? static_cast<QpStrategy&>(stagewise) : full_strategy;
+    QpStrategy& full = structured ? static_cast<QpStrategy&>(stagewise) : full_qp();
     const QpStatus st = full.solve(model.qp, start, step, counters);
     if (st == QpStatus::kInfeasible) return st;
     take_full_multipliers(full.multipliers(), model.num_variables());
@@ -272,13 +284,13 @@ QpStatus GpsqpSolver::Impl::solve_qp(bool allow_cauchy) {
     const Index id = reduction.reduced_id(guess.ids[uz(c)]);
     if (id >= 0) reduced_guess.push(id, guess.sigmas[uz(c)]);
   }
-  const QpStatus st = reduced_strategy.solve(reduction.qp, start, reduction.step, counters);
+  QpStrategy& rq = reduced_qp();
+  const QpStatus st = rq.solve(reduction.qp, start, reduction.step, counters);
   if (st == QpStatus::kInfeasible) return st;
-  reduction.expand(model, current.grad, reduced_strategy.multipliers(), step, qp_multipliers);
+  reduction.expand(model, current.grad, rq.multipliers(), step, qp_multipliers);
   guess.clear();
-  for (Index pos = 0; pos < reduced_strategy.num_active(); ++pos) {
-    guess.push(reduction.original_id(reduced_strategy.active_id(pos)),
-               reduced_strategy.active_sigma(pos));
+  for (Index pos = 0; pos < rq.num_active(); ++pos) {
+    guess.push(reduction.original_id(rq.active_id(pos)), rq.active_sigma(pos));
   }
   return st;
 }

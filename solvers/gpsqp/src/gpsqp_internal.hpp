@@ -179,6 +179,9 @@ class WorkingSet {
   void solve_w(const QpData& qp, const double* w, double* p, double* nu, double* y);
   // |L^{-1} g|^2 of the last solve.
   double last_w_norm2() const { return w_.squaredNorm(); }
+  // d += the smallest step in the metric that makes every working constraint exact:
+  // N'(d + delta) = sigma b (delta = L^{-T} Q R^{-T} r). Rounding of a projection.
+  void make_exact(const QpData& qp, double* d);
   // Oriented normal sigma * a_id, dense, into out (size dim).
   static void normal(const QpData& qp, Index id, int sigma, double* out);
 

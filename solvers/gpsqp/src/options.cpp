@@ -80,6 +80,16 @@ GpsqpOptions parse_gpsqp_options(const SolverOptions& options) {
         throw std::invalid_argument("gpsqp option 'cauchy_step': unknown value '" + s +
                                     "' (auto, always, never)");
       }
+    } else if (name == "qp_method") {
+      const std::string s = as_string(name, v);
+      if (s == "active_set") {
+        o.qp_method = GpsqpOptions::QpMethod::kActiveSet;
+      } else if (s == "gradient_projection") {
+        o.qp_method = GpsqpOptions::QpMethod::kGradientProjection;
+      } else {
+        throw std::invalid_argument("gpsqp option 'qp_method': unknown value '" + s +
+                                    "' (active_set, gradient_projection)");
+      }
     } else if (name == "max_qp_iterations") {
       o.max_qp_iterations = as_int(name, v);
     } else if (name == "bland_after") {

@@ -144,6 +144,23 @@ void WorkingSet::solve_w(const QpData& qp, const double* w, double* p, double* n
   }
 }
 
+void WorkingSet::make_exact(const QpData& qp, double* d) {
+  if (k_ == 0) return;
+  const Index dim = qp.dim();
+  auto r = t_.head(k_);
+  for (Index pos = 0; pos < k_; ++pos) {
+    const Index id = ids_[uz(pos)];
+    const int sigma = sig_[uz(pos)];
+    const double value = id < dim ? d[id] : qp.a.dot(id - dim, d);
+    const double bound = sigma > 0 ? qp.lo(id) : qp.hi(id);
+    r[pos] = sigma * (bound - value);
+  }
+  r_.topLeftCorner(k_, k_).triangularView<Eigen::Upper>().transpose().solveInPlace(r);
+  v_.noalias() = q_.leftCols(k_) * r;
+  qp.metric.ltsolve(v_.data());
+  Eigen::Map<Vector>(d, dim) += v_;
+}
+
 // --- QpSolver ------------------------------------------------------------------------
 
 void QpSolver::setup(Index dim, Index rows) {

@@ -312,6 +312,36 @@ class ActiveSetStrategy final : public QpStrategy {
   Vector gradient_, cauchy_point_, zero_;
 };
 
+// The letter's QP method: gradient projection (Cauchy point on the projected-gradient
+// arc, exact block projections) with subspace minimisation on the Cauchy point's face
+// (Nocedal & Wright 16.7 and 18.6; gradient_projection.cpp). Starts cold: no guess.
+class GradientProjectionStrategy final : public QpStrategy {
+ public:
+  void setup(const QpData& qp) override;
+  void configure(const QpSettings& qp, const QpSettings& projection,
+                 GpsqpOptions::CauchyStep cauchy) override;
+  QpStatus solve(QpData& qp, const QpStart& start, Vector& d,
+                 nlp::SolveCounters& counters) override;
+  bool project(const QpData& qp, Vector& d, nlp::SolveCounters& counters) override;
+  const Vector& multipliers() const override { return y_; }
+  Index num_active() const override { return working_set_.size(); }
+  Index active_id(Index pos) const override { return working_set_.id(pos); }
+  int active_sigma(Index pos) const override { return working_set_.sigma(pos); }
+  Index num_blocks() const override { return projector_.num_blocks(); }
+
+ private:
+  bool active(const QpData& qp, const Vector& d, Index id, int sigma) const;
+  void face(const QpData& qp, const Vector& d);
+  double max_step(const QpData& qp, const Vector& d, const Vector& p) const;
+  bool cauchy_point(const QpData& qp, Vector& d, QpCounters& qc);
+
+  WorkingSet working_set_;
+  QpSolver solver_;  // the model's value only
+  BlockProjector projector_;
+  QpSettings settings_, projection_settings_;
+  Vector gradient_, trial_, best_, point_, p_, nu_, zero_, y_;
+};
+
 // --- globalisation ------------------------------------------------------------------------
 
 // The elastic QP of an inconsistent linearisation: variables [d; v; w] >= 0 slacks,

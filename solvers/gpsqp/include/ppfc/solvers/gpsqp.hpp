@@ -64,6 +64,13 @@ struct GpsqpOptions {
   int structured_min_stages = 16;
 
   // --- QP (active-set) --------------------------------------------------------------
+  // The QP method of the SQP iterations (full and reduced QPs; the structured path and
+  // real-time iterations keep the active-set method): "active_set" (primal range-space,
+  // warm-started from the previous working set) or "gradient_projection" (the letter's:
+  // Nocedal & Wright 16.7 / 18.6, Cauchy point on the projected-gradient arc and subspace
+  // minimisation; cold: docs/gpsqp.md section 17).
+  enum class QpMethod { kActiveSet, kGradientProjection };
+  QpMethod qp_method = QpMethod::kActiveSet;
   // When to take a projected-gradient (Cauchy) step before the active-set iterations:
   // "auto": when the QP starts without a working set from a previous QP or from the
   // multipliers on entry; "always"; "never".
