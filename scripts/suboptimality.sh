@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The letter's future work, measured (issue 17): closed-loop figures of the default
 # scenario under suboptimal OCP solutions -- real-time iterations, SQP iteration caps
-# 1, 2, 3 (solver.max_iterations, Algorithm 2 around them), converged gpsqp and Ipopt --
+# 1, 2, 3 (solver.max_iterations, Algorithm 2 around them), converged gpsqp and Ipopt,
+# gpsqp with both QP methods (qp_method active_set / gradient_projection) --
 # as a Markdown table (OUT_DIR/suboptimality.md) with the runs' summary.json files.
 #   scripts/suboptimality.sh [OUT_DIR] [PPFC]       defaults: docs/report, build/apps/ppfc
 # PPFC_SUBOPT_DURATION=s limits every run (the full Ipopt run takes minutes).
@@ -15,27 +16,30 @@ mkdir -p "$out"
 duration=()
 [[ -n "${PPFC_SUBOPT_DURATION:-}" ]] && duration=(--duration "$PPFC_SUBOPT_DURATION")
 
-# variant name | controller.mode | solver.name | solver.max_iterations
+# variant name | controller.mode | solver.name | solver.max_iterations | gpsqp qp_method
 variants=(
-  "gpsqp converged|converged|gpsqp|50"
-  "gpsqp rti|rti|gpsqp|50"
-  "gpsqp cap 1|converged|gpsqp|1"
-  "gpsqp cap 2|converged|gpsqp|2"
-  "gpsqp cap 3|converged|gpsqp|3"
-  "ipopt converged|converged|ipopt|50"
+  "gpsqp converged|converged|gpsqp|50|active_set"
+  "gpsqp rti|rti|gpsqp|50|active_set"
+  "gpsqp cap 1|converged|gpsqp|1|active_set"
+  "gpsqp cap 2|converged|gpsqp|2|active_set"
+  "gpsqp cap 3|converged|gpsqp|3|active_set"
+  "gpsqp gp converged|converged|gpsqp|50|gradient_projection"
+  "gpsqp gp cap 1|converged|gpsqp|1|gradient_projection"
+  "gpsqp gp cap 2|converged|gpsqp|2|gradient_projection"
+  "gpsqp gp cap 3|converged|gpsqp|3|gradient_projection"
+  "ipopt converged|converged|ipopt|50|"
 )
 for v in "${variants[@]}"; do
-  IFS='|' read -r name mode solver cap <<<"$v"
+  IFS='|' read -r name mode solver cap method <<<"$v"
   dir="$work/${name// /_}"
-  python3 - "$here/scenarios/bioprinting.json" "$dir.json" "$mode" "$solver" "$cap" <<'PY'
+  python3 - "$here/scenarios/bioprinting.json" "$dir.json" "$mode" "$solver" "$cap" "$method" <<'PY'
 import json, sys
-src, dst, mode, solver, cap = sys.argv[1:]
+src, dst, mode, solver, cap, method = sys.argv[1:]
 s = json.load(open(src))
 s["controller"]["mode"] = mode
 s["solver"]["name"] = solver
 s["solver"]["max_iterations"] = int(cap)
-if solver != "gpsqp":
-    s["solver"]["backend"] = {}
+s["solver"]["backend"] = {"qp_method": method} if solver == "gpsqp" else {}
 json.dump(s, open(dst, "w"), indent=2)
 PY
   echo "suboptimality.sh: $name" >&2

@@ -9,6 +9,7 @@
 #include <chrono>
 #include <random>
 
+#include "ppfc/problems/expr_axis_terms.hpp"
 #include "ppfc/problems/expr_path_terms.hpp"
 #include "ppfc/problems/residuals.hpp"
 #include "ppfc/testing/ocp_fixture.hpp"
@@ -141,5 +142,113 @@ void BM_PathTerms_Layer(benchmark::State& state) {
   state.counters["jacobian_tape"] = static_cast<double>(layer.terms().jacobian_instructions());
 }
 BENCHMARK(BM_PathTerms_Layer);
+
+// The OCP's default axis term, axis_cross on the corner-blended n_d, at states spread
+// over the segments (near the start corner, the middle and the end corner: in and out
+// of the blend windows). The hand-derived side computes the stage kinematics once
+// (second order, as the OCP's stage data does for all terms) and the blended geometry.
+struct BlendSetting {
+  std::vector<State> states;
+  BlendSetting() {
+    const Setting& st = setting();
+    std::mt19937 rng(9);
+    std::normal_distribution<double> N(0.0, 1.0);
+    const std::size_t m = st.path.num_segments();
+    const double fractions[] = {0.05, 0.5, 0.95, 1.05};
+    for (int i = 0; i < 16; ++i) {
+      State s;
+      s.k = (static_cast<std::size_t>(i) * m / 16) % m;
+      const problems::Segment& seg = st.path.segment(s.k);
+      s.q = ppfc::testing::solve_ik(st.chain, seg.p + fractions[i % 4] * seg.length * seg.e, seg.n);
+      s.qd = Eigen::VectorXd::Zero(st.chain.num_joints());
+      for (int j = 0; j < st.chain.num_joints(); ++j) s.q[j] += 2e-4 * N(rng);
+      states.push_back(s);
+    }
+  }
+};
+
+const BlendSetting& blend_setting() {
+  static const BlendSetting s;
+  return s;
+}
+
+class HandBlended {
+ public:
+  HandBlended() : d_(setting().chain) {
+    ctx_.path = &setting().path;
+    J_.resize(3, setting().chain.num_joints());
+  }
+  double evaluate(const State& s) {
+    const Setting& st = setting();
+    d_.q = s.q;
+    d_.qd = s.qd;
+    d_.k = s.k;
+    kinematics::compute_second_order(st.chain, d_.kin, d_.q, d_.qd);
+    d_.geometry =
+        st.path.local_geometry(s.k, d_.kin.position, problems::AxisInterpolation::kBlended);
+    axis_.calc(ctx_, d_, r_);
+    axis_.calc_diff(ctx_, d_, J_);
+    return J_.dq(0, 0) + r_.sum();
+  }
+
+ private:
+  problems::AxisCrossResidual axis_;
+  problems::StageContext ctx_;
+  problems::StageData d_;
+  problems::StagePartials J_;
+  Eigen::VectorXd r_ = Eigen::VectorXd::Zero(3);
+};
+
+class LayerBlended {
+ public:
+  LayerBlended() : term_(setting().chain), dq_(3, setting().chain.num_joints()) {}
+  const problems::ExprBlendedAxisCross& term() const { return term_; }
+  double evaluate(const State& s) {
+    term_.set_segment(setting().path, s.k);
+    term_.calc(s.q, r_);
+    term_.calc_diff(s.q, dq_);
+    return dq_(0, 0) + r_.sum();
+  }
+
+ private:
+  problems::ExprBlendedAxisCross term_;
+  Eigen::Vector3d r_;
+  Eigen::MatrixXd dq_;
+};
+
+template <class T>
+double seconds_per_blended_evaluation(T& t, int repeats) {
+  const auto& states = blend_setting().states;
+  double sink = 0;
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int k = 0; k < repeats; ++k) sink += t.evaluate(states[static_cast<std::size_t>(k) % 16]);
+  benchmark::DoNotOptimize(sink);
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / repeats;
+}
+
+void BM_BlendedAxisCross_Hand(benchmark::State& state) {
+  HandBlended hand;
+  std::size_t i = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(hand.evaluate(blend_setting().states[i++ % 16]));
+}
+BENCHMARK(BM_BlendedAxisCross_Hand);
+
+void BM_BlendedAxisCross_Layer(benchmark::State& state) {
+  LayerBlended layer;
+  std::size_t i = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(layer.evaluate(blend_setting().states[i++ % 16]));
+  HandBlended hand;
+  double layer_time = 0, hand_time = 0;
+  for (int round = 0; round < 5; ++round) {
+    layer_time += seconds_per_blended_evaluation(layer, 20000);
+    hand_time += seconds_per_blended_evaluation(hand, 20000);
+  }
+  state.counters["ratio_to_hand"] = layer_time / hand_time;
+  state.counters["hand_ns"] = 1e9 * hand_time / 5;
+  state.counters["layer_ns"] = 1e9 * layer_time / 5;
+  state.counters["residual_tape"] = static_cast<double>(layer.term().residual_instructions());
+  state.counters["jacobian_tape"] = static_cast<double>(layer.term().jacobian_instructions());
+}
+BENCHMARK(BM_BlendedAxisCross_Layer);
 
 }  // namespace

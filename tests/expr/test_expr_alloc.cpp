@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "ppfc/nlp/opti.hpp"
+#include "ppfc/problems/expr_axis_terms.hpp"
 #include "ppfc/problems/expr_path_terms.hpp"
 #include "ppfc/testing/allocation_counter.hpp"  // this executable's allocator: counted
 #include "ppfc/testing/ocp_fixture.hpp"
@@ -74,4 +75,28 @@ TEST(ExprNoAllocation, PathTermsWithTheExternalKinematicsAllocateNothing) {
     EXPECT_EQ(count.operator_new + count.malloc, 0) << "segment " << k;
   }
   EXPECT_NE(dqd.row(2).norm(), 0.0);
+}
+
+TEST(ExprNoAllocation, BlendedAxisCrossAllocatesNothing) {
+  const ppfc::kinematics::Chain chain = ppfc::testing::printing_panda();
+  const ppfc::problems::Path path = ppfc::testing::cylinder_raster();
+  ppfc::problems::ExprBlendedAxisCross term(chain);
+  const int n = chain.num_joints();
+  const ppfc::problems::Segment& s = path.segment(1);
+  // Near the start corner of segment 1: inside its blend window.
+  Eigen::VectorXd q = ppfc::testing::solve_ik(chain, s.p + 0.05 * s.length * s.e, s.n);
+  Eigen::Vector3d r;
+  Eigen::MatrixXd dq(3, n);
+  auto evaluate = [&](std::size_t k) {
+    term.set_segment(path, k);
+    term.calc(q, r);
+    term.calc_diff(q, dq);
+  };
+  evaluate(1);  // first use
+  for (std::size_t k = 0; k < 4; ++k) {
+    q[0] += 1e-4;
+    const auto count = ppfc::testing::count_allocations([&] { evaluate(k); });
+    EXPECT_EQ(count.operator_new + count.malloc, 0) << "segment " << k;
+  }
+  EXPECT_GT(dq.norm(), 0.0);
 }

@@ -6,10 +6,14 @@
 
 #include <memory>
 #include <random>
+#include <sstream>
+#include <string>
+#include <vector>
 
 #include "ppfc/nlp/composite_problem.hpp"
 #include "ppfc/nlp/derivative_checker.hpp"
 #include "ppfc/nlp/expr_components.hpp"
+#include "ppfc/problems/expr_axis_terms.hpp"
 #include "ppfc/problems/expr_path_terms.hpp"
 #include "ppfc/problems/residuals.hpp"
 #include "ppfc/testing/ocp_fixture.hpp"
@@ -127,4 +131,88 @@ TEST(ExprPathTerms, ExternalNodeWithoutSecondDerivativesRefusesAHessian) {
   // The (p, n) outputs do not depend on q': the lateral error's gradient has n entries.
   EXPECT_EQ(nlp::gradient(layer.residuals()[0]).index.size(), static_cast<std::size_t>(f.n));
   EXPECT_EQ(nlp::gradient(layer.residuals()[2]).index.size(), static_cast<std::size_t>(2 * f.n));
+}
+
+// The OCP's default axis term, axis_cross with the corner-blended n_d, through the layer:
+// at states along every test segment from before its start to past its end (in both
+// corner windows, on the blend's slopes and beyond them), values and partials equal the
+// hand-derived AxisCrossResidual on LocalGeometry(kBlended).
+TEST(ExprPathTerms, BlendedAxisCrossEqualsTheHandDerivedTerm) {
+  Fixture f;
+  problems::ExprBlendedAxisCross layer(f.chain);
+  const problems::AxisCrossResidual hand;
+  problems::StageContext ctx;
+  ctx.path = &f.path;
+  problems::StageData d(f.chain);
+  problems::StagePartials J;
+  J.resize(3, f.n);
+  Eigen::Vector3d r;
+  Eigen::MatrixXd dq(3, f.n);
+  std::mt19937 rng(11);
+  std::normal_distribution<double> N(0.0, 1.0);
+  int blended = 0, total = 0;
+  std::vector<std::size_t> segments = test_segments(f.path);
+  segments.push_back(2);
+  for (std::size_t k : segments) {
+    const problems::Segment& s = f.path.segment(k);
+    for (double fraction : {-0.15, -0.05, 0.04, 0.12, 0.2, 0.5, 0.8, 0.88, 0.96, 1.05, 1.15}) {
+      d.q = ppfc::testing::solve_ik(f.chain, s.p + fraction * s.length * s.e, s.n);
+      for (int j = 0; j < f.n; ++j) d.q[j] += 2e-4 * N(rng);
+      d.qd = Eigen::VectorXd::Zero(f.n);
+      kinematics::compute_second_order(f.chain, d.kin, d.q, d.qd);
+      d.k = k;
+      d.geometry = f.path.local_geometry(k, d.kin.position, problems::AxisInterpolation::kBlended);
+      const auto own =
+          f.path.local_geometry(k, d.kin.position, problems::AxisInterpolation::kExtrapolated);
+      blended += (d.geometry.n_d - own.n_d).norm() > 1e-9 ? 1 : 0;
+      ++total;
+      layer.set_segment(f.path, k);
+      layer.calc(d.q, r);
+      layer.calc_diff(d.q, dq);
+      Eigen::VectorXd h(3);
+      hand.calc(ctx, d, h);
+      hand.calc_diff(ctx, d, J);
+      SCOPED_TRACE("segment " + std::to_string(k) + " at " + std::to_string(fraction));
+      EXPECT_LE((r - h).norm(), 1e-12 * std::max(1.0, h.norm()));
+      EXPECT_LE((dq - J.dq).norm(), 1e-11 * std::max(1.0, J.dq.norm()));
+    }
+  }
+  // The hard case is exercised: n_d differs from the own segment's on part of the states.
+  EXPECT_GE(blended, 8) << blended << " of " << total;
+  EXPECT_LT(blended, total);
+}
+
+TEST(ExprPathTerms, BlendedAxisCrossPassesTheDerivativeChecker) {
+  Fixture f;
+  problems::ExprBlendedAxisCross layer(f.chain);
+  std::mt19937 rng(13);
+  std::normal_distribution<double> N(0.0, 1.0);
+  for (std::size_t k : test_segments(f.path)) {
+    const problems::Segment& s = f.path.segment(k);
+    for (double fraction : {0.1, 0.5, 0.92}) {
+      auto parameters =
+          std::make_shared<std::vector<double>>(problems::ExprBlendedAxisCross::kNumParameters);
+      problems::ExprBlendedAxisCross::stage_parameters(f.path, k, parameters->data());
+      nlp::CompositeProblem problem;
+      problem.add_variables(nlp::VariableSet("x", 2 * f.n));
+      problem.add_cost(std::make_shared<nlp::ExpressionResidual>(
+          "axis_cross", std::vector<std::string>{"x"}, layer.residuals(),
+          nlp::ExpressionContext{2 * f.n, parameters}));
+      problem.finalize();
+      Eigen::VectorXd q = ppfc::testing::solve_ik(f.chain, s.p + fraction * s.length * s.e, s.n);
+      for (int j = 0; j < f.n; ++j) q[j] += 2e-4 * N(rng);
+      nlp::Vector x = nlp::Vector::Zero(2 * f.n);
+      x.head(f.n) = q;
+      nlp::DerivativeCheckOptions options;
+      options.check_hessian = false;
+      // The corner blend bends n_d over a window of a quarter of the shorter segment
+      // (0.25 mm here): the default step, 1e-4 rad (50 um at the tool), spans a tenth of
+      // it and its truncation error reached 1e-5 (relative); 1e-6 resolves it.
+      options.step = 1e-6;
+      const nlp::DerivativeReport report = nlp::check_derivatives(problem, x, options);
+      std::ostringstream table;
+      report.print(table);
+      EXPECT_TRUE(report.passed()) << "segment " << k << " at " << fraction << "\n" << table.str();
+    }
+  }
 }

@@ -8,9 +8,10 @@ namespace ppfc::problems {
 
 // --- the external node: F(q, q') = (p, n, J_p q') ----------------------------------------
 
-ToolKinematicsFunction::ToolKinematicsFunction(const kinematics::Chain& chain)
+ToolKinematicsFunction::ToolKinematicsFunction(const kinematics::Chain& chain, bool velocity)
     : chain_(&chain),
       n_(chain.num_joints()),
+      velocity_(velocity),
       kin_(chain),
       q_(Eigen::VectorXd::Zero(n_)),
       qd_(Eigen::VectorXd::Zero(n_)) {}
@@ -20,24 +21,29 @@ void ToolKinematicsFunction::update(const double* u) {
   if (valid_ && q == q_ && qd == qd_) return;
   q_ = q;
   qd_ = qd;
-  kinematics::compute_second_order(*chain_, kin_, q_, qd_);
+  if (velocity_) {
+    kinematics::compute_second_order(*chain_, kin_, q_, qd_);
+  } else {
+    kinematics::compute_jacobian(*chain_, kin_, q_);
+  }
   valid_ = true;
 }
 
 void ToolKinematicsFunction::eval(const double* u, double* y) {
   update(u);
-  Eigen::Map<Eigen::Matrix<double, 9, 1>> out(y);
-  out << kin_.position, kin_.axis, kin_.linear_velocity;
+  Eigen::Map<Eigen::Matrix<double, 6, 1>>(y) << kin_.position, kin_.axis;
+  if (velocity_) Eigen::Map<Eigen::Vector3d>(y + 6) = kin_.linear_velocity;
 }
 
 void ToolKinematicsFunction::jacobian(const double* u, double* J) {
   update(u);
-  // Row-major 9 x 2n: Eigen's column-major map of the transpose.
-  Eigen::Map<Eigen::MatrixXd> Jt(J, 2 * n_, 9);
+  // Row-major outputs x 2n: Eigen's column-major map of the transpose.
+  Eigen::Map<Eigen::MatrixXd> Jt(J, 2 * n_, num_outputs());
   Jt.setZero();
   const auto Jp = kin_.jacobian.topRows<3>();
   Jt.block(0, 0, n_, 3) = Jp.transpose();
   Jt.block(0, 3, n_, 3) = kin_.dn_dq.transpose();
+  if (!velocity_) return;
   Jt.block(0, 6, n_, 3) = kin_.djp_qd_dq.transpose();
   Jt.block(n_, 6, n_, 3) = Jp.transpose();
 }

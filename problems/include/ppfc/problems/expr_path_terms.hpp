@@ -28,13 +28,14 @@ namespace ppfc::problems {
 // F(q, q') = (p(q), n(q), J_p(q) q'): 2n inputs, 9 outputs, Jacobian
 //   [J_p 0; dn/dq 0; d(J_p q')/dq J_p]  (the (p, n) rows do not depend on q').
 // The kinematics are computed once per (q, q'): the value and the Jacobian at the same
-// point share them, as the hand-derived terms share one StageData.
+// point share them, as the hand-derived terms share one StageData. With velocity =
+// false only (p, n) (6 outputs, first-order kinematics) for terms that do not read q'.
 class ToolKinematicsFunction final : public nlp::ExternalFunction {
  public:
-  explicit ToolKinematicsFunction(const kinematics::Chain& chain);
-  std::string name() const override { return "tool_kinematics"; }
+  explicit ToolKinematicsFunction(const kinematics::Chain& chain, bool velocity = true);
+  std::string name() const override { return velocity_ ? "tool_kinematics" : "tool_pose"; }
   int num_inputs() const override { return 2 * n_; }
-  int num_outputs() const override { return 9; }
+  int num_outputs() const override { return velocity_ ? 9 : 6; }
   bool jacobian_nonzero(int output, int input) const override { return input < n_ || output >= 6; }
   void eval(const double* u, double* y) override;
   void jacobian(const double* u, double* J) override;
@@ -43,6 +44,7 @@ class ToolKinematicsFunction final : public nlp::ExternalFunction {
   void update(const double* u);
   const kinematics::Chain* chain_;
   int n_;
+  bool velocity_;
   kinematics::ChainData kin_;
   Eigen::VectorXd q_, qd_;
   bool valid_ = false;
