@@ -45,6 +45,8 @@ struct CampaignCliOptions {
   std::string segment_switching;  // empty: the scenario's
   std::string plant;              // overrides plant.kind (of --plant-from's or the default)
   std::string plant_from;         // a scenario file whose plant section every run uses
+  std::string settings_from;      // --scenario: ocp, controller, solver, external_controller
+  bool solver_given = false;      // --solver on the command line (overrides the file's)
   std::string out;
   std::string save_scenarios = "failed";  // which runs' scenarios go to --out: failed, all, none
   bool no_faults = false;
@@ -64,6 +66,11 @@ int run_campaign_command(CampaignCliOptions o) {
   }
   if (!o.plant.empty()) {
     o.campaign.plant.kind = ppfc::sim::parse_enum<ppfc::sim::PlantKind>(o.plant, "--plant");
+  }
+  if (!o.settings_from.empty()) {
+    o.campaign.settings_from =
+        ppfc::sim::load_scenario(o.settings_from, ppfc::problems::builtin_term_registry());
+    o.campaign.solver_from_options = o.solver_given;
   }
   o.campaign.plants[ppfc::sim::PlantKind::kMujoco] = ppfc::sim::mujoco_plant_factory();
   if (o.robot.any()) {
@@ -123,8 +130,14 @@ const ppfc::app::CommandRegistration kCampaign{ppfc::app::Command{
       sub.add_option("--runs", o->campaign.runs, "Number of randomised runs")
           ->check(CLI::Range(1, 1000000));
       sub.add_option("--seed", o->campaign.seed, "Campaign seed (run i is the same for any N)");
-      sub.add_option("--solver", o->campaign.solver, "OCP solver: gpsqp or ipopt")
-          ->check(CLI::IsMember({"gpsqp", "ipopt"}));
+      sub.add_option("--scenario", o->settings_from,
+                     "A scenario file whose ocp, controller, solver and external_controller "
+                     "sections every run uses (the draws do not change)")
+          ->check(CLI::ExistingFile);
+      CLI::Option* solver = sub.add_option("--solver", o->campaign.solver,
+                                           "OCP solver: gpsqp or ipopt (default: the "
+                                           "--scenario file's, else gpsqp)")
+                                ->check(CLI::IsMember({"gpsqp", "ipopt"}));
       sub.add_option("--max-translation-mm", o->campaign.max_translation_mm,
                      "Calibration translation error bound [mm]")
           ->check(finite_range(0.0, 50.0));
@@ -154,7 +167,10 @@ const ppfc::app::CommandRegistration kCampaign{ppfc::app::Command{
                      "simulate --scenario`: failed (default), all or none")
           ->check(CLI::IsMember({"failed", "all", "none"}));
       sub.add_flag("--quiet", o->quiet, "No progress lines");
-      return [o] { return run_campaign_command(*o); };
+      return [o, solver] {
+        o->solver_given = solver->count() > 0;
+        return run_campaign_command(*o);
+      };
     }}};
 
 }  // namespace

@@ -62,8 +62,15 @@ Scenario random_scenario(const CampaignOptions& o, int index, CampaignRun& drawn
     s.robot = o.robot_from->robot;
     s.simulation.start = o.robot_from->simulation.start;
   }
+  if (o.settings_from) {
+    s.ocp = o.settings_from->ocp;
+    s.costs = o.settings_from->costs;
+    s.controller = o.settings_from->controller;
+    s.solver = o.settings_from->solver;
+    s.external_controller = o.settings_from->external_controller;
+  }
   s.name = "campaign-" + std::to_string(index);
-  s.solver.name = o.solver;
+  if (!o.settings_from || o.solver_from_options) s.solver.name = o.solver;
   if (o.segment_switching) s.path.segment_switching = *o.segment_switching;
   // Surface: shape and size around the letter's forearm.
   switch (pick(3)) {

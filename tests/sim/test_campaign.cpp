@@ -140,3 +140,40 @@ TEST(Campaign, SharpCornerStallsWithTheLettersSwitchingNotWithTheBisector) {
 }
 
 }  // namespace
+
+// `ppfc campaign --scenario F`: the controller's settings come from F, every draw stays.
+TEST(Campaign, SettingsFromAScenarioReplaceTheControllerNotTheDraws) {
+  sim::CampaignOptions o;
+  o.seed = 5;
+  sim::CampaignRun a, b;
+  const auto plain = nlohmann::json::parse(sim::to_json(sim::random_scenario(o, 3, a)));
+  sim::Scenario settings = sim::default_scenario();
+  settings.ocp.axis_term = problems::AxisTerm::kAlignment;  // the letter's form
+  settings.ocp.hp = 6;
+  settings.controller.held_drift = 1e-3;
+  settings.solver.name = "ipopt";
+  settings.solver.tolerance = 1e-7;
+  o.settings_from = settings;
+  o.solver_from_options = false;
+  const auto with = nlohmann::json::parse(sim::to_json(sim::random_scenario(o, 3, b)));
+  for (const char* drawn : {"surface", "path", "calibration", "sensor", "faults", "robot"}) {
+    EXPECT_EQ(with[drawn], plain[drawn]) << drawn;
+  }
+  EXPECT_EQ(with["simulation"]["start"], plain["simulation"]["start"]);
+  EXPECT_EQ(with["ocp"]["v_d"], plain["ocp"]["v_d"]);  // drawn
+  EXPECT_EQ(with["ocp"]["hp"], 6);
+  EXPECT_EQ(with["ocp"]["axis_term"], "axis_alignment");
+  EXPECT_NE(plain["ocp"]["axis_term"], "axis_alignment");
+  EXPECT_EQ(with["controller"]["held_drift"], 1e-3);
+  EXPECT_EQ(with["solver"]["name"], "ipopt");
+  EXPECT_EQ(with["solver"]["tolerance"], 1e-7);
+  EXPECT_EQ(b.seed, a.seed);
+  EXPECT_EQ(b.limit_binding, a.limit_binding);
+  // --solver on the command line still names the backend.
+  o.solver_from_options = true;
+  o.solver = "gpsqp";
+  sim::CampaignRun c;
+  const auto named = nlohmann::json::parse(sim::to_json(sim::random_scenario(o, 3, c)));
+  EXPECT_EQ(named["solver"]["name"], "gpsqp");
+  EXPECT_EQ(named["solver"]["tolerance"], 1e-7);
+}

@@ -34,6 +34,16 @@ struct CampaignOptions {
   // of this (read and checked) scenario replace the Panda's in every run; the surfaces,
   // paths and faults are drawn as for the Panda, around the letter's workspace.
   std::optional<Scenario> robot_from;
+  // The controller's own settings (`ppfc campaign --scenario F`): the ocp section and
+  // ocp.costs (cost terms, forms, weights, horizon; not v_d, which is drawn), the
+  // controller section (except the solve deadline, which the campaign sets with its
+  // fault windows), the solver section (its name too unless `solver_from_options`) and
+  // the external_controller section of this (read and checked) scenario replace the
+  // defaults in every run. The draws (surface, path, calibration, start, sensor, faults,
+  // limit binding) do not change, so two campaigns with the same seed compare settings
+  // on the same runs.
+  std::optional<Scenario> settings_from;
+  bool solver_from_options = true;  // settings_from: `solver` names the backend
   // Limits that bind (issue 14, docs/simulation.md "Campaigns"): this share of the runs
   // pins one joint to a band of 3 to 30 mrad on each side of its start value, so the
   // OCP, the corrections (c)-(d) and the safety clamp have to keep a limit that is
