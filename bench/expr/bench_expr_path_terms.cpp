@@ -109,37 +109,52 @@ class Layer {
 };
 
 template <class T>
-double seconds_per_evaluation(T& t, int repeats) {
-  const auto& states = setting().states;
+double seconds_per_evaluation(T& t, int repeats,
+                              const std::vector<State>& states = setting().states) {
   double sink = 0;
   const auto t0 = std::chrono::steady_clock::now();
-  for (int k = 0; k < repeats; ++k) sink += t.evaluate(states[static_cast<std::size_t>(k) % 16]);
+  for (int k = 0; k < repeats; ++k)
+    sink += t.evaluate(states[static_cast<std::size_t>(k) % states.size()]);
   benchmark::DoNotOptimize(sink);
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / repeats;
 }
 
+// The benchmark loop over the states, one evaluation per iteration.
+template <class T>
+void run(benchmark::State& state, T& t, const std::vector<State>& states) {
+  std::size_t i = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(t.evaluate(states[i++ % states.size()]));
+}
+
+// After a layer's loop: both timed interleaved in the same run (5 rounds), the ratio and
+// the tapes' sizes as counters.
+template <class L, class H>
+void compare_to_hand(benchmark::State& state, L& layer, H& hand, const std::vector<State>& states,
+                     std::size_t residual_tape, std::size_t jacobian_tape) {
+  double layer_time = 0, hand_time = 0;
+  for (int round = 0; round < 5; ++round) {
+    layer_time += seconds_per_evaluation(layer, 20000, states);
+    hand_time += seconds_per_evaluation(hand, 20000, states);
+  }
+  state.counters["ratio_to_hand"] = layer_time / hand_time;
+  state.counters["hand_ns"] = 1e9 * hand_time / 5;
+  state.counters["layer_ns"] = 1e9 * layer_time / 5;
+  state.counters["residual_tape"] = static_cast<double>(residual_tape);
+  state.counters["jacobian_tape"] = static_cast<double>(jacobian_tape);
+}
+
 void BM_PathTerms_Hand(benchmark::State& state) {
   Hand hand;
-  std::size_t i = 0;
-  for (auto _ : state) benchmark::DoNotOptimize(hand.evaluate(setting().states[i++ % 16]));
+  run(state, hand, setting().states);
 }
 BENCHMARK(BM_PathTerms_Hand);
 
 void BM_PathTerms_Layer(benchmark::State& state) {
   Layer layer;
-  std::size_t i = 0;
-  for (auto _ : state) benchmark::DoNotOptimize(layer.evaluate(setting().states[i++ % 16]));
+  run(state, layer, setting().states);
   Hand hand;
-  double layer_time = 0, hand_time = 0;
-  for (int round = 0; round < 5; ++round) {
-    layer_time += seconds_per_evaluation(layer, 20000);
-    hand_time += seconds_per_evaluation(hand, 20000);
-  }
-  state.counters["ratio_to_hand"] = layer_time / hand_time;
-  state.counters["hand_ns"] = 1e9 * hand_time / 5;
-  state.counters["layer_ns"] = 1e9 * layer_time / 5;
-  state.counters["residual_tape"] = static_cast<double>(layer.terms().residual_instructions());
-  state.counters["jacobian_tape"] = static_cast<double>(layer.terms().jacobian_instructions());
+  compare_to_hand(state, layer, hand, setting().states, layer.terms().residual_instructions(),
+                  layer.terms().jacobian_instructions());
 }
 BENCHMARK(BM_PathTerms_Layer);
 
@@ -216,38 +231,18 @@ class LayerBlended {
   Eigen::MatrixXd dq_;
 };
 
-template <class T>
-double seconds_per_blended_evaluation(T& t, int repeats) {
-  const auto& states = blend_setting().states;
-  double sink = 0;
-  const auto t0 = std::chrono::steady_clock::now();
-  for (int k = 0; k < repeats; ++k) sink += t.evaluate(states[static_cast<std::size_t>(k) % 16]);
-  benchmark::DoNotOptimize(sink);
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / repeats;
-}
-
 void BM_BlendedAxisCross_Hand(benchmark::State& state) {
   HandBlended hand;
-  std::size_t i = 0;
-  for (auto _ : state) benchmark::DoNotOptimize(hand.evaluate(blend_setting().states[i++ % 16]));
+  run(state, hand, blend_setting().states);
 }
 BENCHMARK(BM_BlendedAxisCross_Hand);
 
 void BM_BlendedAxisCross_Layer(benchmark::State& state) {
   LayerBlended layer;
-  std::size_t i = 0;
-  for (auto _ : state) benchmark::DoNotOptimize(layer.evaluate(blend_setting().states[i++ % 16]));
+  run(state, layer, blend_setting().states);
   HandBlended hand;
-  double layer_time = 0, hand_time = 0;
-  for (int round = 0; round < 5; ++round) {
-    layer_time += seconds_per_blended_evaluation(layer, 20000);
-    hand_time += seconds_per_blended_evaluation(hand, 20000);
-  }
-  state.counters["ratio_to_hand"] = layer_time / hand_time;
-  state.counters["hand_ns"] = 1e9 * hand_time / 5;
-  state.counters["layer_ns"] = 1e9 * layer_time / 5;
-  state.counters["residual_tape"] = static_cast<double>(layer.term().residual_instructions());
-  state.counters["jacobian_tape"] = static_cast<double>(layer.term().jacobian_instructions());
+  compare_to_hand(state, layer, hand, blend_setting().states, layer.term().residual_instructions(),
+                  layer.term().jacobian_instructions());
 }
 BENCHMARK(BM_BlendedAxisCross_Layer);
 

@@ -203,7 +203,7 @@ TEST(GpsqpQp, UnconstrainedQp) {
 
 // min |x - (2, 2)|^2  s.t. x1 + x2 <= 2 written three times, x1 <= 1 (active at the
 // solution (1, 1) with multiplier 0: degenerate), x2 <= 1 (likewise), x >= 0.
-TEST(GpsqpQp, DegenerateDuplicatedAndZeroMultiplierConstraints) {
+ppfc::testing::QpProblem degenerate_qp() {
   Matrix p = 2.0 * Matrix::Identity(2, 2);
   Vector q(2);
   q << -4.0, -4.0;
@@ -212,8 +212,12 @@ TEST(GpsqpQp, DegenerateDuplicatedAndZeroMultiplierConstraints) {
   Vector gl = Vector::Constant(5, -kInf);
   Vector gu(5);
   gu << 2, 2, 4, 1, 1;
-  ppfc::testing::QpProblem qp(p, q, a, gl, gu, Vector::Zero(2), Vector::Constant(2, kInf),
-                              Vector::Zero(2));
+  return ppfc::testing::QpProblem(p, q, a, gl, gu, Vector::Zero(2), Vector::Constant(2, kInf),
+                                  Vector::Zero(2));
+}
+
+TEST(GpsqpQp, DegenerateDuplicatedAndZeroMultiplierConstraints) {
+  auto qp = degenerate_qp();
   for (const char* cauchy : {"auto", "never", "always"}) {
     auto r = solvers::make_gpsqp_solver(with_backend("cauchy_step", cauchy))->solve(qp);
     ASSERT_EQ(r.status, SolveStatus::kConverged) << cauchy << ": " << r.message;
@@ -449,17 +453,9 @@ TEST(GpsqpQp, GradientProjectionMatchesTheActiveSetMethodAndIpopt) {
   EXPECT_GE(moved, static_cast<int>(qps.size()) / 2);
 }
 
+// The degenerate QP above (duplicated rows, zero multipliers at x* = (1, 1)).
 TEST(GpsqpQp, GradientProjectionOnDegenerateConstraints) {
-  Matrix p = 2.0 * Matrix::Identity(2, 2);
-  Vector q(2);
-  q << -4.0, -4.0;
-  Matrix a(5, 2);
-  a << 1, 1, 1, 1, 2, 2, 1, 0, 0, 1;
-  Vector gl = Vector::Constant(5, -kInf);
-  Vector gu(5);
-  gu << 2, 2, 4, 1, 1;
-  ppfc::testing::QpProblem qp(p, q, a, gl, gu, Vector::Zero(2), Vector::Constant(2, kInf),
-                              Vector::Zero(2));
+  auto qp = degenerate_qp();
   auto r = solvers::make_gpsqp_solver(with_backend("qp_method", "gradient_projection"))->solve(qp);
   ASSERT_EQ(r.status, SolveStatus::kConverged) << r.message;
   EXPECT_NEAR(r.x[0], 1.0, 1e-10);

@@ -4,8 +4,6 @@
 #include <algorithm>
 #include <memory>
 
-#include "ppfc/problems/expr_path_terms.hpp"
-
 namespace ppfc::problems {
 
 namespace {
@@ -69,19 +67,8 @@ ExprBlendedAxisCross::ExprBlendedAxisCross(const kinematics::Chain& chain)
   const Vec3 n_d = start * in_start + (end * in_end + n_own * (1.0 - in_end)) * (1.0 - in_start);
   const Vec3 r = n.cross(n_d);
   r_ = {r[0], r[1], r[2]};
-
-  std::vector<Expr> entries;
-  for (int i = 0; i < 3; ++i) {
-    const nlp::SparseGradient g = nlp::gradient(r_[static_cast<std::size_t>(i)]);
-    for (std::size_t k = 0; k < g.index.size(); ++k) {
-      row_.push_back(i);
-      col_.push_back(g.index[k]);
-      entries.push_back(g.value[k]);
-    }
-  }
-  residual_ = nlp::Tape(r_, 2 * n_, kNumParameters, 0);
-  jacobian_ = nlp::Tape(entries, 2 * n_, kNumParameters, 0);
-  values_.assign(entries.size(), 0.0);
+  tapes_ = StageResidualTapes(r_, n_, kNumParameters);
+  dr_dqd_.setZero(3, n_);
 }
 
 void ExprBlendedAxisCross::stage_parameters(const Path& path, std::size_t k, double* p) {
@@ -111,16 +98,12 @@ void ExprBlendedAxisCross::load(const Eigen::VectorXd& q) {
 
 void ExprBlendedAxisCross::calc(const Eigen::VectorXd& q, Eigen::Ref<Eigen::Vector3d> r) {
   load(q);
-  residual_.evaluate(x_.data(), p_.data(), nullptr, r.data());
+  tapes_.residual.evaluate(x_.data(), p_.data(), nullptr, r.data());
 }
 
 void ExprBlendedAxisCross::calc_diff(const Eigen::VectorXd& q, Eigen::Ref<Eigen::MatrixXd> dr_dq) {
   load(q);
-  jacobian_.evaluate(x_.data(), p_.data(), nullptr, values_.data());
-  dr_dq.setZero();
-  for (std::size_t k = 0; k < values_.size(); ++k) {
-    if (col_[k] < n_) dr_dq(row_[k], col_[k]) = values_[k];
-  }
+  tapes_.jacobian(x_.data(), p_.data(), dr_dq, dr_dqd_);
 }
 
 }  // namespace ppfc::problems

@@ -62,10 +62,7 @@ Vec3 parameter3(int first) {
 }  // namespace
 
 ExprPathTerms::ExprPathTerms(const kinematics::Chain& chain)
-    : n_(chain.num_joints()),
-      p_(kNumParameters, 0.0),
-      x_(static_cast<std::size_t>(2 * n_), 0.0),
-      values_() {
+    : n_(chain.num_joints()), p_(kNumParameters, 0.0), x_(static_cast<std::size_t>(2 * n_), 0.0) {
   nlp::ExprVector x(2 * n_);
   for (int j = 0; j < 2 * n_; ++j) x[j] = Expr::variable(j);
   const nlp::ExprVector y = nlp::call(std::make_shared<ToolKinematicsFunction>(chain), x);
@@ -80,19 +77,7 @@ ExprPathTerms::ExprPathTerms(const kinematics::Chain& chain)
   const Expr c = cos(a), s = sin(a);
   const Vec3 n_d = n0 * c + r_x_n0 * s + r * (r_dot_n0 * (1.0 - c));
   r_ = {w.dot(dp), 1.0 - n.dot(n_d), e.dot(v) - v_d};
-
-  std::vector<Expr> entries;
-  for (int i = 0; i < 3; ++i) {
-    const nlp::SparseGradient g = nlp::gradient(r_[static_cast<std::size_t>(i)]);
-    for (std::size_t k = 0; k < g.index.size(); ++k) {
-      row_.push_back(i);
-      col_.push_back(g.index[k]);
-      entries.push_back(g.value[k]);
-    }
-  }
-  residual_ = nlp::Tape(r_, 2 * n_, kNumParameters, 0);
-  jacobian_ = nlp::Tape(entries, 2 * n_, kNumParameters, 0);
-  values_.assign(entries.size(), 0.0);
+  tapes_ = StageResidualTapes(r_, n_, kNumParameters);
 }
 
 void ExprPathTerms::segment_parameters(const Segment& s, double v_d, double* p) {
@@ -104,7 +89,7 @@ void ExprPathTerms::calc(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
                          Eigen::Ref<Eigen::Vector3d> r) {
   std::copy(q.data(), q.data() + n_, x_.begin());
   std::copy(qd.data(), qd.data() + n_, x_.begin() + n_);
-  residual_.evaluate(x_.data(), p_.data(), nullptr, r.data());
+  tapes_.residual.evaluate(x_.data(), p_.data(), nullptr, r.data());
 }
 
 void ExprPathTerms::calc_diff(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
@@ -112,14 +97,39 @@ void ExprPathTerms::calc_diff(const Eigen::VectorXd& q, const Eigen::VectorXd& q
                               Eigen::Ref<Eigen::MatrixXd> dr_dqd) {
   std::copy(q.data(), q.data() + n_, x_.begin());
   std::copy(qd.data(), qd.data() + n_, x_.begin() + n_);
-  jacobian_.evaluate(x_.data(), p_.data(), nullptr, values_.data());
+  tapes_.jacobian(x_.data(), p_.data(), dr_dq, dr_dqd);
+}
+
+// --- compiled residuals ------------------------------------------------------------------------
+
+StageResidualTapes::StageResidualTapes(const std::vector<nlp::Expr>& r, int num_joints,
+                                       int num_parameters)
+    : n(num_joints) {
+  std::vector<nlp::Expr> entries;
+  for (std::size_t i = 0; i < r.size(); ++i) {
+    const nlp::SparseGradient g = nlp::gradient(r[i]);
+    for (std::size_t k = 0; k < g.index.size(); ++k) {
+      row.push_back(static_cast<int>(i));
+      col.push_back(g.index[k]);
+      entries.push_back(g.value[k]);
+    }
+  }
+  residual = nlp::Tape(r, 2 * n, num_parameters, 0);
+  jacobian_tape = nlp::Tape(entries, 2 * n, num_parameters, 0);
+  values.assign(entries.size(), 0.0);
+}
+
+void StageResidualTapes::jacobian(const double* x, const double* p,
+                                  Eigen::Ref<Eigen::MatrixXd> dr_dq,
+                                  Eigen::Ref<Eigen::MatrixXd> dr_dqd) {
+  jacobian_tape.evaluate(x, p, nullptr, values.data());
   dr_dq.setZero();
   dr_dqd.setZero();
-  for (std::size_t k = 0; k < values_.size(); ++k) {
-    if (col_[k] < n_) {
-      dr_dq(row_[k], col_[k]) = values_[k];
+  for (std::size_t k = 0; k < values.size(); ++k) {
+    if (col[k] < n) {
+      dr_dq(row[k], col[k]) = values[k];
     } else {
-      dr_dqd(row_[k], col_[k] - n_) = values_[k];
+      dr_dqd(row[k], col[k] - n) = values[k];
     }
   }
 }

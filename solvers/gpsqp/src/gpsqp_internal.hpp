@@ -235,6 +235,10 @@ class BlockProjector {
   void refresh(const QpData& qp);
   // out = P(y0); false when some block is infeasible.
   bool project(const Vector& y0, Vector& out, const QpSettings& s, QpCounters& counters);
+  // d = P(0) after refresh(qp): the feasible start of a QP strategy. Counts one
+  // projection and its iterations in `counters`; false when some block is infeasible.
+  bool project_origin(const QpData& qp, Vector& d, const QpSettings& s,
+                      nlp::SolveCounters& counters);
 
  private:
   struct Block {
@@ -246,7 +250,7 @@ class BlockProjector {
   };
   std::vector<Block> blocks_;
   std::vector<Index> free_vars_;
-  Vector var_lo_, var_hi_;
+  Vector var_lo_, var_hi_, zero_;
 };
 
 }  // namespace ppfc::solvers::gpsqp

@@ -29,7 +29,6 @@ void GradientProjectionStrategy::setup(const QpData& qp) {
   point_.setZero(dim);
   p_.setZero(dim);
   nu_.setZero(dim + 1);
-  zero_.setZero(dim);
   y_.setZero(dim + qp.rows());
 }
 
@@ -41,12 +40,7 @@ void GradientProjectionStrategy::configure(const QpSettings& qp, const QpSetting
 
 bool GradientProjectionStrategy::project(const QpData& qp, Vector& d,
                                          nlp::SolveCounters& counters) {
-  projector_.refresh(qp);
-  QpCounters qc;
-  counters.projections += 1;
-  const bool ok = projector_.project(zero_, d, projection_settings_, qc);
-  counters.qp_iterations += static_cast<int>(qc.iterations);
-  return ok;
+  return projector_.project_origin(qp, d, projection_settings_, counters);
 }
 
 bool GradientProjectionStrategy::active(const QpData& qp, const Vector& d, Index id,
@@ -168,9 +162,7 @@ QpStatus GradientProjectionStrategy::solve(QpData& qp, const QpStart&, Vector& d
     }
   }
   if (!feasible0) {
-    counters.projections += 1;
-    if (!projector_.project(zero_, d, projection_settings_, qc)) {
-      counters.qp_iterations += static_cast<int>(qc.iterations);
+    if (!projector_.project_origin(qp, d, projection_settings_, counters)) {
       return QpStatus::kInfeasible;
     }
     face(qp, d);

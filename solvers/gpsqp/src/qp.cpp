@@ -524,6 +524,17 @@ void BlockProjector::setup(const RowMatrix& pattern, Index dim) {
   }
   var_lo_.setZero(dim);
   var_hi_.setZero(dim);
+  zero_.setZero(dim);
+}
+
+bool BlockProjector::project_origin(const QpData& qp, Vector& d, const QpSettings& s,
+                                    nlp::SolveCounters& counters) {
+  refresh(qp);
+  QpCounters qc;
+  counters.projections += 1;
+  const bool ok = project(zero_, d, s, qc);
+  counters.qp_iterations += static_cast<int>(qc.iterations);
+  return ok;
 }
 
 void BlockProjector::refresh(const QpData& qp) {

@@ -15,7 +15,6 @@ void ActiveSetStrategy::setup(const QpData& qp) {
   projector_.setup(qp.a, dim);
   gradient_.setZero(dim);
   cauchy_point_.setZero(dim);
-  zero_.setZero(dim);
 }
 
 void ActiveSetStrategy::configure(const QpSettings& qp, const QpSettings& projection,
@@ -26,12 +25,7 @@ void ActiveSetStrategy::configure(const QpSettings& qp, const QpSettings& projec
 }
 
 bool ActiveSetStrategy::project(const QpData& qp, Vector& d, nlp::SolveCounters& counters) {
-  projector_.refresh(qp);
-  QpCounters qc;
-  counters.projections += 1;
-  const bool ok = projector_.project(zero_, d, projection_settings_, qc);
-  counters.qp_iterations += static_cast<int>(qc.iterations);
-  return ok;
+  return projector_.project_origin(qp, d, projection_settings_, counters);
 }
 
 QpStatus ActiveSetStrategy::solve(QpData& qp, const QpStart& start, Vector& d,

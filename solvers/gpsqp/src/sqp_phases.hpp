@@ -309,7 +309,7 @@ class ActiveSetStrategy final : public QpStrategy {
   BlockProjector projector_;
   QpSettings settings_, projection_settings_;
   GpsqpOptions::CauchyStep cauchy_ = GpsqpOptions::CauchyStep::kAuto;
-  Vector gradient_, cauchy_point_, zero_;
+  Vector gradient_, cauchy_point_;
 };
 
 // The letter's QP method: gradient projection (Cauchy point on the projected-gradient
@@ -339,7 +339,7 @@ class GradientProjectionStrategy final : public QpStrategy {
   QpSolver solver_;  // the model's value only
   BlockProjector projector_;
   QpSettings settings_, projection_settings_;
-  Vector gradient_, trial_, best_, point_, p_, nu_, zero_, y_;
+  Vector gradient_, trial_, best_, point_, p_, nu_, y_;
 };
 
 // --- globalisation ------------------------------------------------------------------------

@@ -138,7 +138,7 @@ class StagewiseStrategy final : public QpStrategy {
   QpSettings settings_, projection_settings_;
   std::vector<int> sigma_;     // per id: 0 not working, +-1 its bound, 2 equality row
   std::vector<Index> active_;  // working inequality ids, in order of entry
-  Vector y_, x_, p_, zero_;
+  Vector y_, x_, p_;
 };
 
 }  // namespace ppfc::solvers::gpsqp

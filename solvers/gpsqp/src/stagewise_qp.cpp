@@ -25,7 +25,6 @@ void StagewiseStrategy::setup(const QpData& qp) {
   y_.setZero(dim + qp.rows());
   x_.setZero(dim);
   p_.setZero(dim);
-  zero_.setZero(dim);
 }
 
 void StagewiseStrategy::configure(const QpSettings& qp, const QpSettings& projection,
@@ -35,12 +34,7 @@ void StagewiseStrategy::configure(const QpSettings& qp, const QpSettings& projec
 }
 
 bool StagewiseStrategy::project(const QpData& qp, Vector& d, nlp::SolveCounters& counters) {
-  projector_.refresh(qp);
-  QpCounters qc;
-  counters.projections += 1;
-  const bool ok = projector_.project(zero_, d, projection_settings_, qc);
-  counters.qp_iterations += static_cast<int>(qc.iterations);
-  return ok;
+  return projector_.project_origin(qp, d, projection_settings_, counters);
 }
 
 double StagewiseStrategy::activity(const QpData& qp, Index id, const double* v) const {

@@ -14,6 +14,7 @@
 #include "ppfc/kinematics/chain.hpp"
 #include "ppfc/nlp/expr.hpp"
 #include "ppfc/nlp/expr_tape.hpp"
+#include "ppfc/problems/expr_path_terms.hpp"
 #include "ppfc/problems/path.hpp"
 
 namespace ppfc::problems {
@@ -38,16 +39,16 @@ class ExprBlendedAxisCross {
   // r (3) and dr/dq (3 x n) at q (r does not depend on q').
   void calc(const Eigen::VectorXd& q, Eigen::Ref<Eigen::Vector3d> r);
   void calc_diff(const Eigen::VectorXd& q, Eigen::Ref<Eigen::MatrixXd> dr_dq);
-  std::size_t residual_instructions() const { return residual_.instructions(); }
-  std::size_t jacobian_instructions() const { return jacobian_.instructions(); }
+  std::size_t residual_instructions() const { return tapes_.residual.instructions(); }
+  std::size_t jacobian_instructions() const { return tapes_.jacobian_tape.instructions(); }
 
  private:
   void load(const Eigen::VectorXd& q);
   int n_;
   std::vector<nlp::Expr> r_;
-  std::vector<int> row_, col_;
-  nlp::Tape residual_, jacobian_;
-  std::vector<double> p_, x_, values_;
+  StageResidualTapes tapes_;
+  std::vector<double> p_, x_;
+  Eigen::MatrixXd dr_dqd_;  // always zero: r does not depend on q'
 };
 
 }  // namespace ppfc::problems

@@ -50,6 +50,20 @@ class ToolKinematicsFunction final : public nlp::ExternalFunction {
   bool valid_ = false;
 };
 
+// Residuals r(x; p) of one step, x = (q, q') (2n variables), compiled once: the
+// residual tape, and the Jacobian tape of dr/dx's structural nonzeros (row, col).
+struct StageResidualTapes {
+  StageResidualTapes() = default;
+  StageResidualTapes(const std::vector<nlp::Expr>& r, int n, int num_parameters);
+  // dr/dq and dr/dq' (both zeroed first; rows x n) from the Jacobian tape at (x, p).
+  void jacobian(const double* x, const double* p, Eigen::Ref<Eigen::MatrixXd> dr_dq,
+                Eigen::Ref<Eigen::MatrixXd> dr_dqd);
+  int n = 0;
+  std::vector<int> row, col;
+  nlp::Tape residual, jacobian_tape;
+  std::vector<double> values;
+};
+
 // The three path residuals as expressions, their Jacobian in (q, q') and compiled tapes.
 class ExprPathTerms {
  public:
@@ -73,15 +87,14 @@ class ExprPathTerms {
   void calc_diff(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
                  Eigen::Ref<Eigen::MatrixXd> dr_dq, Eigen::Ref<Eigen::MatrixXd> dr_dqd);
   // Instructions of the residual and Jacobian tapes.
-  std::size_t residual_instructions() const { return residual_.instructions(); }
-  std::size_t jacobian_instructions() const { return jacobian_.instructions(); }
+  std::size_t residual_instructions() const { return tapes_.residual.instructions(); }
+  std::size_t jacobian_instructions() const { return tapes_.jacobian_tape.instructions(); }
 
  private:
   int n_;
   std::vector<nlp::Expr> r_;
-  std::vector<int> row_, col_;  // structural nonzeros of dr/dx, in tape order
-  nlp::Tape residual_, jacobian_;
-  std::vector<double> p_, x_, values_;
+  StageResidualTapes tapes_;
+  std::vector<double> p_, x_;
 };
 
 }  // namespace ppfc::problems
