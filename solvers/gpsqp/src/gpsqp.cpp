@@ -2,7 +2,8 @@
 // EqualityReduction), made strictly convex, the QP step (QpStrategy, or the ElasticQp
 // when the linearisation is inconsistent), the line search (Globalization), the
 // derivatives at the new point with the Hessian update (HessianUpdate) and the
-// convergence test (ConvergenceTest).
+// convergence test (ConvergenceTest). This file: setup, those phases and the solve;
+// the loop over them is in sqp_iterate.cpp, the shared state in gpsqp_impl.hpp.
 #include "ppfc/solvers/gpsqp.hpp"
 
 #include <algorithm>
@@ -13,85 +14,13 @@
 #include <stdexcept>
 #include <string>
 
-#include "stagewise.hpp"
+#include "gpsqp_impl.hpp"
 
 namespace ppfc::solvers {
 
 namespace gpsqp {
 void check_options(const SolverOptions& so, const GpsqpOptions& o);
 }  // namespace gpsqp
-
-using namespace gpsqp;  // NOLINT: internal names of this backend
-
-namespace {
-using Timer = PhaseTimers::Scope;
-}  // namespace
-
-struct GpsqpSolver::Impl final : CorrectionQp {
-  // --- phases ----------------------------------------------------------------------------
-  QpModel model;
-  EqualityReduction reduction;
-  ActiveSetStrategy full_strategy, reduced_strategy;
-  GradientProjectionStrategy full_gp, reduced_gp;  // qp_method gradient_projection
-  QpStrategy& full_qp() { return gp() ? static_cast<QpStrategy&>(full_gp) : full_strategy; }
-  QpStrategy& reduced_qp() {
-    return gp() ? static_cast<QpStrategy&>(reduced_gp) : reduced_strategy;
-  }
-  bool gp() const { return o->qp_method == GpsqpOptions::QpMethod::kGradientProjection; }
-  StagewiseStrategy stagewise;  // the structured path (stagewise.hpp) replaces full_strategy
-  ElasticQp elastic_qp;
-  Globalization globalization;
-  HessianUpdate hessian_update;
-  ConvergenceTest convergence;
-
-  // --- iteration state ---------------------------------------------------------------------
-  Iterate current, trial;
-  Multipliers multipliers;     // at the current iterate (the result's)
-  Multipliers qp_multipliers;  // of the last QP
-  ActiveGuess guess;           // predicted active set, ids of the full QP (n + m)
-  ActiveGuess reduced_guess;   // the same in the reduced QP's ids
-  Vector step, zero, stationarity_work;
-  double last_shift = 0.0;
-  bool reducing = false;          // this solve runs the QPs on the reduced space
-  bool indefinite_model = false;  // the last H needed a shift or convexification
-  bool structured = false;
-
-  // --- per solve ---------------------------------------------------------------------------
-  nlp::SolveCounters counters;
-  PhaseTimers timers;
-  Stopwatch clock;
-  QpSettings qp_settings;          // the QP steps
-  QpSettings projection_settings;  // projections (never capped by max_qp_iterations)
-  const GpsqpOptions* o = nullptr;
-  const SolverOptions* so = nullptr;
-  Evaluator* eval = nullptr;
-  long factorizations_before = 0;
-
-  void setup(const nlp::ProblemStructure& s, const nlp::StageStructure* stages,
-             nlp::HessianMode mode, bool quasi_newton);
-  void configure(Index n, Index m);
-  void start_point(const nlp::ProblemStructure& s, const SolveResult& result, StartPoint start);
-  void evaluate_all(const Iterate& at_x, Iterate& out);
-  bool project_start(const nlp::ProblemStructure& s);
-  void start_reduction(const nlp::ProblemStructure& s);
-  void build_model(const nlp::ProblemStructure& s);
-  // Returns true when the model was convexified (exact Hessians).
-  bool factor_model(bool allow_convexification);
-  QpStatus solve_qp(bool allow_cauchy);
-  LineSearchResult line_search(const nlp::ProblemStructure& s, bool elastic);
-  QpStatus solve_elastic(double rho);
-  QpStatus solve_correction() override;
-  void take_full_multipliers(const Vector& y, Index dim);
-  void remember_active_set(const QpStrategy& strategy);
-  void remember_working_set(const WorkingSet& w, Index dim);
-  void accept(double alpha, bool feasible_path);
-  void iterate(const nlp::ProblemStructure& s, SolveResult& result, SolveStatus& status,
-               const char*& message, double& kkt);
-  long total_factorizations() const {
-    return model.factor.factorizations() + reduction.factor.factorizations() +
-           stagewise.factorizations();
-  }
-};
 
 // --- setup -------------------------------------------------------------------------------
 
@@ -345,123 +274,6 @@ void GpsqpSolver::Impl::remember_working_set(const WorkingSet& w, Index dim) {
       mapped = n + (id - dim);
     }
     if (mapped >= 0) guess.push(mapped, w.sigma(pos));  // else an elastic slack bound
-  }
-}
-
-// The trial point becomes the iterate: its derivatives, the Hessian update from the step.
-void GpsqpSolver::Impl::accept(double alpha, bool feasible_path) {
-  eval->gradient(trial.x, trial.grad);
-  if (model.num_constraints() > 0) {
-    // Affine constraints have a constant Jacobian: the one from the start is kept.
-    if (feasible_path) {
-      trial.jac = current.jac;
-    } else {
-      eval->jacobian(trial.x, trial.jac);
-    }
-  }
-  if (hessian_update.wants_pairs()) {
-    Timer t(timers, &nlp::SolveTimers::assembly);
-    hessian_update.step() = trial.x - current.x;
-    Vector& y = hessian_update.gradient_change();
-    if (hessian_update.secant() && feasible_path) {
-      y = trial.grad - current.grad;  // the same constant J' lambda cancels
-    } else {
-      const Vector& lam = qp_multipliers.lambda;
-      model.stationarity(trial.grad, trial.jac, lam, zero, zero, y);
-      model.stationarity(current.grad, current.jac, lam, zero, zero, stationarity_work);
-      y -= stationarity_work;
-    }
-    hessian_update.record(alpha);
-  }
-  current.swap(trial);
-  multipliers.lambda = qp_multipliers.lambda;
-  multipliers.z_lower = qp_multipliers.z_lower;
-  multipliers.z_upper = qp_multipliers.z_upper;
-}
-
-// The SQP iterations from the current iterate, until a stop.
-void GpsqpSolver::Impl::iterate(const nlp::ProblemStructure& s, SolveResult& result,
-                                SolveStatus& status, const char*& message, double& kkt) {
-  const bool feasible_path = model.all_linear();
-  globalization.start(feasible_path, *o);
-  convergence.start();
-  int escapes = 0;
-  for (int iter = 0; iter < so->max_iterations; ++iter) {
-    if (so->time_budget > 0.0 && clock.seconds() > so->time_budget) {
-      status = SolveStatus::kTimeBudget;
-      message = "time budget reached";
-      return;
-    }
-    build_model(s);
-    const bool convexified = factor_model(true);
-    QpStatus qst = solve_qp(true);
-    bool elastic = false;
-    if (qst == QpStatus::kInfeasible) {
-      if (feasible_path) {
-        status = SolveStatus::kInfeasible;
-        message = "the linear constraints are inconsistent";
-        return;
-      }
-      qst = solve_elastic(
-          std::max(o->elastic_penalty, 10.0 * multipliers.lambda.lpNorm<Eigen::Infinity>()));
-      elastic = true;
-    }
-    if (qst == QpStatus::kNumerical) {
-      status = SolveStatus::kNumericalFailure;
-      message = "the QP method broke down (dependent working set)";
-      return;
-    }
-    LineSearchResult ls = line_search(s, elastic);
-    // The convexified QP's step need not descend when a predicted-active row is inactive
-    // (it is pulled towards it; HS66): once, the model again with the diagonal shift.
-    if (!ls.accepted && convexified && !elastic) {
-      build_model(s);
-      factor_model(false);
-      qst = solve_qp(true);
-      if (qst == QpStatus::kOptimal || qst == QpStatus::kIterationLimit) ls = line_search(s, false);
-    }
-    if (!ls.accepted) {
-      // At an acceptable point the merit's decrease is below its evaluation noise (seen on
-      // HS111, whose rows' gradients reach 1e-9): the point is the answer, not a failure.
-      const bool acc = convergence.acceptable();
-      status = acc ? SolveStatus::kAcceptable : SolveStatus::kNumericalFailure;
-      message = acc ? "acceptable point (the line search failed below the acceptable tolerance)"
-                    : "the line search failed";
-      return;
-    }
-    accept(ls.alpha, feasible_path);
-    result.iterations = iter + 1;
-
-    // Convergence test at the new point with the QP multipliers.
-    const KktMeasures k = convergence.measure(s, model, current, multipliers);
-    kkt = k.dual;
-    if (so->print_level > 0) {
-      nlp::log_printf(*so, "gpsqp %3d f=% .10e viol=%.2e dual=%.2e compl=%.2e alpha=%.2e%s\n", iter,
-                      current.f, k.violation, k.dual, k.complementarity, ls.alpha,
-                      elastic ? " elastic" : "");
-    }
-    if (qst == QpStatus::kTimeBudget) {
-      status = SolveStatus::kTimeBudget;
-      message = "time budget reached inside the QP";
-      return;
-    }
-    const bool stalled = ls.alpha * globalization.last_step_norm() <=
-                         1e-15 * (1.0 + current.x.lpNorm<Eigen::Infinity>());
-    if (convergence.decide(s, model, current, k, elastic, stalled, *o, so->tolerance, status,
-                           message)) {
-      // Only where the last model was indefinite (a positive definite H has no negative
-      // curvature to leave along), and small enough for the dense eigenproblem.
-      if (status != SolveStatus::kConverged || escapes >= o->saddle_escapes || structured ||
-          !indefinite_model || model.mode() != nlp::HessianMode::kExact || model.quasi_newton() ||
-          model.num_variables() > 500 ||
-          !escape_saddle(*eval, s, model, current, multipliers, trial.x)) {
-        return;
-      }
-      ++escapes;  // a saddle: on from the lower point (section 16)
-      evaluate_all(trial, trial);
-      current.swap(trial);
-      globalization.start(feasible_path, *o);
-    }
   }
 }
 
