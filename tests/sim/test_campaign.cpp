@@ -94,6 +94,32 @@ TEST(Campaign, LimitBindingRunsKeepEveryLimitWhileOneIsActive) {
   }
 }
 
+// The letter's QP method on campaign run 1 of seed 1 (joint 7 pinned in a band of 45 mrad,
+// sensor dropouts): gradient projection zig-zagged between the pinned joint's rows for
+// the whole QP iteration cap (36000 QP iterations per period on average, 50 SQP
+// iterations, 12 s for one period) until the primal method took over after five
+// iterations (docs/gpsqp.md section 18). Now its closed loop is the active-set method's.
+TEST(Campaign, GradientProjectionHandsOverWhereAJointIsPinned) {
+  sim::CampaignOptions o;
+  o.seed = 1;
+  sim::CampaignRun drawn;
+  auto sc = sim::random_scenario(o, 1, drawn);
+  ASSERT_FALSE(drawn.limit_binding.empty());
+  sim::RunOptions ro;
+  ro.solver = "gpsqp";
+  const auto active_set = sim::ClosedLoop(sc, ro).run();
+  sc.solver.backend["qp_method"] = std::string("gradient_projection");
+  const auto gp = sim::ClosedLoop(sc, ro).run();
+  EXPECT_EQ(gp.outcome, active_set.outcome) << gp.outcome_detail;
+  EXPECT_LE(gp.iterations.max_abs, active_set.iterations.max_abs + 2.0);
+  EXPECT_LT(gp.solver_counters.at("qp_iterations"), 1000.0);  // mean per period
+  EXPECT_GT(gp.solver_counters.at("cauchy_steps"), 1.0);      // still the letter's method
+  EXPECT_NEAR(gp.lateral_error_mm.rms, active_set.lateral_error_mm.rms,
+              1e-3 * active_set.lateral_error_mm.rms);
+  EXPECT_NEAR(gp.tool_speed_mm_s.mean, active_set.tool_speed_mm_s.mean,
+              1e-3 * active_set.tool_speed_mm_s.mean);
+}
+
 TEST(Campaign, SummaryCountsWhatTheRunsDid) {
   sim::CampaignOptions o;
   o.runs = 2;

@@ -18,6 +18,14 @@
 
 namespace ppfc::solvers::gpsqp {
 
+namespace {
+// Gradient-projection iterations before the primal method takes over. The default closed
+// loop never needs 5 (3000 periods); a joint pinned in a narrow interval zig-zagged for
+// the whole QP cap (1780 iterations of up to 60 projections: 12 s for one QP). The HS
+// set reaches f* as often with 5 as with 20 + 2n (docs/gpsqp.md section 18).
+constexpr int kHandover = 5;
+}  // namespace
+
 void GradientProjectionStrategy::setup(const QpData& qp) {
   const Index dim = qp.dim();
   working_set_.setup(dim, dim + qp.rows());
@@ -195,8 +203,10 @@ QpStatus GradientProjectionStrategy::solve(QpData& qp, const QpStart&, Vector& d
         break;
       }
     }
-    // (1) the Cauchy point; (2) the subspace step on its face.
-    if (cauchy_point(qp, d, qc)) {
+    // (1) the Cauchy point; (2) the subspace step on its face. Past kHandover iterations
+    // the faces still change (zig-zag between nearly parallel rows: a joint pinned in a
+    // narrow interval, HS116), and the primal method finishes from d.
+    if (it < kHandover && cauchy_point(qp, d, qc)) {
       counters.cauchy_steps += 1;
       face(qp, d);
       working_set_.make_exact(qp, d.data());  // the projection's rounding, off the face
@@ -204,9 +214,10 @@ QpStatus GradientProjectionStrategy::solve(QpData& qp, const QpStart&, Vector& d
       gradient_ += qp.c;
       working_set_.solve(qp, gradient_.data(), p_.data(), nu_.data());
     } else {
-      // No descent along the arc, yet the face's multipliers say d is not a KKT point: a
-      // degenerate face (more active normals than WorkingSet keeps, or a multiplier at
-      // rounding level). The primal active-set method finishes from d on that face.
+      // No descent along the arc (or kHandover iterations without a KKT face), yet the face's
+      // multipliers say d is not a KKT point: a degenerate face (more active normals than
+      // WorkingSet keeps, or a multiplier at rounding level). The primal active-set method
+      // finishes from d on that face.
       QpCounters ac;
       status = solver_.primal(qp, d, working_set_, settings_, ac);
       qc.iterations += ac.iterations;
