@@ -52,45 +52,70 @@ double env_double(const char* name, double fallback) {
 
 // ---- the recorded closed-loop trajectory -------------------------------------------
 
+namespace {
+
+// The default scenario's closed loop with gpsqp at horizon hp (0: the scenario's), for
+// `seconds` simulated; from period 50 on, PPFC_BENCH_STATES (100) consecutive periods.
+// Beyond hp 16 the loop runs the sparse formulation on the structured path, without the
+// position slacks (OcpHorizon's problem; the same optimum while they are inactive).
+Trajectory record(int hp, double seconds) {
+  const auto clock = std::chrono::steady_clock::now();
+  sim::Scenario sc = sim::default_scenario();
+  sc.solver.name = "gpsqp";
+  sc.controller.kind = sim::ControllerKind::kPpfc;
+  if (hp > 0) sc.ocp.hp = hp;
+  if (sc.ocp.hp > 16) {
+    sc.ocp.formulation = Formulation::kSparse;
+    sc.ocp.position_slack_penalty = 0.0;
+    sc.solver.backend["linear_solver"] = std::string("structured");
+  }
+  sc.simulation.duration = seconds;
+  sc.simulation.settling_time = std::min(sc.simulation.settling_time, 0.5 * seconds);
+  sim::ClosedLoop loop(sc);
+  loop.run();
+  const auto& rec = loop.records();
+  const sim::World& world = loop.world();
+  Trajectory out{sc, world.chain, world.path, {}};
+  const double dt = sc.ocp.dt;
+  const std::size_t wanted =
+      static_cast<std::size_t>(std::max(2, env_int("PPFC_BENCH_STATES", 100)));
+  // Skip the first 0.5 s (start transient), then keep `wanted` consecutive periods.
+  const std::size_t first = std::min<std::size_t>(50, rec.empty() ? 0 : rec.size() - 1);
+  for (std::size_t k = std::max<std::size_t>(first, 1);
+       k < rec.size() && out.states.size() < wanted; ++k) {
+    problems::OcpState s;
+    s.q = rec[k].q;
+    s.qd = rec[k].qd;
+    s.u0 = (rec[k].qd - rec[k - 1].qd) / dt;  // the acceleration applied before period k
+    s.k0 = rec[k].segment;
+    out.states.push_back(s);
+  }
+  std::cerr << "bench_solve: recorded " << rec.size() << " periods (" << seconds
+            << " s simulated, gpsqp, hp " << sc.ocp.hp << "), using " << out.states.size()
+            << " states; "
+            << std::chrono::duration<double>(std::chrono::steady_clock::now() - clock).count()
+            << " s\n";
+  if (out.states.size() < 2) {
+    std::cerr << "bench_solve: the recorded run is too short\n";
+    std::exit(1);
+  }
+  return out;
+}
+
+}  // namespace
+
 const Trajectory& trajectory() {
-  static const Trajectory t = [] {
-    const auto clock = std::chrono::steady_clock::now();
-    sim::Scenario sc = sim::default_scenario();
-    sc.solver.name = "gpsqp";
-    sc.controller.kind = sim::ControllerKind::kPpfc;
-    sc.simulation.duration = env_double("PPFC_BENCH_RECORD_S", 6.0);
-    sc.simulation.settling_time =
-        std::min(sc.simulation.settling_time, 0.5 * sc.simulation.duration);
-    sim::ClosedLoop loop(sc);
-    loop.run();
-    const auto& rec = loop.records();
-    const sim::World& world = loop.world();
-    Trajectory out{sc, world.chain, world.path, {}};
-    const double dt = sc.ocp.dt;
-    const std::size_t wanted =
-        static_cast<std::size_t>(std::max(2, env_int("PPFC_BENCH_STATES", 100)));
-    // Skip the first 0.5 s (start transient), then keep `wanted` consecutive periods.
-    const std::size_t first = std::min<std::size_t>(50, rec.empty() ? 0 : rec.size() - 1);
-    for (std::size_t k = std::max<std::size_t>(first, 1);
-         k < rec.size() && out.states.size() < wanted; ++k) {
-      problems::OcpState s;
-      s.q = rec[k].q;
-      s.qd = rec[k].qd;
-      s.u0 = (rec[k].qd - rec[k - 1].qd) / dt;  // the acceleration applied before period k
-      s.k0 = rec[k].segment;
-      out.states.push_back(s);
-    }
-    std::cerr << "bench_solve: recorded " << rec.size() << " periods (" << sc.simulation.duration
-              << " s simulated, gpsqp), using " << out.states.size() << " states; "
-              << std::chrono::duration<double>(std::chrono::steady_clock::now() - clock).count()
-              << " s\n";
-    if (out.states.size() < 2) {
-      std::cerr << "bench_solve: the recorded run is too short\n";
-      std::exit(1);
-    }
-    return out;
-  }();
+  static const Trajectory t = record(0, env_double("PPFC_BENCH_RECORD_S", 6.0));
   return t;
+}
+
+const Trajectory& own_trajectory(int hp) {
+  static std::map<int, Trajectory> cache;
+  auto it = cache.find(hp);
+  if (it != cache.end()) return it->second;
+  const double dt = trajectory().scenario.ocp.dt;
+  const int states = std::max(2, env_int("PPFC_BENCH_STATES", 100));
+  return cache.emplace(hp, record(hp, (50 + states + 2) * dt)).first->second;
 }
 
 problems::OcpOptions ocp_options(int hp, Formulation f) {

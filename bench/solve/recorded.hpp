@@ -28,6 +28,11 @@ struct Trajectory {
 // Recorded once per process: the default scenario with gpsqp for PPFC_BENCH_RECORD_S
 // (6) s; from period 50 on, PPFC_BENCH_STATES (100) consecutive periods.
 const Trajectory& trajectory();
+// The closed loop run at horizon hp itself (once per hp), 100 states from period 50: the
+// warm start then shifts the plan the states followed. States recorded with the hp-8
+// controller make a long horizon's shifted plan disagree with the next state, and part
+// of its SQP iterations measure that mismatch (OcpHorizon against OcpHorizonOwn).
+const Trajectory& own_trajectory(int hp);
 // The scenario's OCP options at another horizon / formulation.
 problems::OcpOptions ocp_options(int hp, problems::Formulation f);
 // The warm start: mu shifted by one step (n joints), the last step repeated.
