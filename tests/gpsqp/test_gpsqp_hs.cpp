@@ -46,7 +46,6 @@ constexpr KnownFailure kUnsolved[] = {
     {"HS116", HessianChoice::kExact,
      "full steps, but the objective creeps from 130.4 to 129.8 in 500 iterations (the shifted "
      "Hessian of 13 variables from 1e-4 to 1e3)"},
-    {"HS116", HessianChoice::kQuasiNewton, "iteration cap, as with the exact Hessian"},
 };
 
 bool unsolved(const std::string& problem, HessianChoice hessian) {
@@ -168,8 +167,9 @@ TEST(HsGpsqpSparse, EveryProblemOnTheCholmodPath) {
 }
 
 // The letter's QP method (qp_method gradient_projection) inside the SQP, on the whole
-// set with both Hessians: f* on at least 95 % (measured 2026-12-18: 68 / 69 each; HS2
-// exact and HS33 BFGS end at the documented other KKT points).
+// set with both Hessians: f* on at least 95 % (measured 2026-12-18 after the hand-over of
+// docs/gpsqp.md section 18: exact 67 / 69, missing HS2 at its other local minimizer and
+// HS116's creep; BFGS 68 / 69, missing HS33 at the documented saddle).
 TEST(HsGpsqpSet, GradientProjectionReachesFStarOnAtLeast95PercentOfTheSet) {
   for (auto hessian : {HessianChoice::kExact, HessianChoice::kQuasiNewton}) {
     int reached = 0, total = 0;
@@ -193,4 +193,27 @@ TEST(HsGpsqpSet, GradientProjectionReachesFStarOnAtLeast95PercentOfTheSet) {
               << ", gradient projection: " << reached << " / " << total << " reach f*;"
               << (missed.empty() ? " none missed" : " missed:" + missed) << "\n";
   }
+}
+
+// The primal QP's exit correction (docs/gpsqp.md section 19). HS116's first QP ends at
+// a vertex after a long step (|d| = 377). There, the active-set method used to return
+// "optimal" 1e-2 outside a working row, and the two QP methods' first steps differed by
+// 0.098. The first SQP step is now the same with either method.
+TEST(HsGpsqpSet, BothQpMethodsTakeTheSameFirstStepOnHS116) {
+  const auto problems = hs::hs_problems();
+  const auto it = std::find_if(problems.begin(), problems.end(),
+                               [](const auto& p) { return p.name == "HS116"; });
+  ASSERT_NE(it, problems.end());
+  Eigen::VectorXd x[2];
+  const char* methods[2] = {"active_set", "gradient_projection"};
+  for (int k = 0; k < 2; ++k) {
+    auto problem = it->build();
+    nlp::SolverOptions o = hs::solver_options(HessianChoice::kExact);
+    o.max_iterations = 1;
+    o.backend["qp_method"] = std::string(methods[k]);
+    const auto r = solvers::make_gpsqp_solver(o)->solve(*problem);
+    ASSERT_EQ(r.iterations, 1) << methods[k] << ": " << r.message;
+    x[k] = r.x;
+  }
+  EXPECT_LT((x[0] - x[1]).lpNorm<Eigen::Infinity>(), 1e-8 * (1.0 + x[0].lpNorm<Eigen::Infinity>()));
 }

@@ -182,6 +182,8 @@ class WorkingSet {
   // d += the smallest step in the metric that makes every working constraint exact:
   // N'(d + delta) = sigma b (delta = L^{-T} Q R^{-T} r). Rounding of a projection.
   void make_exact(const QpData& qp, double* d);
+  // The largest |bound - value| of the working constraints at d, relative to max(1, |bound|).
+  double max_residual(const QpData& qp, const double* d) const;
   // Oriented normal sigma * a_id, dense, into out (size dim).
   static void normal(const QpData& qp, Index id, int sigma, double* out);
 

@@ -161,7 +161,25 @@ void WorkingSet::make_exact(const QpData& qp, double* d) {
   Eigen::Map<Vector>(d, dim) += v_;
 }
 
+double WorkingSet::max_residual(const QpData& qp, const double* d) const {
+  const Index dim = qp.dim();
+  double worst = 0.0;
+  for (Index pos = 0; pos < k_; ++pos) {
+    const Index id = ids_[uz(pos)];
+    const double value = id < dim ? d[id] : qp.a.dot(id - dim, d);
+    const double bound = sig_[uz(pos)] > 0 ? qp.lo(id) : qp.hi(id);
+    worst = std::max(worst, std::abs(bound - value) / std::max(1.0, std::abs(bound)));
+  }
+  return worst;
+}
+
 // --- QpSolver ------------------------------------------------------------------------
+
+namespace {
+// Relative residual of the working constraints above which an exit corrects d (1e-9, the
+// feasibility tolerance, left HS116 with BFGS stalled; 1e-13 solves it).
+constexpr double kWorkingSetDrift = 1e-13;
+}  // namespace
 
 void QpSolver::setup(Index dim, Index rows) {
   g_.setZero(dim);
@@ -221,14 +239,26 @@ QpStatus QpSolver::primal(const QpData& qp, Vector& d, WorkingSet& ws, const QpS
     ws.solve_w(qp, w_.data(), p_.data(), nu_.data(), yw_.data());
     fill_multipliers(ws);
   };
-  for (int it = 0;; ++it) {
-    if (it >= s.max_iterations) {
+  // Every exit: d back onto its working set first. The steps keep it there only to the
+  // range-space solve's rounding, which accumulates with |d|: HS116's first QP (|d| = 377,
+  // rows from 1e-2 to 1e2) ended "optimal" 1e-2 outside a working row, 0.08 above the
+  // optimum; corrected, both QP methods agree to the last digit (docs/gpsqp.md section
+  // 19). The check costs O(k nnz); `nu_current`: nu_ are the multipliers at d already.
+  auto finish = [&](QpStatus status, bool nu_current) {
+    if (ws.max_residual(qp, d.data()) > kWorkingSetDrift) {
+      ws.make_exact(qp, d.data());
       refresh_nu();
-      return QpStatus::kIterationLimit;
+    } else if (nu_current) {
+      fill_multipliers(ws);
+    } else {
+      refresh_nu();
     }
+    return status;
+  };
+  for (int it = 0;; ++it) {
+    if (it >= s.max_iterations) return finish(QpStatus::kIterationLimit, false);
     if (s.deadline > 0.0 && s.clock != nullptr && s.clock->seconds() > s.deadline) {
-      refresh_nu();
-      return QpStatus::kTimeBudget;
+      return finish(QpStatus::kTimeBudget, false);
     }
     bool stationary = have_nu;
     double pmax = 0.0;
@@ -255,10 +285,7 @@ QpStatus QpSolver::primal(const QpData& qp, Vector& d, WorkingSet& ws, const QpS
           drop = pos;
         }
       }
-      if (drop < 0) {
-        fill_multipliers(ws);
-        return QpStatus::kOptimal;
-      }
+      if (drop < 0) return finish(QpStatus::kOptimal, true);
       ws.drop(drop);
       clear_dependent();
       ++counters.changes;
