@@ -21,7 +21,7 @@ namespace ppfc::solvers::gpsqp {
 namespace {
 // Gradient-projection iterations before the primal method takes over. The default closed
 // loop never needs 5 (3000 periods); a joint pinned in a narrow interval zig-zagged for
-// the whole QP cap (1780 iterations of up to 60 projections: 12 s for one QP). The HS
+// the whole QP cap (1780 iterations of up to 60 projections; 12 s for one period). The HS
 // set reaches f* as often with 5 as with 20 + 2n (docs/gpsqp.md section 18).
 constexpr int kHandover = 5;
 }  // namespace
