@@ -6,8 +6,8 @@
 #   1. the default scenario, full path (figures of the settled loop);
 #   2. recovery from a displaced start: the tool starts 1, 2, 3 and 4.5 mm off the path,
 #      across it, with the shipped tool-speed cap and without it (the MPC alone); the
-#      stability margins: settling time, overshoot, the largest offset recovered below
-#      the controller's 5 mm safety bound;
+#      stability margins: settling time, overshoot, the offsets recovered below the
+#      controller's 5 mm safety bound;
 #   3. a 20-run randomised campaign (`ppfc campaign --runs 20 --seed 1 --scenario`).
 # Writes OUT_DIR/suboptimality.md, suboptimality.csv, suboptimality_recovery.svg (its data
 # in OUT_DIR/plot-data) and the runs' summary.json / campaign.json files

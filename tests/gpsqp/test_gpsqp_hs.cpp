@@ -197,8 +197,8 @@ TEST(HsGpsqpSet, GradientProjectionReachesFStarOnAtLeast95PercentOfTheSet) {
 
 // The primal QP's exit correction (docs/gpsqp.md section 19). HS116's first QP ends at
 // a vertex after a long step (|d| = 377). There, the active-set method used to return
-// "optimal" 1e-2 outside a working row, and the two QP methods' first steps differed by
-// 0.098. The first SQP step is now the same with either method.
+// "optimal" 1e-2 outside a working row: the two QP methods' steps differed by 0.098, the
+// first SQP iterates by 0.084. The first SQP step is now the same with either method.
 TEST(HsGpsqpSet, BothQpMethodsTakeTheSameFirstStepOnHS116) {
   const auto problems = hs::hs_problems();
   const auto it = std::find_if(problems.begin(), problems.end(),

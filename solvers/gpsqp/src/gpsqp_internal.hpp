@@ -184,6 +184,8 @@ class WorkingSet {
   void make_exact(const QpData& qp, double* d);
   // The largest |bound - value| of the working constraints at d, relative to max(1, |bound|).
   double max_residual(const QpData& qp, const double* d) const;
+  // bound - value of working constraint `pos` at d (the bound it is held at in *bound).
+  double bound_gap(const QpData& qp, const double* d, Index pos, double* bound) const;
   // Oriented normal sigma * a_id, dense, into out (size dim).
   static void normal(const QpData& qp, Index id, int sigma, double* out);
 

@@ -144,31 +144,30 @@ void WorkingSet::solve_w(const QpData& qp, const double* w, double* p, double* n
   }
 }
 
+double WorkingSet::bound_gap(const QpData& qp, const double* d, Index pos, double* bound) const {
+  const Index id = ids_[uz(pos)];
+  const Index dim = qp.dim();
+  const double value = id < dim ? d[id] : qp.a.dot(id - dim, d);
+  *bound = sig_[uz(pos)] > 0 ? qp.lo(id) : qp.hi(id);
+  return *bound - value;
+}
+
 void WorkingSet::make_exact(const QpData& qp, double* d) {
   if (k_ == 0) return;
-  const Index dim = qp.dim();
   auto r = t_.head(k_);
-  for (Index pos = 0; pos < k_; ++pos) {
-    const Index id = ids_[uz(pos)];
-    const int sigma = sig_[uz(pos)];
-    const double value = id < dim ? d[id] : qp.a.dot(id - dim, d);
-    const double bound = sigma > 0 ? qp.lo(id) : qp.hi(id);
-    r[pos] = sigma * (bound - value);
-  }
+  double bound = 0.0;
+  for (Index pos = 0; pos < k_; ++pos) r[pos] = sig_[uz(pos)] * bound_gap(qp, d, pos, &bound);
   r_.topLeftCorner(k_, k_).triangularView<Eigen::Upper>().transpose().solveInPlace(r);
   v_.noalias() = q_.leftCols(k_) * r;
   qp.metric.ltsolve(v_.data());
-  Eigen::Map<Vector>(d, dim) += v_;
+  Eigen::Map<Vector>(d, qp.dim()) += v_;
 }
 
 double WorkingSet::max_residual(const QpData& qp, const double* d) const {
-  const Index dim = qp.dim();
-  double worst = 0.0;
+  double worst = 0.0, bound = 0.0;
   for (Index pos = 0; pos < k_; ++pos) {
-    const Index id = ids_[uz(pos)];
-    const double value = id < dim ? d[id] : qp.a.dot(id - dim, d);
-    const double bound = sig_[uz(pos)] > 0 ? qp.lo(id) : qp.hi(id);
-    worst = std::max(worst, std::abs(bound - value) / std::max(1.0, std::abs(bound)));
+    const double gap = bound_gap(qp, d, pos, &bound);
+    worst = std::max(worst, std::abs(gap) / std::max(1.0, std::abs(bound)));
   }
   return worst;
 }
