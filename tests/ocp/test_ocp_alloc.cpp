@@ -49,4 +49,28 @@ TEST(OcpAllocations, UnbiasedFormsAllocateNothingPerPeriod) {
   EXPECT_TRUE(std::isfinite(sink));
 }
 
+// The saturation passes of q'_d (a joint at its limit; the variable damping's
+// eigenvalues) allocate nothing either.
+TEST(OcpAllocations, ProgressVelocityWithASaturatedJointAllocatesNothing) {
+  const auto chain = ppfc::testing::printing_panda();
+  const auto path = ppfc::testing::cylinder_raster();
+  const auto& seg = path.segment(12);
+  const VectorXd q = ppfc::testing::solve_ik(chain, seg.p + 0.5 * seg.length * seg.e, seg.n);
+  // Joints 1 and 2 pinned at q: no room either way.
+  const auto pin = [&](const VectorXd& limits) {
+    return VectorXd(
+        VectorXd::NullaryExpr(7, [&](Eigen::Index a) { return a < 2 ? q[a] : limits[a]; }));
+  };
+  problems::ProgressJointVelocity progress(chain, pin(chain.position_lower()),
+                                           pin(chain.position_upper()), 0.08);
+  Eigen::MatrixXd qd_d(7, 2);
+  const std::size_t segments[] = {12, 13};
+  progress.compute(chain, path, problems::AxisInterpolation::kBlended, q, segments, 0.005, qd_d);
+  const auto count = ppfc::testing::count_allocations([&] {
+    progress.compute(chain, path, problems::AxisInterpolation::kBlended, q, segments, 0.005, qd_d);
+  });
+  EXPECT_EQ(count.operator_new + count.malloc, 0);
+  EXPECT_GE(progress.saturations(), 2);
+}
+
 }  // namespace

@@ -4,6 +4,9 @@
 // progress joint velocity against the twist it is meant to realise.
 #include <gtest/gtest.h>
 
+#include <Eigen/QR>
+#include <Eigen/SVD>
+
 #include <random>
 #include <sstream>
 
@@ -149,7 +152,9 @@ TEST(BlendedAxis, JacobianMatchesFiniteDifferencesInAndOutOfTheWindows) {
 TEST(ProgressJointVelocity, RealisesVdAlongThePathAndTurnsTheAxisWithNd) {
   const auto chain = ppfc::testing::printing_panda();
   const auto path = ppfc::testing::cylinder_raster();
-  kinematics::ChainData kin(chain), check(chain);
+  kinematics::ChainData check(chain);
+  problems::ProgressJointVelocity progress(chain, chain.position_lower(), chain.position_upper(),
+                                           0.08);
   for (std::size_t k : {std::size_t{3}, std::size_t{12}, std::size_t{30}}) {
     const auto& seg = path.segment(k);
     const Vector3d p = seg.p + 0.5 * seg.length * seg.e;
@@ -157,8 +162,8 @@ TEST(ProgressJointVelocity, RealisesVdAlongThePathAndTurnsTheAxisWithNd) {
     const VectorXd q = ppfc::testing::solve_ik(chain, p, n_d);
     Eigen::MatrixXd qd_d(7, 2);
     const std::size_t segments[] = {k, k + 1};
-    problems::progress_joint_velocity(chain, kin, path, problems::AxisInterpolation::kBlended, q,
-                                      segments, 0.005, qd_d);
+    progress.compute(chain, path, problems::AxisInterpolation::kBlended, q, segments, 0.005, qd_d);
+    EXPECT_EQ(progress.saturations(), 0);  // far from every limit
     // Column 1: along the next segment from the same state.
     kinematics::compute_jacobian(chain, check, q);
     const Vector3d next = check.jacobian.topRows<3>() * qd_d.col(1);
@@ -173,6 +178,114 @@ TEST(ProgressJointVelocity, RealisesVdAlongThePathAndTurnsTheAxisWithNd) {
     const Vector3d n_rate = check.angular_velocity.cross(check.axis);
     EXPECT_GT(nd_rate.norm(), 1e-4);
     EXPECT_LT((n_rate - nd_rate).norm(), 1e-3 * nd_rate.norm() + 1e-7);
+  }
+}
+
+// `limits` with joint a's entry replaced by value.
+VectorXd replaced(const VectorXd& limits, Eigen::Index a, double value) {
+  return VectorXd::NullaryExpr(limits.size(),
+                               [&](Eigen::Index i) { return i == a ? value : limits[i]; });
+}
+
+// The progress task at a state: the tool's velocity and its axis's rotation (5 rows, the
+// spin about the axis left free), with the columns of `pinned` joints zeroed, and its
+// target at v_d along the path.
+struct Task {
+  Eigen::MatrixXd T;
+  Eigen::VectorXd target;
+};
+Task progress_task(const kinematics::ChainData& kin, const problems::LocalGeometry& g, double v_d,
+                   std::initializer_list<Eigen::Index> pinned) {
+  const Vector3d b1 = kin.axis.unitOrthogonal(), b2 = kin.axis.cross(b1);
+  Task t{Eigen::MatrixXd(5, kin.jacobian.cols()), VectorXd(5)};
+  t.T << kin.jacobian.topRows<3>(), b1.transpose() * kin.jacobian.bottomRows<3>(),
+      b2.transpose() * kin.jacobian.bottomRows<3>();
+  for (Eigen::Index a : pinned) t.T.col(a).setZero();
+  const Vector3d turn = v_d * g.n_d.cross(g.dn_d_dp * g.e);
+  t.target << v_d * g.e, b1.dot(turn), b2.dot(turn);
+  return t;
+}
+
+// A joint at its limit (issue 14's pinned joints): the plain least squares still asks it
+// to move, so the deviation term pulled the other joints away from v_d (6.8 % slow in
+// campaign run 5 of seed 1). Saturated, it gets 0 towards the limit and the others
+// realise the task: the least-norm solution without it (an independent reference, a
+// complete orthogonal decomposition without damping).
+TEST(ProgressJointVelocity, AJointAtItsLimitIsSaturatedAndTheOthersRealiseTheTwist) {
+  const auto chain = ppfc::testing::printing_panda();
+  const auto path = ppfc::testing::cylinder_raster();
+  kinematics::ChainData check(chain);
+  const VectorXd& lo0 = chain.position_lower();
+  const VectorXd& up0 = chain.position_upper();
+  int regular = 0, singular = 0;
+  for (std::size_t k : {std::size_t{3}, std::size_t{12}, std::size_t{30}}) {
+    const auto& seg = path.segment(k);
+    const VectorXd q = ppfc::testing::solve_ik(chain, seg.p + 0.5 * seg.length * seg.e, seg.n);
+    const std::size_t segments[] = {k};
+    Eigen::MatrixXd free(7, 1), pinned(7, 1);
+    problems::ProgressJointVelocity plain(chain, lo0, up0, 0.08);
+    plain.compute(chain, path, problems::AxisInterpolation::kBlended, q, segments, 0.005, free);
+    for (Eigen::Index a = 0; a < 7; ++a) {
+      // The limit on the side the joint moves to, at the joint: no room at all.
+      const bool up = free(a, 0) > 0.0;
+      problems::ProgressJointVelocity held(chain, up ? lo0 : replaced(lo0, a, q[a]),
+                                           up ? replaced(up0, a, q[a]) : up0, 0.08);
+      held.compute(chain, path, problems::AxisInterpolation::kBlended, q, segments, 0.005, pinned);
+      EXPECT_EQ(held.saturations(), 1) << "k " << k << " joint " << a;
+      EXPECT_EQ(pinned(a, 0), 0.0);
+      kinematics::compute_second_order(chain, check, q, pinned.col(0));
+      const auto g = path.local_geometry(k, check.position, problems::AxisInterpolation::kBlended);
+      const Task t = progress_task(check, g, 0.005, {a});
+      // The printing posture has joints 2, 4 and 6 parallel: without one of them the
+      // others are singular for the task (the variable damping's case, tested below).
+      if (Eigen::JacobiSVD<Eigen::MatrixXd>(t.T).singularValues()[4] < 0.1) {
+        ++singular;
+        EXPECT_LT(pinned.cwiseAbs().maxCoeff(), 0.2);
+      } else {
+        ++regular;
+        EXPECT_LT((check.linear_velocity - 0.005 * g.e).norm(), 1e-8) << "k " << k << " j " << a;
+        const VectorXd ref = t.T.completeOrthogonalDecomposition().solve(t.target);
+        EXPECT_LT((pinned.col(0) - ref).norm(), 1e-5 * ref.norm()) << "k " << k << " j " << a;
+      }
+      // The limit on the other side: the joint moves away from it, nothing saturates.
+      problems::ProgressJointVelocity away(chain, up ? replaced(lo0, a, q[a]) : lo0,
+                                           up ? up0 : replaced(up0, a, q[a]), 0.08);
+      away.compute(chain, path, problems::AxisInterpolation::kBlended, q, segments, 0.005, pinned);
+      EXPECT_EQ(away.saturations(), 0);
+      EXPECT_EQ(pinned, free);
+    }
+  }
+  EXPECT_GE(regular, 9);  // joints 1, 3, 5, 7 at three states
+  EXPECT_GE(singular, 3);
+}
+
+// The printing posture has the Panda's joints 2, 4 and 6 parallel: with the elbow (4)
+// pinned the free joints are singular for the task, and the plain least squares asks
+// them for rad/s to give mm/s (campaign run 3 of seed 1, joint 2 pinned, spun joints 1
+// and 3 at 1.5 rad/s and left the path). The variable damping keeps q'_d bounded.
+TEST(ProgressJointVelocity, SingularFreeJointsGetABoundedVelocity) {
+  const auto chain = ppfc::testing::printing_panda();
+  const auto path = ppfc::testing::cylinder_raster();
+  kinematics::ChainData check(chain);
+  for (std::size_t k : {std::size_t{3}, std::size_t{12}, std::size_t{30}}) {
+    const auto& seg = path.segment(k);
+    const VectorXd q = ppfc::testing::solve_ik(chain, seg.p + 0.5 * seg.length * seg.e, seg.n);
+    problems::ProgressJointVelocity held(chain, replaced(chain.position_lower(), 3, q[3]),
+                                         replaced(chain.position_upper(), 3, q[3]), 0.08);
+    Eigen::MatrixXd qd_d(7, 1);
+    const std::size_t segments[] = {k};
+    held.compute(chain, path, problems::AxisInterpolation::kBlended, q, segments, 0.005, qd_d);
+    kinematics::compute_jacobian(chain, check, q);
+    const auto g = path.local_geometry(k, check.position, problems::AxisInterpolation::kBlended);
+    const Task t = progress_task(check, g, 0.005, {3});
+    ASSERT_LT(Eigen::JacobiSVD<Eigen::MatrixXd>(t.T).singularValues()[4], 1e-3);  // singular
+    // The plain damped least squares (damping 1e-4) on the same joints, for comparison.
+    Eigen::MatrixXd A = t.T * t.T.transpose();
+    A.diagonal().array() += 1e-8;
+    const VectorXd plain = t.T.transpose() * A.ldlt().solve(t.target);
+    EXPECT_GT(plain.cwiseAbs().maxCoeff(), 1.0) << "k " << k;  // what this test catches
+    EXPECT_EQ(qd_d(3, 0), 0.0);
+    EXPECT_LT(qd_d.cwiseAbs().maxCoeff(), 0.2) << "k " << k;
   }
 }
 

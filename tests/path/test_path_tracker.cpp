@@ -240,6 +240,26 @@ TEST(SegmentSwitching, BisectorEqualsTheLettersRuleOnStraightPathsAndUTurns) {
   }
 }
 
+TEST(SegmentSwitching, BisectorIgnoresTheOffsetAlongTheCornersAxis) {
+  // A 90-degree corner of a raster on a sphere of r = 50 mm: 1 mm along x into the corner
+  // (0, 0, r), then 4 mm along y. The chords dip below the tangent plane by half their
+  // angle, the long one more, so normalize(e_0 + e_1) tilts against the corner's axis;
+  // a tool 3 mm above the path (calibration error plus layer height, the external
+  // controller's DoF) then switched 0.07 mm late and overshot the corner. The plane
+  // contains the axis now: the switch happens where the tool's projection crosses it.
+  const double r = 0.05, a = 1e-3 / r, b = 4e-3 / r;
+  const Vector3d p0(-r * std::sin(a), 0, r * std::cos(a)), p1(0, 0, r),
+      p2(0, r * std::sin(b), r * std::cos(b));
+  Path path = Path::from_points({p0, p1, p2}, {p0 / r, p1 / r, p2 / r});
+  path.set_segment_switching(SegmentSwitching::kBisector);
+  const Vector3d diagonal = Vector3d(1, 1, 0).normalized(), n1 = Vector3d::UnitZ();
+  for (double h : {0.0, 1e-3, 3e-3, -2e-3}) {
+    EXPECT_EQ(track_segment(path, p1 + 1e-5 * diagonal + h * n1, 0).k, 1u) << "h " << h;
+    EXPECT_EQ(track_segment(path, p1 - 1e-5 * diagonal + h * n1, 0).k, 0u) << "h " << h;
+  }
+  EXPECT_NEAR(path.segment(0).switch_normal.dot(n1), 0.0, 1e-15);
+}
+
 TEST(SegmentTracker, PeekDoesNotMoveTheIndex) {
   const Path path = straight();
   SegmentTracker tracker(path);

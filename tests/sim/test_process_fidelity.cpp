@@ -7,6 +7,7 @@
 #include <iostream>
 #include <string>
 
+#include "ppfc/sim/campaign.hpp"
 #include "ppfc/sim/closed_loop.hpp"
 
 namespace {
@@ -71,6 +72,42 @@ TEST(ProcessFidelity, CylinderToolSpeedAndAxisWithIpopt) {
   auto sc = sim::default_scenario();
   sc.simulation.duration = 9.0;
   expect_fidelity(run(sc, "ipopt"), "cylinder, ipopt");
+}
+
+// Campaign run 5 of seed 1: joint 5 pinned in a 14 mrad band (issue 14's limit-binding
+// draws). q'_d asked the pinned joint to move, and the deviation term held the tool
+// 6.8 % below v_d; saturated (docs/ocp.md, "A joint at its limit"), it is within 1 %.
+TEST(ProcessFidelity, APinnedJointKeepsTheToolSpeed) {
+  sim::CampaignOptions o;
+  o.seed = 1;
+  sim::CampaignRun drawn;
+  const auto sc = sim::random_scenario(o, 5, drawn);
+  ASSERT_EQ(drawn.limit_binding.rfind("q5", 0), 0u) << drawn.limit_binding;
+  const auto s = run(sc, "gpsqp");
+  EXPECT_TRUE(s.completed) << s.outcome_detail;
+  ASSERT_GT(s.tool_speed_mm_s.count, 1000);
+  EXPECT_NEAR(s.tool_speed_mm_s.mean, s.v_d_mm_s, 0.02 * s.v_d_mm_s);
+  EXPECT_LE(s.axis_error_deg.rms, 0.05);
+}
+
+// Campaign run 9 of seed 3: a raster of 1 mm and 3.8 mm chords on an ellipsoid, the tool
+// 3 mm above the nominal path (the calibration error). The bisecting plane tilted with
+// the chords and switched 0.13 mm past each 90-degree corner: the tool overshot, came
+// back at -13 mm/s and chattered for 0.85 s at each turn (7.4 % slow, lateral max
+// 0.117 mm). The plane contains the corner's axis now (docs/path.md).
+TEST(ProcessFidelity, RasterCornersOnACurvedSurfaceWithTheToolAboveThePath) {
+  sim::CampaignOptions o;
+  o.seed = 3;
+  sim::CampaignRun drawn;
+  const auto sc = sim::random_scenario(o, 9, drawn);
+  ASSERT_EQ(sc.surface.shape, sim::SurfaceShape::kEllipsoid);
+  ASSERT_EQ(sc.path.segment_switching, problems::SegmentSwitching::kBisector);
+  const auto s = run(sc, "gpsqp");
+  EXPECT_TRUE(s.completed) << s.outcome_detail;
+  EXPECT_NEAR(s.tool_speed_mm_s.mean, s.v_d_mm_s, 0.01 * s.v_d_mm_s);
+  EXPECT_LE(s.tool_speed_error_mm_s.rms, 0.05 * s.v_d_mm_s);
+  EXPECT_LE(s.lateral_error_mm.max_abs, 0.03);
+  EXPECT_LE(s.iterations.max_abs, 10.0);  // no outer loop at its cap, period after period
 }
 
 }  // namespace

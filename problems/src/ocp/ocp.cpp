@@ -73,13 +73,13 @@ struct PpfcOcp::Impl : nlp::PointListener {
   MatrixXd Q, Qd;
   mutable MatrixXd track_Q, track_Qd;
   mutable std::unique_ptr<kinematics::ChainData> track_kin;
-  bool needs_progress_velocity = false;  // a term reads StageContext::qd_d
+  std::unique_ptr<ProgressJointVelocity> progress;  // if a term reads StageContext::qd_d
 
   // q'_d at the measured state (it changes with the state, v_d and the frozen segments).
   void update_progress_velocity() {
-    if (!needs_progress_velocity) return;
-    progress_joint_velocity(ocp->chain_, *track_kin, ocp->path_, ocp->options_.axis_interpolation,
-                            ocp->state_.q, segments, context.v_d, context.qd_d);
+    if (!progress) return;
+    progress->compute(ocp->chain_, ocp->path_, ocp->options_.axis_interpolation, ocp->state_.q,
+                      segments, context.v_d, context.qd_d);
   }
 
   void on_new_point(const ConstVectorRef& x) override {
@@ -375,10 +375,24 @@ PpfcOcp::PpfcOcp(kinematics::Chain chain, Path path, OcpOptions options,
   impl_->ocp = this;
   impl_->context = StageContext{&path_, options_.dt, options_.v_d, hp, MatrixXd::Zero(n_, hp)};
   impl_->level = kinematics::Level::kPose;
+  bool needs_progress_velocity = false;
   for (const auto& t : terms) {
     if (!t.residual) throw std::invalid_argument("PPFC OCP: null cost term");
     impl_->level = std::max(impl_->level, t.residual->kinematics_level());
-    if ((t.residual->reads() & kReadsProgressVelocity) != 0u) impl_->needs_progress_velocity = true;
+    if ((t.residual->reads() & kReadsProgressVelocity) != 0u) needs_progress_velocity = true;
+  }
+  if (needs_progress_velocity) {
+    // The range the limit rows keep (limits.cpp position_range).
+    VectorXd lower = chain_.position_lower(), upper = chain_.position_upper();
+    for (int a = 0; a < n_; ++a) {
+      const double keep = options_.limit_margin * (upper[a] - lower[a]);
+      if (std::isfinite(keep)) {
+        lower[a] += keep;
+        upper[a] -= keep;
+      }
+    }
+    impl_->progress = std::make_unique<ProgressJointVelocity>(chain_, std::move(lower),
+                                                              std::move(upper), hp * options_.dt);
   }
   impl_->stages.reserve(static_cast<std::size_t>(hp));
   for (int i = 0; i < hp; ++i) {

@@ -194,7 +194,16 @@ void Path::set_segment_switching(SegmentSwitching switching) {
       const Eigen::Vector3d b = seg.e + segments_[k + 1].e;
       // |e_k + e_k+1| = 2 cos(turn / 2): below 0.1 the path turns back by > ~174 degrees
       // and the bisecting plane would be almost along the segment.
-      if (b.norm() > 0.1) seg.switch_normal = b.normalized();
+      if (b.norm() > 0.1) {
+        // The plane also contains the corner's axis n_d,k+1: the tool's offset along its
+        // axis (the external controller's DoF: the calibration error, the layer height)
+        // must not move the switch. On a curved surface the chords dip below the tangent
+        // plane, and 3 mm above a 3.8 mm chord on r = 50 mm shifted the switch 0.13 mm
+        // past the corner: the tool overshot it and chattered (docs/path.md).
+        const Eigen::Vector3d& n = seg.n_next;
+        const Eigen::Vector3d bt = b - b.dot(n) * n;
+        seg.switch_normal = bt.norm() > 0.1 ? bt.normalized() : b.normalized();
+      }
     }
   }
 }
