@@ -10,9 +10,6 @@ using nlp::Index;
 using nlp::SparsityPattern;
 using nlp::VectorRef;
 
-namespace {
-
-// [q_min + margin range, q_max - margin range] of joint a.
 void position_range(const PpfcOcp& ocp, int a, double& lo, double& up) {
   const auto& c = ocp.chain();
   const double margin = ocp.options().limit_margin;
@@ -21,6 +18,8 @@ void position_range(const PpfcOcp& ocp, int a, double& lo, double& up) {
   lo = c.position_lower()[a] + keep;
   up = c.position_upper()[a] - keep;
 }
+
+namespace {
 
 // Condensed: joint-major, so each joint's rows touch only its own inputs and slacks
 // (block diagonal): hp position rows, hp velocity rows, then the braking row.

@@ -21,6 +21,9 @@
 
 namespace ppfc::problems::detail {
 
+// The range the limit rows keep for joint a: [q_min + m range, q_max - m range], m the
+// options' limit_margin.
+void position_range(const PpfcOcp& ocp, int a, double& lo, double& up);
 // The braking chord coefficient c of joint a (0: no braking row for that joint).
 double braking_coefficient(const PpfcOcp& ocp, int a);
 // Whether the OCP has braking rows / slack variables.

@@ -382,15 +382,8 @@ PpfcOcp::PpfcOcp(kinematics::Chain chain, Path path, OcpOptions options,
     if ((t.residual->reads() & kReadsProgressVelocity) != 0u) needs_progress_velocity = true;
   }
   if (needs_progress_velocity) {
-    // The range the limit rows keep (limits.cpp position_range).
-    VectorXd lower = chain_.position_lower(), upper = chain_.position_upper();
-    for (int a = 0; a < n_; ++a) {
-      const double keep = options_.limit_margin * (upper[a] - lower[a]);
-      if (std::isfinite(keep)) {
-        lower[a] += keep;
-        upper[a] -= keep;
-      }
-    }
+    VectorXd lower(n_), upper(n_);
+    for (int a = 0; a < n_; ++a) detail::position_range(*this, a, lower[a], upper[a]);
     impl_->progress = std::make_unique<ProgressJointVelocity>(chain_, std::move(lower),
                                                               std::move(upper), hp * options_.dt);
   }
