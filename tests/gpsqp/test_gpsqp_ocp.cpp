@@ -197,6 +197,106 @@ TEST(GpsqpOcp, StructuredPathSolvesBeyondTheCondensedReach) {
   EXPECT_GE(o.compared, 1);
 }
 
+TEST(GpsqpOcp, LongHorizonColdSolveConvergesPastTheRestorationNoise) {
+  // hp 256 (5376 variables), cold. Near the optimum each QP step also restores the
+  // dynamics rows' ~1e-13 residual, and f pays lambda' A d for it (|lambda| 840 over 3584
+  // rows: +3e-10 per full step, above -d' H d): the line search on f alone backtracked
+  // to alpha 1e-6, and the solve ended "acceptable" after 353 SQP iterations with the
+  // dual residual stuck at 1e-4. The Armijo test on the Lagrangian (globalization.cpp)
+  // takes those steps.
+  problems::OcpOptions oo;
+  oo.formulation = problems::Formulation::kSparse;
+  oo.hp = 256;
+  problems::PpfcOcp a(ppfc::testing::printing_panda(), ppfc::testing::cylinder_raster(), oo);
+  problems::PpfcOcp b(ppfc::testing::printing_panda(), ppfc::testing::cylinder_raster(), oo);
+  control::OcpDriver da(a), db(b);
+  nlp::SolverOptions so;
+  so.tolerance = 1e-8;
+  so.hessian = nlp::HessianChoice::kGaussNewton;
+  so.backend["linear_solver"] = std::string("structured");
+  auto gp = nlp::make_solver("gpsqp", so);
+  nlp::SolverOptions si;
+  si.tolerance = 1e-10;
+  si.hessian = nlp::HessianChoice::kGaussNewton;
+  si.backend["bound_relax_factor"] = 0.0;
+  auto ip = nlp::make_solver("ipopt", si);
+  std::mt19937 rng(23);
+  const auto s = state_at(a, 3, rng);
+  a.set_state(s);
+  b.set_state(s);
+  const VectorXd guess = VectorXd::Zero(a.num_inputs());
+  const auto rg = da.solve(*gp, guess);
+  const auto ri = db.solve(*ip, guess);
+  std::printf("hp 256 cold: gpsqp %s, %d SQP iterations, %.3f s, f %.12g; ipopt %s, f %.12g\n",
+              nlp::to_string(rg.status), rg.inner_iterations, rg.solve_time, rg.objective,
+              nlp::to_string(ri.status), ri.objective);
+  EXPECT_EQ(rg.status, nlp::SolveStatus::kConverged) << rg.message;
+  EXPECT_LT(rg.inner_iterations, 150);
+  ASSERT_TRUE(nlp::succeeded(ri.status)) << ri.message;
+  ASSERT_EQ(rg.segments, ri.segments);
+  EXPECT_NEAR(rg.objective, ri.objective, 1e-8 * std::abs(ri.objective));
+  EXPECT_LT((rg.mu - ri.mu).lpNorm<Eigen::Infinity>(), 1e-4);
+}
+
+TEST(GpsqpOcp, Hp1000OnALongLineSolvesInTheStructuredForm) {
+  // hp 1000 (21 000 variables, 10 s of prediction) from rest, on one 209 mm line (R 0.2,
+  // +-30 deg) so that the prediction stays on the path: the structured path against Ipopt,
+  // then one receding period warm. (On the 4-line raster the 10 s prediction crosses two
+  // turns, and neither solver converges there: docs/gpsqp.md section 15.)
+  problems::OcpOptions oo;
+  oo.formulation = problems::Formulation::kSparse;
+  oo.hp = 1000;
+  const auto path = ppfc::testing::cylinder_raster(1, 0.002, 0.001, 0.2, 30.0 * M_PI / 180.0);
+  problems::PpfcOcp a(ppfc::testing::printing_panda(), path, oo);
+  problems::PpfcOcp b(ppfc::testing::printing_panda(), path, oo);
+  control::OcpDriver da(a), db(b);
+  nlp::SolverOptions so;
+  so.tolerance = 1e-8;
+  so.hessian = nlp::HessianChoice::kGaussNewton;
+  so.backend["linear_solver"] = std::string("structured");
+  auto gp = nlp::make_solver("gpsqp", so);
+  nlp::SolverOptions si = so;
+  si.backend.clear();
+  si.backend["bound_relax_factor"] = 0.0;
+  auto ip = nlp::make_solver("ipopt", si);
+  std::mt19937 rng(23);
+  auto s = state_at(a, 3, rng);
+  s.qd.setZero();
+  s.u0.setZero();
+  a.set_state(s);
+  b.set_state(s);
+  VectorXd guess = VectorXd::Zero(a.num_inputs());
+  const auto rg = da.solve(*gp, guess);
+  const auto ri = db.solve(*ip, guess);
+  std::printf(
+      "hp 1000 from rest: gpsqp %s, %d SQP iterations, %.2f s, f %.12g; ipopt %s, %.2f s, "
+      "f %.12g; |mu - mu_ipopt| %.2e\n",
+      nlp::to_string(rg.status), rg.inner_iterations, rg.solve_time, rg.objective,
+      nlp::to_string(ri.status), ri.solve_time, ri.objective,
+      (rg.mu - ri.mu).lpNorm<Eigen::Infinity>());
+  ASSERT_TRUE(nlp::succeeded(rg.status)) << rg.message;
+  ASSERT_TRUE(nlp::succeeded(ri.status)) << ri.message;
+  EXPECT_LE(rg.constraint_violation, 1e-9);
+  ASSERT_EQ(rg.segments, ri.segments);
+  EXPECT_NEAR(rg.objective, ri.objective, 1e-8 * std::abs(ri.objective));
+  EXPECT_LT((rg.mu - ri.mu).lpNorm<Eigen::Infinity>(), 1e-3);
+  // One period on, warm from the shifted plan.
+  const int n = 7;
+  const VectorXd u1 = rg.mu.head(n);
+  s.q += oo.dt * s.qd + 0.5 * oo.dt * oo.dt * u1;
+  s.qd += oo.dt * u1;
+  s.u0 = u1;
+  s.k0 = rg.segments.front();
+  guess.head(n * (oo.hp - 1)) = rg.mu.tail(n * (oo.hp - 1));
+  guess.tail(n) = rg.mu.tail(n);
+  a.set_state(s);
+  const auto rw = da.solve(*gp, guess);
+  std::printf("warm period: %s, %d SQP iterations, %.2f s\n", nlp::to_string(rw.status),
+              rw.inner_iterations, rw.solve_time);
+  EXPECT_TRUE(nlp::succeeded(rw.status)) << rw.message;
+  EXPECT_LT(rw.inner_iterations, rg.inner_iterations);
+}
+
 // Receding horizon along the raster: 60 periods, the state follows u_1 through the
 // prediction model, each period is warm-started from the shifted previous solution (and
 // the OCP's kept multipliers). gpsqp and Ipopt see the same states; their optima must

@@ -171,6 +171,14 @@ LineSearchResult Globalization::search(Evaluator& eval, const nlp::ProblemStruct
   double dphi = at.grad.dot(d) - (viol0 - lin_viol);
   dphi = std::min(dphi, 0.0);
   step_norm_ = d.lpNorm<Eigen::Infinity>();
+  // Feasible path: the QP step also restores the rows' rounding-level violations (the
+  // KKT solve leaves ~1e-13), and f pays lambda' A d for it. With large multipliers
+  // that dwarfs the optimality part -d' H d near a solution (hp 256 on the multiple-
+  // shooting OCP: |lambda| 840 over 3584 rows, f rose by 3e-10 per full step and the
+  // search stalled with the dual residual at 1e-4). The Armijo test on the Lagrangian
+  // f + lambda' g, whose slope along d is g'd + lambda' A d, separates the two; it is
+  // computed at the first failed test only (the closed loop's solves rarely get there).
+  double lambda_ad = std::numeric_limits<double>::quiet_NaN();
   LineSearchResult res;
   bool tried_soc = false;
   for (;;) {
@@ -189,6 +197,19 @@ LineSearchResult Globalization::search(Evaluator& eval, const nlp::ProblemStruct
     // search then stalled). The step is taken, and convergence is judged by the KKT test.
     const double tiny = 1e-11 * std::max(1.0, std::abs(phi0));
     if (feasible_path_ && res.alpha == 1.0 && -dphi <= tiny && phi - phi0 <= tiny) break;
+    if (feasible_path_ && std::isnan(lambda_ad)) {
+      lambda_ad = 0.0;
+      for (Index r = 0; r < s.num_constraints; ++r) {
+        lambda_ad += qp_lambda[r] * qp.a.dot(r, d.data());
+      }
+    }
+    // Only a restoration at the rounding level of f: beyond it, lambda' g would trade
+    // violation (within the tolerance) against f.
+    if (feasible_path_ && std::abs(lambda_ad) <= 1e-8 * std::max(1.0, std::abs(phi0)) &&
+        lagrangian_decrease(s, at, trial, qp_lambda,
+                            res.alpha * std::min(at.grad.dot(d) + lambda_ad, 0.0))) {
+      break;
+    }
     if (res.alpha == 1.0 && !tried_soc && !feasible_path_ && o.second_order_correction &&
         !elastic) {
       tried_soc = true;
@@ -202,6 +223,20 @@ LineSearchResult Globalization::search(Evaluator& eval, const nlp::ProblemStruct
   }
   res.accepted = true;
   return res;
+}
+
+bool Globalization::lagrangian_decrease(const nlp::ProblemStructure& s, const Iterate& at,
+                                        const Iterate& trial, const Vector& lambda,
+                                        double dlag) const {
+  // Only within the feasibility tolerance, where the feasible path's iterates stay.
+  double lag = trial.f - at.f;
+  for (Index r = 0; r < s.num_constraints; ++r) {
+    const double viol = std::max({0.0, s.g_lower[r] - trial.g[r], trial.g[r] - s.g_upper[r]});
+    if (viol > o_->feasibility_tolerance * (1.0 + std::abs(trial.g[r]))) return false;
+    lag += lambda[r] * (trial.g[r] - at.g[r]);
+  }
+  const double noise = 10.0 * std::numeric_limits<double>::epsilon() * std::abs(at.f);
+  return lag <= o_->armijo * dlag + noise;
 }
 
 // Shifts the linearised constraints by the curvature seen along d and solves the QP once

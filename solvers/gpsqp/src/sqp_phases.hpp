@@ -403,6 +403,10 @@ class Globalization {
   double weighted_violation(const nlp::ProblemStructure& s, const Vector& g) const;
   void evaluate_trial(Evaluator& eval, const nlp::ProblemStructure& s, const Iterate& at,
                       const Vector& d, double alpha, Iterate& trial);
+  // Feasible path: Armijo on the Lagrangian f + lambda' g (slope dlag), the trial within
+  // the feasibility tolerance (globalization.cpp).
+  bool lagrangian_decrease(const nlp::ProblemStructure& s, const Iterate& at, const Iterate& trial,
+                           const Vector& lambda, double dlag) const;
   bool second_order_correction(Evaluator& eval, const nlp::ProblemStructure& s, QpModel& model,
                                const Iterate& at, Iterate& trial, Vector& d, double phi0,
                                double dphi, CorrectionQp& correction, nlp::SolveCounters& counters);
