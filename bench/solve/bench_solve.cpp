@@ -72,6 +72,8 @@ nlp::SolverOptions solver_config(const std::string& kind) {
   // The closed loop's settings (scenario solver section), Hessian per kind.
   nlp::SolverOptions o = sim::make_solver_options(trajectory().scenario.solver);
   o.hessian = nlp::HessianChoice::kGaussNewton;
+  // PPFC_BENCH_TOL: another solver tolerance (how mu_error follows it; not the closed loop's).
+  o.tolerance = env_double("PPFC_BENCH_TOL", o.tolerance);
   if (kind == "ipopt-lbfgs") o.hessian = nlp::HessianChoice::kQuasiNewton;
   if (kind == "gpsqp-dense") o.backend["linear_solver"] = std::string("dense");
   if (kind == "gpsqp-cholmod") o.backend["linear_solver"] = std::string("sparse");
