@@ -57,6 +57,7 @@ void BM_OcpHorizon(benchmark::State& state, Kind kind, int hp, bool own) {
                                             : kind == Kind::kReduced  ? "auto"
                                                                       : "dense");
   if (kind == Kind::kReduced) so.backend["structured_min_stages"] = 0;
+  so.print_level = env_int("PPFC_BENCH_PRINT", 0);  // diagnostics, not for timing
   auto solver = nlp::make_solver("gpsqp", so);
   control::OcpDriver driver(ocp);
   control::OcpSolution sol;
