@@ -44,6 +44,25 @@ problems::OcpState state_at(const problems::PpfcOcp& ocp, std::size_t k, std::mt
   return s;
 }
 
+// gpsqp with the OCP's Gauss-Newton Hessian and `linear_solver` ("auto": its default).
+std::unique_ptr<nlp::Solver> gpsqp_solver(double tolerance, const char* linear_solver) {
+  nlp::SolverOptions so;
+  so.tolerance = tolerance;
+  so.hessian = nlp::HessianChoice::kGaussNewton;
+  so.backend["linear_solver"] = std::string(linear_solver);
+  if (std::getenv("GPSQP_OCP_PRINT") != nullptr) so.print_level = 1;
+  return nlp::make_solver("gpsqp", so);
+}
+
+// Ipopt, Gauss-Newton, against the unrelaxed limits (those gpsqp's feasible path keeps).
+std::unique_ptr<nlp::Solver> ipopt_reference(double tolerance = 1e-10) {
+  nlp::SolverOptions si;
+  si.tolerance = tolerance;
+  si.hessian = nlp::HessianChoice::kGaussNewton;
+  si.backend["bound_relax_factor"] = 0.0;
+  return nlp::make_solver("ipopt", si);
+}
+
 struct Outcome {
   int states = 0, compared = 0, converged = 0, capped = 0, matched = 0;
   double max_gap = 0.0, max_mu = 0.0;
@@ -59,17 +78,8 @@ Outcome run(problems::Formulation formulation, const char* linear_solver, int st
   problems::PpfcOcp a(ppfc::testing::printing_panda(), ppfc::testing::cylinder_raster(), oo);
   problems::PpfcOcp b(ppfc::testing::printing_panda(), ppfc::testing::cylinder_raster(), oo);
   control::OcpDriver da(a), db(b);
-  nlp::SolverOptions so;
-  so.tolerance = tolerance;
-  so.hessian = nlp::HessianChoice::kGaussNewton;
-  so.backend["linear_solver"] = std::string(linear_solver);
-  if (std::getenv("GPSQP_OCP_PRINT") != nullptr) so.print_level = 1;
-  auto gp = nlp::make_solver("gpsqp", so);
-  nlp::SolverOptions si;
-  si.tolerance = 1e-10;
-  si.hessian = nlp::HessianChoice::kGaussNewton;
-  si.backend["bound_relax_factor"] = 0.0;  // compare against the unrelaxed limits
-  auto ip = nlp::make_solver("ipopt", si);
+  auto gp = gpsqp_solver(tolerance, linear_solver);
+  auto ip = ipopt_reference();
   std::mt19937 rng(23);
   Outcome out;
   const std::size_t segments = a.path().num_segments();
@@ -210,16 +220,8 @@ TEST(GpsqpOcp, LongHorizonColdSolveConvergesPastTheRestorationNoise) {
   problems::PpfcOcp a(ppfc::testing::printing_panda(), ppfc::testing::cylinder_raster(), oo);
   problems::PpfcOcp b(ppfc::testing::printing_panda(), ppfc::testing::cylinder_raster(), oo);
   control::OcpDriver da(a), db(b);
-  nlp::SolverOptions so;
-  so.tolerance = 1e-8;
-  so.hessian = nlp::HessianChoice::kGaussNewton;
-  so.backend["linear_solver"] = std::string("structured");
-  auto gp = nlp::make_solver("gpsqp", so);
-  nlp::SolverOptions si;
-  si.tolerance = 1e-10;
-  si.hessian = nlp::HessianChoice::kGaussNewton;
-  si.backend["bound_relax_factor"] = 0.0;
-  auto ip = nlp::make_solver("ipopt", si);
+  auto gp = gpsqp_solver(1e-8, "structured");
+  auto ip = ipopt_reference();
   std::mt19937 rng(23);
   const auto s = state_at(a, 3, rng);
   a.set_state(s);
@@ -250,15 +252,8 @@ TEST(GpsqpOcp, Hp1000OnALongLineSolvesInTheStructuredForm) {
   problems::PpfcOcp a(ppfc::testing::printing_panda(), path, oo);
   problems::PpfcOcp b(ppfc::testing::printing_panda(), path, oo);
   control::OcpDriver da(a), db(b);
-  nlp::SolverOptions so;
-  so.tolerance = 1e-8;
-  so.hessian = nlp::HessianChoice::kGaussNewton;
-  so.backend["linear_solver"] = std::string("structured");
-  auto gp = nlp::make_solver("gpsqp", so);
-  nlp::SolverOptions si = so;
-  si.backend.clear();
-  si.backend["bound_relax_factor"] = 0.0;
-  auto ip = nlp::make_solver("ipopt", si);
+  auto gp = gpsqp_solver(1e-8, "structured");
+  auto ip = ipopt_reference(1e-8);
   std::mt19937 rng(23);
   auto s = state_at(a, 3, rng);
   s.qd.setZero();
@@ -306,12 +301,8 @@ TEST(GpsqpOcp, RecedingHorizonAlongThePathMatchesIpopt) {
   problems::PpfcOcp a(ppfc::testing::printing_panda(), ppfc::testing::cylinder_raster(), oo);
   problems::PpfcOcp b(ppfc::testing::printing_panda(), ppfc::testing::cylinder_raster(), oo);
   control::OcpDriver da(a), db(b);
-  nlp::SolverOptions so;
-  so.tolerance = 1e-10;
-  so.hessian = nlp::HessianChoice::kGaussNewton;
-  auto gp = nlp::make_solver("gpsqp", so);
-  so.backend["bound_relax_factor"] = 0.0;
-  auto ip = nlp::make_solver("ipopt", so);
+  auto gp = gpsqp_solver(1e-10, "auto");
+  auto ip = ipopt_reference();
   std::mt19937 rng(3);
   problems::OcpState st = state_at(a, 0, rng);
   st.qd.setZero();

@@ -178,7 +178,7 @@ LineSearchResult Globalization::search(Evaluator& eval, const nlp::ProblemStruct
   // search stalled with the dual residual at 1e-4). The Armijo test on the Lagrangian
   // f + lambda' g, whose slope along d is g'd + lambda' A d, separates the two; it is
   // computed at the first failed test only (the closed loop's solves rarely get there).
-  double lambda_ad = std::numeric_limits<double>::quiet_NaN();
+  double lambda_ad = std::numeric_limits<double>::quiet_NaN(), dlag = 0.0;
   LineSearchResult res;
   bool tried_soc = false;
   for (;;) {
@@ -202,12 +202,12 @@ LineSearchResult Globalization::search(Evaluator& eval, const nlp::ProblemStruct
       for (Index r = 0; r < s.num_constraints; ++r) {
         lambda_ad += qp_lambda[r] * qp.a.dot(r, d.data());
       }
+      dlag = std::min(at.grad.dot(d) + lambda_ad, 0.0);
     }
     // Only a restoration at the rounding level of f: beyond it, lambda' g would trade
     // violation (within the tolerance) against f.
     if (feasible_path_ && std::abs(lambda_ad) <= 1e-8 * std::max(1.0, std::abs(phi0)) &&
-        lagrangian_decrease(s, at, trial, qp_lambda,
-                            res.alpha * std::min(at.grad.dot(d) + lambda_ad, 0.0))) {
+        lagrangian_decrease(s, at, trial, qp_lambda, res.alpha * dlag)) {
       break;
     }
     if (res.alpha == 1.0 && !tried_soc && !feasible_path_ && o.second_order_correction &&
